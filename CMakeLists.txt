@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.25)
+project(fsd VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Formula Student Driverless autonomous stack")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Tests, benchmarks and apps are only on by default when fsd is the top-level
+# project, so a team that adds fsd with add_subdirectory() gets the libraries only.
+option(FSD_BUILD_TESTS "Build the unit tests" ${PROJECT_IS_TOP_LEVEL})
+option(FSD_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(FSD_BUILD_APPS "Build the command-line apps" ${PROJECT_IS_TOP_LEVEL})
+option(FSD_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+
+list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+include(FsdModule)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+if(FSD_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+if(FSD_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+# Modules in dependency order. A module exists when src/<m>/CMakeLists.txt does,
+# so modules can be developed in their own folders without touching this file.
+set(FSD_MODULE_ORDER core models io estimation perception vision slam planning
+    control ebs mission sim can)
+foreach(m IN LISTS FSD_MODULE_ORDER)
+  if(EXISTS "${PROJECT_SOURCE_DIR}/src/${m}/CMakeLists.txt")
+    add_subdirectory(src/${m})
+  endif()
+endforeach()
+
+# Umbrella target: everything that was built.
+add_library(fsd_fsd INTERFACE)
+add_library(fsd::fsd ALIAS fsd_fsd)
+set_target_properties(fsd_fsd PROPERTIES EXPORT_NAME fsd)
+get_property(FSD_BUILT_MODULES GLOBAL PROPERTY FSD_BUILT_MODULES)
+foreach(m IN LISTS FSD_BUILT_MODULES)
+  target_link_libraries(fsd_fsd INTERFACE fsd_${m})
+endforeach()
+install(TARGETS fsd_fsd EXPORT fsdTargets)
+
+if(FSD_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(FSD_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+if(FSD_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+
+include(FsdPackage)

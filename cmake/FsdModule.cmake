@@ -1,0 +1,63 @@
+# fsd_add_module(<name> [HEADER_ONLY] [SOURCES ...] [DEPS ...] [PRIVATE_DEPS ...]
+#                [FIND_DEPENDENCIES "<find_dependency args>;..."])
+#
+# Creates target fsd_<name> with alias fsd::<name> and export name <name>,
+# records it as a built component, and remembers which packages the installed
+# config must find for it.
+include_guard(GLOBAL)
+
+function(fsd_warnings target scope)
+  target_compile_options(${target} ${scope} -Wall -Wextra -Wpedantic)
+  if(FSD_WARNINGS_AS_ERRORS)
+    target_compile_options(${target} ${scope} -Werror)
+  endif()
+endfunction()
+
+function(fsd_add_module name)
+  cmake_parse_arguments(ARG "HEADER_ONLY" "" "SOURCES;DEPS;PRIVATE_DEPS;FIND_DEPENDENCIES" ${ARGN})
+  set(target fsd_${name})
+  if(ARG_HEADER_ONLY)
+    add_library(${target} INTERFACE)
+    target_include_directories(${target} INTERFACE
+      $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    target_link_libraries(${target} INTERFACE ${ARG_DEPS})
+    target_compile_features(${target} INTERFACE cxx_std_20)
+  else()
+    add_library(${target} ${ARG_SOURCES})
+    target_include_directories(${target} PUBLIC
+      $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+    target_link_libraries(${target} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+    target_compile_features(${target} PUBLIC cxx_std_20)
+    set_target_properties(${target} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    fsd_warnings(${target} PRIVATE)
+  endif()
+  add_library(fsd::${name} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
+  install(TARGETS ${target} EXPORT fsdTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  set_property(GLOBAL APPEND PROPERTY FSD_BUILT_MODULES ${name})
+  foreach(dep IN LISTS ARG_FIND_DEPENDENCIES)
+    set_property(GLOBAL APPEND PROPERTY FSD_FIND_DEPENDENCIES "${dep}")
+  endforeach()
+endfunction()
+
+# fsd_add_test_suite(<module> [LIBS ...]): one gtest binary per module from
+# tests/<module>/*_test.cpp.
+function(fsd_add_test_suite module)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp")
+  if(NOT sources)
+    return()
+  endif()
+  set(exe fsd_${module}_tests)
+  add_executable(${exe} ${sources})
+  target_link_libraries(${exe} PRIVATE fsd::${module} ${ARG_LIBS} fsd_test_support
+                        GTest::gtest GTest::gmock GTest::gtest_main)
+  fsd_warnings(${exe} PRIVATE)
+  gtest_discover_tests(${exe} DISCOVERY_MODE PRE_TEST
+                       WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       PROPERTIES ENVIRONMENT "FSD_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+endfunction()
