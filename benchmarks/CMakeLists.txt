@@ -1,1 +1,15 @@
+# One Google Benchmark binary per module: benchmarks/<module>_bench.cpp -> fsd_<module>_bench.
+# A benchmark is built only when its module was built. Benchmarks that need extra
+# libraries (NLopt, OpenCV) list them in FSD_BENCH_LIBS_<module> below.
+set(FSD_BENCH_LIBS_control NLopt::nlopt)
 
+get_property(FSD_BUILT_MODULES GLOBAL PROPERTY FSD_BUILT_MODULES)
+foreach(m IN LISTS FSD_BUILT_MODULES)
+  set(src ${CMAKE_CURRENT_SOURCE_DIR}/${m}_bench.cpp)
+  if(EXISTS ${src})
+    add_executable(fsd_${m}_bench ${src})
+    target_link_libraries(fsd_${m}_bench PRIVATE fsd::${m} ${FSD_BENCH_LIBS_${m}} benchmark::benchmark)
+    fsd_warnings(fsd_${m}_bench PRIVATE)
+    set_property(GLOBAL APPEND PROPERTY FSD_BENCHMARKS fsd_${m}_bench)
+  endif()
+endforeach()
