@@ -1,0 +1,4 @@
+#pragma once
+// fsd::io — file formats (compiled library; only apps and tests use it).
+#include "fsd/io/track_format.hpp"
+#include "fsd/io/track_io.hpp"

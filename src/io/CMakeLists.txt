@@ -1,0 +1,18 @@
+find_package(yaml-cpp REQUIRED)
+
+# Compile the PacSim layouts into the library so apps work without data files.
+set(_tracks ${PROJECT_SOURCE_DIR}/data/tracks/pacsim)
+file(READ ${_tracks}/FSG19.yaml FSD_TRACK_FSG19)
+file(READ ${_tracks}/acceleration.yaml FSD_TRACK_ACCELERATION)
+file(READ ${_tracks}/skidpad.yaml FSD_TRACK_SKIDPAD)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${_tracks}/FSG19.yaml ${_tracks}/acceleration.yaml ${_tracks}/skidpad.yaml)
+configure_file(builtin_tracks.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_tracks.cpp @ONLY)
+
+fsd_add_module(io
+  SOURCES track_io.cpp csv_readers.cpp yaml_readers.cpp parse_error.cpp
+          ${CMAKE_CURRENT_BINARY_DIR}/builtin_tracks.cpp
+  DEPS fsd::core
+  PRIVATE_DEPS yaml-cpp
+  FIND_DEPENDENCIES "yaml-cpp")
+target_include_directories(fsd_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,0 +1,13 @@
+#pragma once
+// Location of the repository's data/ folder for tests (FSD_DATA_DIR overrides).
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+namespace fsd::testing {
+inline std::filesystem::path data_path(const std::string& relative) {
+  const char* env = std::getenv("FSD_DATA_DIR");
+  const std::filesystem::path root = env ? env : FSD_SOURCE_DIR "/data";
+  return root / relative;
+}
+}  // namespace fsd::testing
