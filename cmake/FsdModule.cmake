@@ -48,7 +48,7 @@ endfunction()
 # tests/<module>/*_test.cpp.
 function(fsd_add_test_suite module)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
-  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cpp")
+  file(GLOB sources CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/tests/${module}/*_test.cpp")
   if(NOT sources)
     return()
   endif()

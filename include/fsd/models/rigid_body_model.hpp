@@ -10,7 +10,8 @@
 
 namespace fsd {
 
-enum RigidBodyIndex : int { kRbX = 0, kRbY, kRbYaw, kRbVx, kRbVy, kRbYawRate, kRbAx, kRbAy, kRigidBodyStateSize };
+enum RigidBodyIndex : int { kRbX = 0, kRbY, kRbYaw, kRbVx, kRbVy, kRbYawRate, kRbAx, kRbAy };
+inline constexpr int kRigidBodyStateSize = 8;
 
 template <typename T>
 using RigidBodyState = Eigen::Matrix<T, kRigidBodyStateSize, 1>;

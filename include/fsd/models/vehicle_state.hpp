@@ -6,10 +6,12 @@ namespace fsd {
 
 /// x = [X, Y, yaw, vx, vy, r]: earth-frame position of the CG, heading, body-frame
 /// velocity of the CG and yaw rate.
-enum VehicleStateIndex : int { kX = 0, kY, kYaw, kVx, kVy, kYawRate, kVehicleStateSize };
+enum VehicleStateIndex : int { kX = 0, kY, kYaw, kVx, kVy, kYawRate };
+inline constexpr int kVehicleStateSize = 6;
 /// u = [steer, force]: front wheel steering angle [rad] and net longitudinal
 /// tyre force [N] (positive drives, negative brakes).
-enum VehicleInputIndex : int { kSteer = 0, kForce, kVehicleInputSize };
+enum VehicleInputIndex : int { kSteer = 0, kForce };
+inline constexpr int kVehicleInputSize = 2;
 
 template <typename T>
 using VehicleState = Eigen::Matrix<T, kVehicleStateSize, 1>;
