@@ -1,6 +1,10 @@
 # One Google Benchmark binary per module: benchmarks/<module>_bench.cpp -> fsd_<module>_bench.
 # A benchmark is built only when its module was built. Benchmarks that need extra
 # libraries (NLopt, OpenCV) list them in FSD_BENCH_LIBS_<module> below.
+# bench_ratio.hpp gives FSD_COMPARE(ours, baseline) and FSD_BENCHMARK_MAIN(), which
+# prints the speed-up of each pair measured in the same run.
+find_package(Ceres REQUIRED)
+set(FSD_BENCH_LIBS_models Ceres::ceres)
 set(FSD_BENCH_LIBS_control NLopt::nlopt)
 
 get_property(FSD_BUILT_MODULES GLOBAL PROPERTY FSD_BUILT_MODULES)
@@ -9,6 +13,7 @@ foreach(m IN LISTS FSD_BUILT_MODULES)
   if(EXISTS ${src})
     add_executable(fsd_${m}_bench ${src})
     target_link_libraries(fsd_${m}_bench PRIVATE fsd::${m} ${FSD_BENCH_LIBS_${m}} benchmark::benchmark)
+    target_include_directories(fsd_${m}_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     fsd_warnings(fsd_${m}_bench PRIVATE)
     set_property(GLOBAL APPEND PROPERTY FSD_BENCHMARKS fsd_${m}_bench)
   endif()

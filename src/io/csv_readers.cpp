@@ -122,6 +122,13 @@ Track read_epfl_csv(std::string_view cones, std::optional<std::string_view> cent
       throw CompanionParseError(e.line, e.what());
     }
   }
+  // The format has no start pose; the centerline starts at the start line, so
+  // start there, facing along it.
+  if (track.centerline && track.centerline->size() >= 2) {
+    const auto& a = (*track.centerline)[0];
+    const auto& b = (*track.centerline)[1];
+    track.start = {a.x, a.y, std::atan2(b.y - a.y, b.x - a.x)};
+  }
   track.closed = looks_closed(track);
   return track;
 }

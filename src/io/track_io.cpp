@@ -14,9 +14,11 @@ namespace fsd::io {
 namespace {
 
 std::string located(std::string_view source, std::size_t line, const std::string& what) {
+  // Appends instead of operator+ chains: GCC 12 -O3 reports a false -Wrestrict
+  // on `"literal" + std::string` (GCC bug 105651).
   std::string s(source);
-  if (line > 0) s += ":" + std::to_string(line);
-  return s + ": " + what;
+  if (line > 0) s.append(":").append(std::to_string(line));
+  return s.append(": ").append(what);
 }
 
 double median_spacing(const std::vector<Coned>& cones) {
@@ -139,7 +141,7 @@ std::string format_track(const Track& t) {
              num(c.position.y()) + "," + num(c.covariance(0, 0)) + "," + num(c.covariance(0, 1)) +
              "," + num(c.covariance(1, 1));
       if (c.belief.total() > 0.0f)
-        for (float m : c.belief.mass) out += "," + num(m);
+        for (float m : c.belief.mass) out.append(",").append(num(m));
       out += "\n";
     }
   }

@@ -28,3 +28,18 @@ TEST(Track, BoundaryLengthsAndBoundingBoxOfASquare) {
 }
 
 }  // namespace
+
+namespace {
+TEST(Track, LaneWidthRangeIsNearestOppositeCone) {
+  fsd::Track t;
+  // Straight lane 3 m wide, except one yellow cone pushed out to 5 m.
+  for (int i = 0; i < 5; ++i) {
+    t.add(cone(5.0 * i, 1.5, fsd::ConeColor::blue));
+    t.add(cone(5.0 * i, i == 2 ? -3.5 : -1.5, fsd::ConeColor::yellow));
+  }
+  const auto [lo, hi] = t.lane_width_range_m();
+  EXPECT_DOUBLE_EQ(lo, 3.0);
+  EXPECT_DOUBLE_EQ(hi, 5.0);  // that yellow cone's nearest blue is straight across
+  EXPECT_EQ(fsd::Track{}.lane_width_range_m(), (std::pair{0.0, 0.0}));
+}
+}  // namespace

@@ -89,6 +89,9 @@ TEST(TrackIo, EpflCenterlineIsLoadedWithWidths) {
   const auto& p = t->centerline->front();
   EXPECT_DOUBLE_EQ(p.x, -2.740283249999957427e-01);
   EXPECT_DOUBLE_EQ(p.width_left_m, 1.726328125000002434e+00);
+  // Start pose inferred from the first centerline segment (the file has none).
+  EXPECT_DOUBLE_EQ(t->start.x, p.x);
+  EXPECT_NEAR(t->start.yaw, std::atan2(6.871884770000008302 - 5.571884770000004927, 0.0), 1e-9);
 }
 
 TEST(TrackIo, DetectsFormatFromContentNotExtension) {

@@ -8,6 +8,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fsd/core/cone.hpp"
@@ -75,11 +76,35 @@ struct Track {
   double left_length_m() const { return polyline_length(positions(ConeColor::blue), closed); }
   double right_length_m() const { return polyline_length(positions(ConeColor::yellow), closed); }
 
+  /// Lane width range: for every blue cone the distance to the nearest yellow
+  /// cone and vice versa; {min, max} over all of them. {0, 0} without both sides.
+  std::pair<double, double> lane_width_range_m() const {
+    const auto& blue = of(ConeColor::blue);
+    const auto& yellow = of(ConeColor::yellow);
+    if (blue.empty() || yellow.empty()) return {0.0, 0.0};
+    double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+    auto scan = [&](const std::vector<Coned>& from, const std::vector<Coned>& to) {
+      for (const auto& a : from) {
+        double nearest = std::numeric_limits<double>::infinity();
+        for (const auto& b : to) nearest = std::min(nearest, (a.position - b.position).norm());
+        lo = std::min(lo, nearest);
+        hi = std::max(hi, nearest);
+      }
+    };
+    scan(blue, yellow);
+    scan(yellow, blue);
+    return {lo, hi};
+  }
+
   BoundingBox bounding_box() const {
     BoundingBox box;
     for (const auto& v : cones)
       for (const auto& c : v) box.extend(c.position);
     for (const auto& p : virtual_boundary) box.extend(p);
+    for (const auto& l : timekeeping) {
+      box.extend(l.a);
+      box.extend(l.b);
+    }
     return box;
   }
 };
