@@ -5,7 +5,7 @@
 # prints the speed-up of each pair measured in the same run.
 find_package(Ceres REQUIRED)
 set(FSD_BENCH_LIBS_models Ceres::ceres)
-set(FSD_BENCH_LIBS_control NLopt::nlopt)
+set(FSD_BENCH_LIBS_sim fsd::io)
 
 get_property(FSD_BUILT_MODULES GLOBAL PROPERTY FSD_BUILT_MODULES)
 foreach(m IN LISTS FSD_BUILT_MODULES)

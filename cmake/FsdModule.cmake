@@ -44,17 +44,28 @@ function(fsd_add_module name)
   endforeach()
 endfunction()
 
-# fsd_add_test_suite(<module> [LIBS ...]): one gtest binary per module from
-# tests/<module>/*_test.cpp.
+# fsd_add_test_suite(<module> [PER_FILE] [LIBS ...]): gtest binary fsd_<module>_tests
+# from tests/<module>/*_test.cpp, or with PER_FILE one binary per test file
+# (fsd_<module>_<file>), for modules whose tests are large or developed in parallel.
 function(fsd_add_test_suite module)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "PER_FILE" "" "LIBS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/tests/${module}/*_test.cpp")
   if(NOT sources)
     return()
   endif()
-  set(exe fsd_${module}_tests)
+  if(ARG_PER_FILE)
+    foreach(src IN LISTS sources)
+      get_filename_component(stem ${src} NAME_WE)
+      _fsd_test_binary(fsd_${module}_${stem} ${module} "${src}" "${ARG_LIBS}")
+    endforeach()
+  else()
+    _fsd_test_binary(fsd_${module}_tests ${module} "${sources}" "${ARG_LIBS}")
+  endif()
+endfunction()
+
+function(_fsd_test_binary exe module sources libs)
   add_executable(${exe} ${sources})
-  target_link_libraries(${exe} PRIVATE fsd::${module} ${ARG_LIBS} fsd_test_support
+  target_link_libraries(${exe} PRIVATE fsd::${module} ${libs} fsd_test_support
                         GTest::gtest GTest::gmock GTest::gtest_main)
   fsd_warnings(${exe} PRIVATE)
   gtest_discover_tests(${exe} DISCOVERY_MODE PRE_TEST

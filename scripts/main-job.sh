@@ -1,10 +1,8 @@
 #!/usr/bin/env bash
-# The project's main job, run by `./scripts/fsd run`. Until the simulator lands it
-# summarises and plots the built-in default track (FSG19).
+# The project's main job, run by `./scripts/fsd run`: the closed-loop simulator
+# on its built-in default (Trackdrive, 10 laps, FSG19 layout). Extra arguments go
+# to fsd-sim (see `fsd-sim --help`); the report goes to $FSD_OUT (default out/).
 set -euo pipefail
 BUILD="$1"; shift
 OUT="${FSD_OUT:-out}"
-mkdir -p "$OUT"
-"$BUILD/apps/fsd-track/fsd-track" info "$@"
-"$BUILD/apps/fsd-track/fsd-track" plot "$@" -o "$OUT/track.png"
-echo "wrote $OUT/track.png"
+"$BUILD/apps/fsd-sim/fsd-sim" --out "$OUT" "$@"

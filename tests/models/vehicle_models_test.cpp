@@ -89,7 +89,7 @@ TEST(VehicleModels, RigidBodyJetJacobianMatchesCentralDifferences) {
     fsd::RigidBodyState<double> xp = x, xm = x;
     xp[k] += 1e-6;
     xm[k] -= 1e-6;
-    const auto d = (fsd::RigidBodyModeld{}(xp) - fsd::RigidBodyModeld{}(xm)) / 2e-6;
+    const fsd::RigidBodyState<double> d = (fsd::RigidBodyModeld{}(xp) - fsd::RigidBodyModeld{}(xm)) / 2e-6;
     for (int r = 0; r < 8; ++r) EXPECT_NEAR(f[r].v[k], d[r], 1e-6);
   }
 }
@@ -215,7 +215,7 @@ TEST(VehicleModels, Rk4IsFourthOrderAndEulerFirstOrder) {
 TEST(VehicleParams, DefaultsAreValidAndBadValuesAreNamed) {
   std::string why;
   EXPECT_TRUE(VehicleParams{}.valid(&why)) << why;
-  EXPECT_NEAR(VehicleParams{}.max_steer_rate_radps(), 2 * 0.42 / 0.4, 1e-12);
+  EXPECT_NEAR(VehicleParams{}.max_steer_rate_radps(), 2 * 0.60 / 0.4, 1e-12);
   struct Case {
     void (*mutate)(VehicleParams&);
     const char* expect;

@@ -23,6 +23,9 @@ struct VehicleParams {
   double lf_m = 0.80;           ///< CG to front axle
   double lr_m = 0.73;           ///< CG to rear axle
   double track_width_m = 1.22;
+  double front_overhang_m = 0.55;  ///< front axle to front wing (footprint for cone hits)
+  double rear_overhang_m = 0.45;   ///< rear axle to the rear of the car
+  double overall_width_m = 1.45;
   double gravity_mps2 = 9.81;
 
   // Tyres and road.
@@ -38,7 +41,7 @@ struct VehicleParams {
   double rolling_resistance = 0.015;  ///< coefficient times normal load
 
   // Steering actuator (paper: full lock to full lock in 0.4 s).
-  double max_steer_rad = 0.42;
+  double max_steer_rad = 0.60;  ///< ~34 deg: a 9 m (outside) hairpin needs ~0.49 rad
   double lock_to_lock_time_s = 0.4;
   double steer_time_constant_s = 0.04;  ///< first-order lag of the steering column
 
@@ -64,6 +67,8 @@ struct VehicleParams {
     if (!pos(yaw_inertia_kgm2)) return fail("yaw_inertia_kgm2 must be finite and > 0");
     if (!pos(lf_m) || !pos(lr_m)) return fail("lf_m and lr_m must be finite and > 0");
     if (!pos(track_width_m)) return fail("track_width_m must be finite and > 0");
+    if (!nonneg(front_overhang_m) || !nonneg(rear_overhang_m) || !pos(overall_width_m))
+      return fail("footprint (overhangs >= 0, overall_width_m > 0) must be finite");
     if (!pos(gravity_mps2)) return fail("gravity_mps2 must be finite and > 0");
     for (const TireCoefficients* t : {&tire_front, &tire_rear}) {
       if (!pos(t->B) || !pos(t->C) || !pos(t->D)) return fail("tyre B, C, D must be finite and > 0");

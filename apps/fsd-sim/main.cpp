@@ -1,0 +1,146 @@
+// fsd-sim: the closed-loop simulator, the project's main job.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include "fsd/io/track_io.hpp"
+#include "fsd/sim.hpp"
+#include "report.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0, kExitDnf = 1, kExitBadInput = 2, kExitUsage = 64;
+
+const char* kUsage =
+    "usage: fsd-sim [--mission acceleration|skidpad|autocross|trackdrive] [--track FILE|builtin:NAME]\n"
+    "               [--laps N] [--seed N] [--driver oracle] [--out DIR] [--quiet]\n"
+    "Defaults: trackdrive, 10 laps, builtin:FSG19, seed 1, oracle driver, --out out.\n"
+    "Writes DIR/report.png, DIR/timeseries.csv, DIR/summary.json.\n"
+    "Exit codes: 0 finished, 1 DNF, 2 bad input (nothing written), 64 usage error.\n";
+
+int bad_input(const std::string& why) {
+  std::cerr << "fsd-sim: " << why << "\n";
+  return kExitBadInput;
+}
+
+bool parse_long(const std::string& s, long lo, long hi, long& out) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(s.c_str(), &end, 10);
+  if (errno != 0 || end == s.c_str() || *end != '\0' || v < lo || v > hi) return false;
+  out = v;
+  return true;
+}
+
+bool write_file(const std::filesystem::path& p, const std::string& content) {
+  std::ofstream f(p, std::ios::binary | std::ios::trunc);
+  f << content;
+  return static_cast<bool>(f);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string mission = "trackdrive", track_arg, driver = "oracle", out_dir = "out";
+  long laps = 10, seed = 1;
+  bool quiet = false, laps_given = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* name) -> const char* {
+      if (i + 1 >= argc) {
+        std::cerr << "fsd-sim: " << name << " needs a value\n" << kUsage;
+        std::exit(kExitUsage);
+      }
+      return argv[++i];
+    };
+    if (a == "--mission") mission = value("--mission");
+    else if (a == "--track") track_arg = value("--track");
+    else if (a == "--driver") driver = value("--driver");
+    else if (a == "--out") out_dir = value("--out");
+    else if (a == "--quiet") quiet = true;
+    else if (a == "--laps") {
+      if (!parse_long(value("--laps"), 1, 1000, laps)) return bad_input("--laps must be an integer in [1, 1000]");
+      laps_given = true;
+    } else if (a == "--seed") {
+      if (!parse_long(value("--seed"), 0, 2147483647L, seed)) return bad_input("--seed must be an integer in [0, 2^31)");
+    } else if (a == "-h" || a == "--help") {
+      std::cout << kUsage;
+      return kExitOk;
+    } else {
+      std::cerr << "fsd-sim: unknown argument '" << a << "'\n" << kUsage;
+      return kExitUsage;
+    }
+  }
+  const auto discipline = fsd::sim::parse_discipline(mission);
+  if (!discipline) return bad_input("unknown mission '" + mission + "' (acceleration, skidpad, autocross, trackdrive)");
+  if (driver != "oracle") return bad_input("unknown driver '" + driver + "' (available: oracle)");
+  if (laps_given && *discipline != fsd::sim::Discipline::trackdrive)
+    return bad_input("--laps only applies to trackdrive");
+
+  // Track: a file, a built-in layout, or the discipline's default.
+  if (track_arg.empty()) {
+    switch (*discipline) {
+      case fsd::sim::Discipline::acceleration: track_arg = "builtin:acceleration"; break;
+      case fsd::sim::Discipline::skidpad: track_arg = "builtin:skidpad"; break;
+      default: track_arg = "builtin:FSG19";
+    }
+  }
+  fsd::Expected<fsd::Track> track = track_arg.rfind("builtin:", 0) == 0
+                                        ? fsd::io::builtin_track(track_arg.substr(8))
+                                        : fsd::io::read_track(track_arg);
+  if (!track) return bad_input(track.error().message());
+
+  fsd::sim::RunOptions opt;
+  opt.laps = static_cast<int>(laps);
+  std::string why;
+  if (!opt.valid(&why)) return bad_input(why);
+  auto scenario = fsd::sim::make_scenario(*track, *discipline, opt.vehicle);
+  if (!scenario) return bad_input(scenario.error().message());
+
+  fsd::sim::OracleDriver oracle(*scenario->path, scenario->profile, opt.vehicle);
+  const bool tty = isatty(fileno(stderr));
+  int last_laps = -1;
+  auto progress = [&](const fsd::sim::Progress& p) {
+    if (quiet) return;
+    if (tty) {
+      const int width = 30;
+      const int filled = p.laps_total > 0 ? width * p.laps_done / p.laps_total : 0;
+      std::fprintf(stderr, "\r[%s%s] lap %d/%d  t %6.1f s  v %5.1f m/s", std::string(filled, '#').c_str(),
+                   std::string(width - filled, '.').c_str(), std::min(p.laps_done + 1, p.laps_total),
+                   p.laps_total, p.t_s, p.speed_mps);
+    } else if (p.laps_done != last_laps) {
+      std::fprintf(stderr, "fsd-sim: t %.0f s, %d/%d laps done\n", p.t_s, p.laps_done, p.laps_total);
+    }
+    last_laps = p.laps_done;
+  };
+
+  if (!quiet)
+    std::fprintf(stderr, "fsd-sim: %s on %s (%.0f m centerline, QSS bound %.2f s/lap), oracle driver\n",
+                 mission.c_str(), track->name.c_str(), scenario->path->length_m(), scenario->profile.flying_lap_s);
+  const auto t0 = std::chrono::steady_clock::now();
+  const fsd::sim::RunResult result = fsd::sim::run(*scenario, oracle, opt, progress);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!quiet && tty) std::fprintf(stderr, "\n");
+
+  fsd::app::RunInfo info{mission, track->name, driver, static_cast<unsigned long>(seed),
+                         result.sim_time_s / std::max(wall, 1e-9), wall};
+  std::cout << fsd::app::results_table(result, info);
+
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  const std::filesystem::path out(out_dir);
+  if (ec || !write_file(out / "summary.json", fsd::app::summary_json(*scenario, result, info)) ||
+      !write_file(out / "timeseries.csv", fsd::app::timeseries_csv(result)) ||
+      !fsd::app::write_report_png(*scenario, result, info, out / "report.png")) {
+    std::cerr << "fsd-sim: cannot write the report to " << out_dir << "\n";
+    return kExitBadInput;
+  }
+  std::cout << "report: " << (out / "report.png").string() << ", " << (out / "timeseries.csv").string() << ", "
+            << (out / "summary.json").string() << "\n";
+  return result.finished ? kExitOk : kExitDnf;
+}

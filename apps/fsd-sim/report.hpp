@@ -1,0 +1,24 @@
+#pragma once
+// fsd-sim outputs: report.png, timeseries.csv, summary.json.
+#include <filesystem>
+#include <string>
+
+#include "fsd/sim/runner.hpp"
+#include "fsd/sim/scenario.hpp"
+
+namespace fsd::app {
+
+struct RunInfo {
+  std::string mission, track, driver;
+  unsigned long seed = 0;
+  double realtime_factor = 0.0;
+  double wall_s = 0.0;
+};
+
+std::string summary_json(const sim::Scenario& sc, const sim::RunResult& r, const RunInfo& info);
+std::string timeseries_csv(const sim::RunResult& r);
+std::string results_table(const sim::RunResult& r, const RunInfo& info);
+bool write_report_png(const sim::Scenario& sc, const sim::RunResult& r, const RunInfo& info,
+                      const std::filesystem::path& png);
+
+}  // namespace fsd::app

@@ -1,0 +1,17 @@
+#pragma once
+// fsd::sim — the world: truth vehicle, sensors, tracks, scoring and the runner.
+#include "fsd/sim/actuators.hpp"
+#include "fsd/sim/cone_contact.hpp"
+#include "fsd/sim/discipline.hpp"
+#include "fsd/sim/driver.hpp"
+#include "fsd/sim/lap_timer.hpp"
+#include "fsd/sim/oracle_driver.hpp"
+#include "fsd/sim/qss_profile.hpp"
+#include "fsd/sim/reference_path.hpp"
+#include "fsd/sim/runner.hpp"
+#include "fsd/sim/scenario.hpp"
+#include "fsd/sim/sensor_readings.hpp"
+#include "fsd/sim/skidpad_scoring.hpp"
+#include "fsd/sim/track_centerline.hpp"
+#include "fsd/sim/truth.hpp"
+#include "fsd/sim/truth_vehicle.hpp"

@@ -1,0 +1,23 @@
+#pragma once
+// What the closed-loop runner hands a driver every control period, and the
+// Driver concept (oracle, MPC on truth, or the full autonomous system).
+#include <concepts>
+
+#include "fsd/sim/actuators.hpp"
+#include "fsd/sim/truth.hpp"
+
+namespace fsd::sim {
+
+struct DriverInput {
+  double t_s = 0.0;
+  /// Ground truth. Only the oracle may look at it; a real stack uses sensors.
+  TruthSample truth{};
+};
+
+template <typename D>
+concept Driver = requires(D d, const DriverInput& in) {
+  { d.step(in) } -> std::same_as<VehicleCommand>;
+  d.request_stop();  // the run is over: brake to a standstill
+};
+
+}  // namespace fsd::sim

@@ -1,0 +1,102 @@
+#pragma once
+// A discipline on a track, prepared for the runner: the true centerline as a
+// ReferencePath, its QSS speed profile, and the timekeeping lines oriented in
+// the driving direction.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fsd/core/status.hpp"
+#include "fsd/core/track.hpp"
+#include "fsd/sim/discipline.hpp"
+#include "fsd/sim/qss_profile.hpp"
+#include "fsd/sim/reference_path.hpp"
+#include "fsd/sim/track_centerline.hpp"
+
+namespace fsd::sim {
+
+struct TimingLine {
+  TimekeepingLine line;
+  Eigen::Vector2d forward = Eigen::Vector2d::UnitX();
+  double s_m = 0.0;  ///< where it crosses the centerline
+};
+
+struct Scenario {
+  Discipline discipline = Discipline::trackdrive;
+  Track track;
+  std::unique_ptr<ReferencePath> path;  // stable address: drivers keep a reference
+  QssProfile profile;
+  /// trackdrive/autocross/skidpad: [0] = the lap line. acceleration: [0] start, [1] finish.
+  std::vector<TimingLine> timing;
+};
+
+namespace detail {
+inline TimingLine timing_line_at(const ReferencePath& path, double s, double half_width_m) {
+  const Eigen::Vector2d c = path.point_at(s);
+  const double h = path.heading_at(s);
+  const Eigen::Vector2d fwd(std::cos(h), std::sin(h));
+  const Eigen::Vector2d left(-fwd.y(), fwd.x());
+  return {{c + half_width_m * left, c - half_width_m * left}, fwd, s};
+}
+inline TimingLine orient(const ReferencePath& path, const TimekeepingLine& l) {
+  const Eigen::Vector2d mid = 0.5 * (l.a + l.b);
+  const PathProjection p = path.project(mid);
+  const double h = path.heading_at(p.s_m);
+  return {l, Eigen::Vector2d(std::cos(h), std::sin(h)), p.s_m};
+}
+}  // namespace detail
+
+/// Prepares `track` for `discipline`. Fails with a message when the track
+/// cannot host it (an open track for trackdrive, no way to find a centerline...).
+inline Expected<Scenario> make_scenario(Track track, Discipline discipline, const VehicleParams& vehicle) {
+  std::string why;
+  if (!vehicle.valid(&why)) return Status(StatusCode::invalid_argument, "vehicle parameters: " + why);
+  const bool lap_event = discipline == Discipline::trackdrive || discipline == Discipline::autocross;
+  if (lap_event && !track.closed)
+    return Status(StatusCode::invalid_argument, std::string(to_string(discipline)) + " needs a closed track, '" +
+                                                    track.name + "' is open");
+  if (discipline == Discipline::skidpad && !track.centerline)
+    return Status(StatusCode::invalid_argument,
+                  "skidpad needs a track with its driven centerline (use the built-in skidpad layout)");
+  std::vector<CenterlinePoint> centerline;
+  if (track.centerline) {
+    centerline = *track.centerline;
+  } else {
+    auto derived = centerline_from_cones(track);
+    if (!derived) return derived.error();
+    centerline = std::move(*derived);
+  }
+  auto path = ReferencePath::create(centerline, lap_event);
+  if (!path) return Status(path.error().code(), "centerline of '" + track.name + "': " + path.error().message());
+
+  Scenario sc;
+  sc.discipline = discipline;
+  sc.path = std::make_unique<ReferencePath>(std::move(*path));
+  sc.profile = qss_profile(*sc.path, vehicle);
+  for (const auto& l : track.timekeeping) sc.timing.push_back(detail::orient(*sc.path, l));
+  if (discipline == Discipline::acceleration) {
+    // Start line 0.3 m ahead of the start pose, finish 75 m later (FS rules),
+    // unless the layout has both lines.
+    if (sc.timing.size() < 2) {
+      const double s0 = sc.path->project(track.start.translation()).s_m + 0.3;
+      sc.timing = {detail::timing_line_at(*sc.path, s0, 3.0), detail::timing_line_at(*sc.path, s0 + 75.0, 3.0)};
+    }
+    std::sort(sc.timing.begin(), sc.timing.end(), [](const auto& a, const auto& b) { return a.s_m < b.s_m; });
+    sc.timing.resize(2);
+  } else if (sc.timing.empty()) {
+    // No photocells in the file: put the line through the big orange cones, or
+    // 1 m after the start.
+    double s = sc.path->project(track.start.translation()).s_m + 1.0;
+    const auto& big = track.of(ConeColor::orange_big);
+    if (!big.empty()) {
+      Eigen::Vector2d c = Eigen::Vector2d::Zero();
+      for (const auto& k : big) c += k.position;
+      s = sc.path->project(c / static_cast<double>(big.size())).s_m;
+    }
+    sc.timing.push_back(detail::timing_line_at(*sc.path, s, 4.0));
+  }
+  sc.track = std::move(track);
+  return sc;
+}
+
+}  // namespace fsd::sim

@@ -1,0 +1,77 @@
+#pragma once
+// The simulated car: blended kinematic/dynamic bicycle (the dynamic model with
+// Pacejka tyres above 6 m/s; the kinematic one near standstill, where slip angles
+// are undefined) integrated with RK4, behind the actuator models.
+#include <cmath>
+
+#include "fsd/models/blended_model.hpp"
+#include "fsd/models/integrators.hpp"
+#include "fsd/sim/actuators.hpp"
+#include "fsd/sim/truth.hpp"
+
+namespace fsd::sim {
+
+class TruthVehicle {
+ public:
+  TruthVehicle(const VehicleParams& params, const Pose2d& start) noexcept
+      : params_(params), model_{params, {}, 0.05}, steering_(params), drivetrain_(params) {
+    reset(start);
+  }
+
+  void reset(const Pose2d& start) noexcept {
+    x_.setZero();
+    x_[kX] = start.x;
+    x_[kY] = start.y;
+    x_[kYaw] = start.yaw;
+    steering_.reset();
+    force_N_ = 0.0;
+    t_s_ = 0.0;
+    xdot_.setZero();
+  }
+
+  /// Advances the world by dt under `cmd`.
+  void step(const VehicleCommand& cmd, double dt_s) noexcept {
+    const double steer = steering_.step(cmd.steer_rad, dt_s);
+    force_N_ = drivetrain_.force(cmd.force_N, x_[kVx]);
+    const VehicleInput<double> u(steer, force_N_);
+    x_ = rk4_step(model_, x_, u, dt_s);
+    x_[kYaw] = wrap_angle(x_[kYaw]);
+    // The model has no reverse gear: a braking car stops instead of reversing.
+    if (x_[kVx] < 0.0) {
+      x_[kVx] = 0.0;
+      x_[kVy] = 0.0;
+      x_[kYawRate] = 0.0;
+    }
+    xdot_ = model_(x_, u);
+    t_s_ += dt_s;
+  }
+
+  TruthSample truth() const noexcept {
+    TruthSample s;
+    s.t_s = t_s_;
+    s.pose = {x_[kX], x_[kY], x_[kYaw]};
+    s.velocity_mps = {x_[kVx], x_[kVy]};
+    s.yaw_rate_radps = x_[kYawRate];
+    // Inertial acceleration in the vehicle frame: dv/dt + r x v.
+    s.accel_mps2 = {xdot_[kVx] - x_[kYawRate] * x_[kVy], xdot_[kVy] + x_[kYawRate] * x_[kVx]};
+    s.steer_rad = steering_.angle_rad();
+    return s;
+  }
+
+  const VehicleState<double>& state() const noexcept { return x_; }
+  double applied_force_N() const noexcept { return force_N_; }
+  double time_s() const noexcept { return t_s_; }
+  const VehicleParams& params() const noexcept { return params_; }
+
+ private:
+  VehicleParams params_;
+  BlendedModel<double> model_;
+  SteeringActuator steering_;
+  Drivetrain drivetrain_;
+  VehicleState<double> x_ = VehicleState<double>::Zero();
+  VehicleState<double> xdot_ = VehicleState<double>::Zero();
+  double force_N_ = 0.0;
+  double t_s_ = 0.0;
+};
+
+}  // namespace fsd::sim

@@ -1,0 +1,108 @@
+// The closed loop: oracle driver on real layouts, determinism, bad input.
+#include <gtest/gtest.h>
+
+#include "data_path.hpp"
+#include "fsd/io/track_io.hpp"
+#include "fsd/sim.hpp"
+
+namespace {
+
+using fsd::sim::Discipline;
+
+fsd::sim::RunResult run_oracle(const fsd::Track& track, Discipline d, int laps = 10) {
+  fsd::sim::RunOptions opt;
+  opt.laps = laps;
+  auto sc = fsd::sim::make_scenario(track, d, opt.vehicle);
+  EXPECT_TRUE(sc) << sc.error().message();
+  if (!sc) return {};
+  fsd::sim::OracleDriver oracle(*sc->path, sc->profile, opt.vehicle);
+  return fsd::sim::run(*sc, oracle, opt);
+}
+
+class ClosedLayout : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ClosedLayout, OracleFinishesTenLapsWithoutHittingACone) {
+  const auto track = fsd::io::read_track(fsd::testing::data_path(GetParam()));
+  ASSERT_TRUE(track) << track.error().message();
+  ASSERT_TRUE(track->closed);
+  const auto r = run_oracle(*track, Discipline::trackdrive);
+  EXPECT_TRUE(r.finished) << r.dnf_reason;
+  ASSERT_EQ(r.laps.size(), 10u);
+  EXPECT_EQ(r.doo_total, 0);
+  EXPECT_EQ(r.off_course_total, 0);
+  for (const auto& lap : r.laps) {
+    // The oracle drives at 70 % of the QSS profile: laps ~1/0.7 of the bound.
+    EXPECT_GT(lap.ratio, 1.3);
+    EXPECT_LT(lap.ratio, 1.6);
+  }
+  EXPECT_LT(r.max_lateral_error_m, 0.5);
+}
+
+INSTANTIATE_TEST_SUITE_P(DataTracks, ClosedLayout,
+                         ::testing::Values("tracks/pacsim/FSG19.yaml", "tracks/eufs_sim/comp_2021.csv",
+                                           "tracks/track_database/fsds_competition_1_cones.csv"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
+
+TEST(Runner, AccelerationRunStopsInTheExitLane) {
+  const auto track = fsd::io::builtin_track("acceleration");
+  ASSERT_TRUE(track);
+  const auto r = run_oracle(*track, Discipline::acceleration);
+  ASSERT_TRUE(r.finished) << r.dnf_reason;
+  ASSERT_EQ(r.laps.size(), 1u);
+  EXPECT_TRUE(r.stopped_in_exit_lane);
+  EXPECT_EQ(r.doo_total, 0);
+  // 75 m from a standing start: slower than the QSS bound, faster than 1.6x it.
+  EXPECT_GT(r.time_s, r.laps[0].bound_s);
+  EXPECT_LT(r.time_s, 1.6 * r.laps[0].bound_s);
+}
+
+TEST(Runner, SameInputsGiveIdenticalLogs) {
+  const auto track = fsd::io::builtin_track("FSG19");
+  ASSERT_TRUE(track);
+  const auto a = run_oracle(*track, Discipline::trackdrive, 1);
+  const auto b = run_oracle(*track, Discipline::trackdrive, 1);
+  ASSERT_EQ(a.log.size(), b.log.size());
+  ASSERT_GT(a.log.size(), 100u);
+  for (std::size_t i = 0; i < a.log.size(); ++i) {
+    const auto &x = a.log[i], &y = b.log[i];
+    ASSERT_TRUE(x.t_s == y.t_s && x.x_m == y.x_m && x.y_m == y.y_m && x.yaw_rad == y.yaw_rad &&
+                x.vx_mps == y.vx_mps && x.steer_cmd_rad == y.steer_cmd_rad && x.force_N == y.force_N &&
+                x.lap == y.lap)
+        << "row " << i;
+  }
+  EXPECT_EQ(a.time_s, b.time_s);
+}
+
+TEST(Runner, BadScenariosAndOptionsAreRejected) {
+  const auto accel = fsd::io::builtin_track("acceleration");
+  ASSERT_TRUE(accel);
+  const fsd::VehicleParams p;
+  const auto open = fsd::sim::make_scenario(*accel, Discipline::trackdrive, p);
+  ASSERT_FALSE(open);
+  EXPECT_NE(open.error().message().find("trackdrive needs a closed track"), std::string::npos);
+  fsd::VehicleParams bad = p;
+  bad.mass_kg = -1;
+  const auto bp = fsd::sim::make_scenario(*accel, Discipline::acceleration, bad);
+  ASSERT_FALSE(bp);
+  EXPECT_NE(bp.error().message().find("mass_kg"), std::string::npos);
+  fsd::sim::RunOptions o;
+  std::string why;
+  o.laps = 0;
+  EXPECT_FALSE(o.valid(&why));
+  EXPECT_NE(why.find("laps"), std::string::npos);
+  o = {};
+  o.physics_rate_hz = 150;  // below the 200 Hz the issue requires
+  EXPECT_FALSE(o.valid(&why));
+  EXPECT_NE(why.find("physics_rate_hz"), std::string::npos);
+  o = {};
+  o.control_rate_hz = 300;  // 500 / 300 is not an integer
+  EXPECT_FALSE(o.valid(&why));
+  EXPECT_NE(why.find("multiple"), std::string::npos);
+}
+
+}  // namespace
