@@ -1,0 +1,260 @@
+#include "fsd/ebs/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fsd::ebs {
+namespace {
+
+bool pos(double v) { return std::isfinite(v) && v > 0.0; }
+bool fail_why(std::string* why, const char* msg) {
+  if (why) *why = msg;
+  return false;
+}
+
+/// splitmix64: deterministic per-seed parameter spread.
+struct SplitMix {
+  std::uint64_t s;
+  double uniform_pm1() noexcept {
+    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return static_cast<double>(z >> 11) * (2.0 / 9007199254740992.0) - 1.0;
+  }
+};
+
+}  // namespace
+
+std::string_view to_string(Outcome o) noexcept {
+  switch (o) {
+    case Outcome::detected_checkup: return "detected_checkup";
+    case Outcome::detected_driving: return "detected_driving";
+    case Outcome::undetected_safe: return "undetected_safe";
+    case Outcome::undetected_unsafe: return "undetected_unsafe";
+  }
+  return "unknown_outcome";
+}
+
+bool BrakingRequirement::valid(std::string* why) const {
+  if (!pos(initial_speed_mps)) return fail_why(why, "initial_speed_mps must be > 0");
+  if (!pos(min_mean_decel_mps2)) return fail_why(why, "min_mean_decel_mps2 must be > 0");
+  if (!pos(max_reaction_s)) return fail_why(why, "max_reaction_s must be > 0");
+  if (!pos(onset_decel_mps2) || onset_decel_mps2 >= min_mean_decel_mps2)
+    return fail_why(why, "onset_decel_mps2 must be in (0, min_mean_decel_mps2)");
+  if (!pos(max_stop_time_s)) return fail_why(why, "max_stop_time_s must be > 0");
+  if (!pos(manual_max_ebs_bar)) return fail_why(why, "manual_max_ebs_bar must be > 0");
+  return true;
+}
+
+bool ScenarioOptions::valid(std::string* why) const {
+  if (!plant.valid(why) || !checkup.valid(why) || !monitor.valid(why) || !requirement.valid(why))
+    return false;
+  if (!pos(dt_s)) return fail_why(why, "dt_s must be finite and > 0");
+  if (!pos(control_period_s) || control_period_s < dt_s)
+    return fail_why(why, "control_period_s must be >= dt_s");
+  const double n = control_period_s / dt_s;
+  if (std::abs(n - std::round(n)) > 1e-6)
+    return fail_why(why, "control_period_s must be an integer multiple of dt_s");
+  if (!(std::isfinite(drive_s) && drive_s >= 0.0) ||
+      !(std::isfinite(manual_drive_s) && manual_drive_s >= 0.0))
+    return fail_why(why, "drive_s and manual_drive_s must be finite and >= 0");
+  if (!(std::isfinite(parameter_spread) && parameter_spread >= 0.0 && parameter_spread < 0.5))
+    return fail_why(why, "parameter_spread must be in [0, 0.5)");
+  if (!(std::isfinite(trace_period_s) && trace_period_s >= 0.0))
+    return fail_why(why, "trace_period_s must be finite and >= 0");
+  return true;
+}
+
+StopResult simulate_stop(EbsCircuit plant, const BrakingRequirement& req, double dt) noexcept {
+  StopResult r;
+  const ValveCommands fire = ValveCommands::all(false);
+  double v = req.initial_speed_mps, x = 0.0, v_on = v, x_on = 0.0, t = 0.0;
+  bool onset = false;
+  while (t < req.max_stop_time_s) {
+    if (!plant.step(fire, dt)) return r;
+    t += dt;
+    const double a = plant.deceleration_mps2();
+    if (!onset && a >= req.onset_decel_mps2) {
+      onset = true;
+      r.reaction_s = t;
+      v_on = v;
+      x_on = x;
+    }
+    v -= a * dt;
+    if (v <= 0.0) {
+      x += 0.5 * (v + a * dt) * (v + a * dt) / std::max(a, 1e-9);  // exact last partial step
+      r.stopped = true;
+      break;
+    }
+    x += v * dt;
+  }
+  r.stop_time_s = t;
+  r.distance_m = x;
+  if (onset && x > x_on) r.mean_decel_mps2 = v_on * v_on / (2.0 * (x - x_on));
+  if (!r.stopped && onset) r.mean_decel_mps2 = std::min(r.mean_decel_mps2, (v_on - std::max(v, 0.0)) / t);
+  return r;
+}
+
+EbsParams scenario_params(const ScenarioOptions& o) {
+  EbsParams p = o.plant;
+  if (o.parameter_spread <= 0.0) return p;
+  SplitMix rng{o.seed * 0xD1B54A32D192ED03ull + 7};
+  auto jit = [&](double& v) { v *= 1.0 + o.parameter_spread * rng.uniform_pm1(); };
+  for (CircuitParams& c : p.circuit) {
+    for (double* v : {&c.tank_volume_L, &c.inlet_volume_L, &c.outlet_volume_L, &c.supply_volume_L,
+                      &c.cylinder_volume_L, &c.tank_line_R, &c.supply_line_R, &c.cylinder_line_R,
+                      &c.valve_R, &c.exhaust_R, &c.regulator_R, &c.hydraulic_gain})
+      jit(*v);
+    // Set-point and fill pressure vary less than the flow paths (regulator tolerance).
+    c.regulator_set_bar *= 1.0 + 0.25 * o.parameter_spread * rng.uniform_pm1();
+    c.fill_pressure_bar *= 1.0 + 0.25 * o.parameter_spread * rng.uniform_pm1();
+  }
+  return p;
+}
+
+Expected<ScenarioResult> run_scenario(const ScenarioOptions& opt, const FaultSet& faults,
+                                      StartMode mode) {
+  std::string why;
+  if (!opt.valid(&why)) return Status(StatusCode::invalid_argument, "ScenarioOptions: " + why);
+  if (mode != StartMode::manual && mode != StartMode::autonomous)
+    return Status(StatusCode::invalid_argument, "unknown StartMode value");
+  const EbsParams params = scenario_params(opt);
+  auto plant_or = EbsCircuit::create(
+      params, faults,
+      mode == StartMode::manual ? ManualValve::vent_for_manual : ManualValve::closed_for_autonomous,
+      opt.seed);
+  if (!plant_or) return plant_or.error();
+  EbsCircuit plant = std::move(*plant_or);
+  if (opt.dt_s > plant.max_step_s())
+    return Status(StatusCode::invalid_argument,
+                  "dt_s " + std::to_string(opt.dt_s) + " s exceeds the stable step " +
+                      std::to_string(plant.max_step_s()) + " s for these parameters/faults");
+
+  CheckupOptions co = opt.checkup;
+  co.tank_sensor = params.tank_sensor;
+  co.line_sensor = params.line_sensor;
+  co.brake_sensor = params.brake_sensor;
+  co.tank_sensor_fitted = params.tank_sensor_fitted;
+  co.period_s = opt.control_period_s;
+  MonitorOptions mo = opt.monitor;
+  mo.tank_sensor = params.tank_sensor;
+  mo.line_sensor = params.line_sensor;
+  mo.brake_sensor = params.brake_sensor;
+  mo.tank_sensor_fitted = params.tank_sensor_fitted;
+  auto seq_or = CheckupSequence::create(co, mode);
+  if (!seq_or) return seq_or.error();
+  auto mon_or = DrivingMonitor::create(mo);
+  if (!mon_or) return mon_or.error();
+  CheckupSequence& seq = *seq_or;
+  DrivingMonitor& mon = *mon_or;
+
+  ScenarioResult res;
+  res.mode = mode;
+  const int n_sub = static_cast<int>(std::lround(opt.control_period_s / opt.dt_s));
+  const long trace_every =
+      opt.trace_period_s > 0.0
+          ? std::max(1L, std::lround(opt.trace_period_s / opt.control_period_s))
+          : 0;
+  long k = 0;
+  auto record = [&](double t, const SensorVoltages& v, const ValveCommands& cmd, CheckupStep st,
+                    bool trig) {
+    if (!trace_every || k % trace_every != 0) return;
+    TraceSample s;
+    s.t_s = t;
+    for (std::size_t c = 0; c < kNumCircuits; ++c) {
+      s.truth[c] = plant.state(static_cast<CircuitId>(c));
+      s.brake_bar[c] = plant.brake_bar(static_cast<CircuitId>(c));
+    }
+    s.measured = decode(v, params.tank_sensor, params.line_sensor, params.brake_sensor,
+                        params.tank_sensor_fitted);
+    s.valves = cmd;
+    s.step = st;
+    s.monitor_triggered = trig;
+    res.trace.push_back(s);
+  };
+  auto advance = [&](const ValveCommands& cmd) {
+    for (int i = 0; i < n_sub; ++i) plant.step(cmd, opt.dt_s);
+  };
+
+  // 1. Check-up (it always ends by its own timeouts; the bound is a guard).
+  double t = 0.0;
+  CheckupOutput out;
+  const double guard_s = 60.0;
+  for (;; ++k) {
+    const SensorVoltages v = plant.read_sensors(opt.sensor_noise);
+    out = seq.step(t, v);
+    record(t, v, out.valves, out.step, false);
+    if (out.done()) break;
+    if (t > guard_s) return Status(StatusCode::internal, "check-up did not terminate");
+    advance(out.valves);
+    t = static_cast<double>(k + 1) * opt.control_period_s;
+  }
+  res.checkup_end_s = t;
+  if (!out.passed()) {
+    res.outcome = Outcome::detected_checkup;
+    res.failed_step = out.failed_in;
+    res.reason = out.reason;
+    res.circuit = out.circuit;
+    return res;
+  }
+
+  if (mode == StartMode::manual) {
+    // 2m. Manual driving: EBS valves unpowered; any EBS brake pressure is a hazard.
+    const ValveCommands off = ValveCommands::all(false);
+    const long n = std::lround(opt.manual_drive_s / opt.control_period_s);
+    for (long i = 0; i < n; ++i, ++k) {
+      advance(off);
+      t += opt.control_period_s;
+      for (std::size_t c = 0; c < kNumCircuits; ++c)
+        res.manual_max_ebs_bar =
+            std::max(res.manual_max_ebs_bar, plant.state(static_cast<CircuitId>(c)).hydraulic_bar);
+      if (trace_every) record(t, plant.read_sensors(false), off, CheckupStep::passed, false);
+    }
+    res.outcome = res.manual_max_ebs_bar > opt.requirement.manual_max_ebs_bar
+                      ? Outcome::undetected_unsafe
+                      : Outcome::undetected_safe;
+    return res;
+  }
+
+  // 2a. "Ready": would the EBS work right now?
+  res.stop_at_ready = simulate_stop(plant, opt.requirement, opt.dt_s);
+  // 3a. Autonomous driving with the monitor.
+  mon.start(t);
+  const long n = std::lround(opt.drive_s / opt.control_period_s);
+  ValveCommands cmd = ValveCommands::all(true);
+  bool triggered = false;
+  for (long i = 0; i < n; ++i, ++k) {
+    advance(cmd);
+    t += opt.control_period_s;
+    const SensorVoltages v = plant.read_sensors(opt.sensor_noise);
+    const MonitorOutput m = mon.step(t, v);
+    cmd = m.valves;
+    record(t, v, cmd, CheckupStep::passed, m.triggered);
+    if (m.triggered) {
+      triggered = true;
+      res.detect_time_s = t;
+      res.reason = m.reason;
+      res.circuit = m.circuit;
+      break;
+    }
+  }
+  // 4a. The emergency stop that follows (monitor trigger, or a remote stop at the end).
+  res.stop_at_end = simulate_stop(plant, opt.requirement, opt.dt_s);
+  if (trace_every) {
+    // Continue the trace through the stop itself, for plots.
+    const ValveCommands fire = ValveCommands::all(false);
+    const long m = std::lround(1.0 / opt.control_period_s);
+    for (long i = 0; i < m; ++i, ++k) {
+      advance(fire);
+      t += opt.control_period_s;
+      record(t, plant.read_sensors(opt.sensor_noise), fire, CheckupStep::passed, true);
+    }
+  }
+  const bool ok = res.stop_at_ready.meets(opt.requirement) && res.stop_at_end.meets(opt.requirement);
+  if (!ok) res.outcome = Outcome::undetected_unsafe;  // "ready" while the EBS could not brake
+  else res.outcome = triggered ? Outcome::detected_driving : Outcome::undetected_safe;
+  return res;
+}
+
+}  // namespace fsd::ebs
