@@ -59,6 +59,9 @@ if(FSD_BUILD_BENCHMARKS)
 endif()
 if(FSD_BUILD_APPS)
   add_subdirectory(apps)
+  if(FSD_BUILD_TESTS)
+    add_subdirectory(tests/apps)  # end-to-end tests of the apps
+  endif()
 endif()
 
 include(FsdPackage)

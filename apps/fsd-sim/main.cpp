@@ -17,9 +17,12 @@ namespace {
 constexpr int kExitOk = 0, kExitDnf = 1, kExitBadInput = 2, kExitUsage = 64;
 
 const char* kUsage =
-    "usage: fsd-sim [--mission acceleration|skidpad|autocross|trackdrive] [--track FILE|builtin:NAME]\n"
+    "usage: fsd-sim [--mission acceleration|skidpad|autocross|trackdrive]\n"
+    "               [--track FILE|builtin:NAME|handbook|random]\n"
     "               [--laps N] [--seed N] [--driver oracle] [--out DIR] [--quiet]\n"
     "Defaults: trackdrive, 10 laps, builtin:FSG19, seed 1, oracle driver, --out out.\n"
+    "Acceleration and skidpad default to the handbook layouts ('handbook'); 'random'\n"
+    "generates a rules-compliant closed track from --seed.\n"
     "Writes DIR/report.png, DIR/timeseries.csv, DIR/summary.json.\n"
     "Exit codes: 0 finished, 1 DNF, 2 bad input (nothing written), 64 usage error.\n";
 
@@ -83,20 +86,27 @@ int main(int argc, char** argv) {
     return bad_input("--laps only applies to trackdrive");
 
   // Track: a file, a built-in layout, or the discipline's default.
-  if (track_arg.empty()) {
-    switch (*discipline) {
-      case fsd::sim::Discipline::acceleration: track_arg = "builtin:acceleration"; break;
-      case fsd::sim::Discipline::skidpad: track_arg = "builtin:skidpad"; break;
-      default: track_arg = "builtin:FSG19";
-    }
+  const bool handbook_event =
+      *discipline == fsd::sim::Discipline::acceleration || *discipline == fsd::sim::Discipline::skidpad;
+  if (track_arg.empty()) track_arg = handbook_event ? "handbook" : "builtin:FSG19";
+  fsd::Expected<fsd::Track> track = fsd::Status(fsd::StatusCode::internal, "no track");
+  if (track_arg == "handbook") {
+    if (!handbook_event) return bad_input("'handbook' layouts exist for acceleration and skidpad only");
+    track = *discipline == fsd::sim::Discipline::acceleration ? fsd::sim::acceleration_layout()
+                                                              : fsd::sim::skidpad_layout();
+  } else if (track_arg == "random") {
+    track = fsd::sim::generate_track(static_cast<std::uint64_t>(seed));
+    if (track) track->name = "random-" + std::to_string(seed);
+  } else if (track_arg.rfind("builtin:", 0) == 0) {
+    track = fsd::io::builtin_track(track_arg.substr(8));
+  } else {
+    track = fsd::io::read_track(track_arg);
   }
-  fsd::Expected<fsd::Track> track = track_arg.rfind("builtin:", 0) == 0
-                                        ? fsd::io::builtin_track(track_arg.substr(8))
-                                        : fsd::io::read_track(track_arg);
   if (!track) return bad_input(track.error().message());
 
   fsd::sim::RunOptions opt;
   opt.laps = static_cast<int>(laps);
+  opt.seed = static_cast<std::uint64_t>(seed);
   std::string why;
   if (!opt.valid(&why)) return bad_input(why);
   auto scenario = fsd::sim::make_scenario(*track, *discipline, opt.vehicle);

@@ -106,3 +106,46 @@ TEST(Runner, BadScenariosAndOptionsAreRejected) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Runner, HandbookSkidpadIsDrivenRightRightLeftLeft) {
+  const auto track = fsd::sim::skidpad_layout();
+  ASSERT_TRUE(track) << track.error().message();
+  const auto r = run_oracle(*track, Discipline::skidpad);
+  ASSERT_TRUE(r.finished) << r.dnf_reason;
+  ASSERT_TRUE(r.skidpad.sequence_ok) << r.skidpad.error;
+  ASSERT_EQ(r.laps.size(), 4u);
+  EXPECT_EQ(r.doo_total, 0);
+  EXPECT_TRUE(r.stopped_in_exit_lane);
+  // Timed laps on a 9.125 m radius circle: between the QSS bound and 1.6x it.
+  EXPECT_NEAR(r.skidpad.time_s, 0.5 * (r.laps[1].time_s + r.laps[3].time_s), 1e-12);
+  EXPECT_GT(r.laps[1].ratio, 1.0);
+  EXPECT_LT(r.laps[1].ratio, 1.6);
+}
+
+TEST(Runner, HandbookAccelerationLayout) {
+  const auto track = fsd::sim::acceleration_layout();
+  ASSERT_TRUE(track) << track.error().message();
+  const auto r = run_oracle(*track, Discipline::acceleration);
+  ASSERT_TRUE(r.finished) << r.dnf_reason;
+  EXPECT_TRUE(r.stopped_in_exit_lane);
+  EXPECT_EQ(r.doo_total, 0);
+  EXPECT_GT(r.time_s, r.laps.at(0).bound_s);
+}
+
+TEST(Runner, OracleDrivesOneHundredGeneratedTracksCleanly) {
+  int failures = 0;
+  for (std::uint64_t seed = 0; seed < 100; ++seed) {
+    const auto track = fsd::sim::generate_track(seed);
+    ASSERT_TRUE(track) << "seed " << seed << ": " << track.error().message();
+    const auto r = run_oracle(*track, Discipline::trackdrive);
+    const bool ok = r.finished && r.laps.size() == 10 && r.doo_total == 0 && r.off_course_total == 0;
+    if (!ok) ++failures;
+    EXPECT_TRUE(ok) << "seed " << seed << ": finished " << r.finished << " (" << r.dnf_reason << "), laps "
+                    << r.laps.size() << ", DOO " << r.doo_total << ", off-course " << r.off_course_total;
+  }
+  EXPECT_EQ(failures, 0);
+}
+
+}  // namespace

@@ -4,6 +4,7 @@
 #include <concepts>
 
 #include "fsd/sim/actuators.hpp"
+#include "fsd/sim/sensor_suite.hpp"
 #include "fsd/sim/truth.hpp"
 
 namespace fsd::sim {
@@ -12,6 +13,9 @@ struct DriverInput {
   double t_s = 0.0;
   /// Ground truth. Only the oracle may look at it; a real stack uses sensors.
   TruthSample truth{};
+  /// Sensor readings that arrived since the previous control step (null when
+  /// sensors are not simulated).
+  const SensorFrame* sensors = nullptr;
 };
 
 template <typename D>

@@ -11,6 +11,7 @@
 #include "fsd/sim/cone_contact.hpp"
 #include "fsd/sim/driver.hpp"
 #include "fsd/sim/lap_timer.hpp"
+#include <optional>
 #include "fsd/sim/scenario.hpp"
 #include "fsd/sim/skidpad_scoring.hpp"
 #include "fsd/sim/truth_vehicle.hpp"
@@ -28,6 +29,9 @@ struct RunOptions {
   double lost_distance_m = 8.0;   ///< DNF when this far from the centerline
   double stuck_time_s = 10.0;     ///< DNF when slower than 0.2 m/s this long while racing
   VehicleParams vehicle{};
+  bool simulate_sensors = true;   ///< poll the sensor suite and hand readings to the driver
+  SensorSuiteOptions sensors{};
+  std::uint64_t seed = 1;         ///< sensor noise
 
   bool valid(std::string* why = nullptr) const {
     auto fail = [&](const std::string& m) {
@@ -45,6 +49,7 @@ struct RunOptions {
     if (!(lost_distance_m > 0.0 && stuck_time_s > 0.0)) return fail("lost_distance_m and stuck_time_s must be > 0");
     std::string v;
     if (!vehicle.valid(&v)) return fail("vehicle: " + v);
+    if (simulate_sensors && !sensors.valid(&v)) return fail("sensors." + v);
     return true;
   }
 };
@@ -63,6 +68,11 @@ struct LogRow {
   double steer_cmd_rad, force_cmd_N, steer_rad, force_N;
   double s_m, lateral_error_m;
   int lap;
+  // Sensor health: the latest delivered values (NaN / -1 when none yet).
+  int gnss_fix;  ///< 0 RTK, 1 degraded, -1 no reading in the last 0.5 s
+  double gnss_x_m, gnss_y_m, gss_vx_mps, imu_yaw_rate_radps;
+  int gss_ok;    ///< a GSS reading in the last 0.1 s
+  int cones_seen;
 };
 
 struct RunResult {
@@ -115,8 +125,12 @@ RunResult run(const Scenario& sc, D& driver, const RunOptions& opt,
   std::vector<LineCrossingDetector> lines;
   for (const auto& t : sc.timing) lines.emplace_back(t.line, t.forward, 1.0);
   SkidpadScorer skidpad;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
 
   res.log.reserve(static_cast<std::size_t>(time_limit * opt.log_rate_hz) + 16);
+  std::optional<SensorSuite> sensors;
+  if (opt.simulate_sensors) sensors.emplace(opt.sensors, world_cones(sc.track), opt.seed);
+  SensorFrame frame;
   VehicleCommand cmd;
   double s_hint = path.project(sc.track.start.translation()).s_m;
   double lap_start_t = -1.0, lap_start_s = 0.0, run_start_t = -1.0;
@@ -150,10 +164,15 @@ RunResult run(const Scenario& sc, D& driver, const RunOptions& opt,
 
   for (long step = 0;; ++step) {
     const TruthSample before = car.truth();
+    if (sensors) sensors->poll(before);
     if (step % control_every == 0) {
       DriverInput in;
       in.t_s = before.t_s;
       in.truth = before;
+      if (sensors) {
+        sensors->deliver(before.t_s, frame);
+        in.sensors = &frame;
+      }
       cmd = driver.step(in);
     }
     car.step(cmd, dt);
@@ -210,10 +229,23 @@ RunResult run(const Scenario& sc, D& driver, const RunOptions& opt,
     off_course = out;
 
     if (step % log_every == 0) {
-      res.log.push_back({now.t_s, now.pose.x, now.pose.y, now.pose.yaw, now.velocity_mps.x(),
-                         now.velocity_mps.y(), now.yaw_rate_radps, now.accel_mps2.x(), now.accel_mps2.y(),
-                         cmd.steer_rad, cmd.force_N, now.steer_rad, car.applied_force_N(), proj.s_m,
-                         proj.lateral_m, laps_done + 1});
+      LogRow row{now.t_s, now.pose.x, now.pose.y, now.pose.yaw, now.velocity_mps.x(),
+                 now.velocity_mps.y(), now.yaw_rate_radps, now.accel_mps2.x(), now.accel_mps2.y(),
+                 cmd.steer_rad, cmd.force_N, now.steer_rad, car.applied_force_N(), proj.s_m,
+                 proj.lateral_m, laps_done + 1, -1, nan, nan, nan, nan, 0, 0};
+      if (sensors) {
+        const SensorHealth& h = sensors->health();
+        if (h.gnss_t_s >= 0.0 && now.t_s - h.gnss_t_s < 0.5) row.gnss_fix = h.gnss_fix == GnssFix::rtk ? 0 : 1;
+        if (h.gnss_t_s >= 0.0) {
+          row.gnss_x_m = h.gnss_position_m.x();
+          row.gnss_y_m = h.gnss_position_m.y();
+        }
+        if (h.gss_t_s >= 0.0) row.gss_vx_mps = h.gss_vx_mps;
+        if (h.imu_t_s >= 0.0) row.imu_yaw_rate_radps = h.imu_yaw_rate_radps;
+        row.gss_ok = h.gss_t_s >= 0.0 && now.t_s - h.gss_t_s < 0.1;
+        row.cones_seen = h.cones_seen;
+      }
+      res.log.push_back(row);
     }
     if (on_progress && now.t_s >= next_progress) {
       on_progress({now.t_s, laps_done, laps_target, now.velocity_mps.x()});

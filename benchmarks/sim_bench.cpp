@@ -1,0 +1,175 @@
+// fsd::sim benchmarks.
+//
+// Sensor models: per physics step cost of GNSS, IMU, GSS and the cone detector
+// as the runner calls them (poll() every step of a 1 kHz physics loop, most
+// calls not due), the cost of one cone-detector frame on FSG19, and the
+// detector's geometry step beside a naive reference (full trig per cone and
+// camera, all-pairs occlusion with angles).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <type_traits>
+#include <vector>
+
+#include "bench_ratio.hpp"
+#include "fsd/io/track_io.hpp"
+#include "fsd/sim/cone_detector_sim.hpp"
+#include "fsd/sim/gnss_sim.hpp"
+#include "fsd/sim/gss_sim.hpp"
+#include "fsd/sim/imu_sim.hpp"
+
+namespace {
+
+using namespace fsd;
+using namespace fsd::sim;
+
+// ---------------------------------------------------------------- sensor models
+
+const Track& fsg19() {
+  static const Track track = [] {
+    auto t = io::builtin_track("FSG19");
+    if (!t) std::abort();
+    return *t;
+  }();
+  return track;
+}
+
+/// Poses along the lap: between each blue cone and its nearest yellow cone,
+/// heading to the next such midpoint.
+const std::vector<Pose2d>& lap_poses() {
+  static const std::vector<Pose2d> poses = [] {
+    const Track& t = fsg19();
+    const auto& blue = t.of(ConeColor::blue);
+    const auto& yellow = t.of(ConeColor::yellow);
+    std::vector<Eigen::Vector2d> mid;
+    for (const auto& b : blue) {
+      const Coned* best = &yellow.front();
+      for (const auto& y : yellow)
+        if ((y.position - b.position).squaredNorm() < (best->position - b.position).squaredNorm()) best = &y;
+      mid.push_back(0.5 * (b.position + best->position));
+    }
+    std::vector<Pose2d> p;
+    for (std::size_t i = 0; i < mid.size(); ++i) {
+      const Eigen::Vector2d d = mid[(i + 1) % mid.size()] - mid[i];
+      p.push_back(Pose2d{mid[i].x(), mid[i].y(), std::atan2(d.y(), d.x())});
+    }
+    return p;
+  }();
+  return poses;
+}
+
+TruthSample truth_at(double t_s, const Pose2d& pose) {
+  TruthSample s;
+  s.t_s = t_s;
+  s.pose = pose;
+  s.velocity_mps = Eigen::Vector2d(12.0, 0.3);
+  s.yaw_rate_radps = 0.5;
+  s.accel_mps2 = Eigen::Vector2d(0.5, 6.0);
+  return s;
+}
+
+/// poll() once per 1 kHz physics step; items = steps, counter = readings.
+template <typename Sensor>
+void run_per_step(benchmark::State& state, Sensor& sensor) {
+  typename Sensor::Reading reading;
+  if constexpr (std::is_same_v<Sensor, ConeDetectorSim>) sensor.reserve(reading);
+  const auto& poses = lap_poses();
+  std::int64_t n = 0, readings = 0;
+  for (auto _ : state) {
+    const double t = static_cast<double>(n) * 1e-3;
+    readings += sensor.poll(truth_at(t, poses[static_cast<std::size_t>(n / 50) % poses.size()]), reading);
+    benchmark::DoNotOptimize(reading);
+    ++n;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["readings_per_step"] = static_cast<double>(readings) / static_cast<double>(n);
+}
+
+void BM_GnssPerStep(benchmark::State& state) {
+  GnssSim s({}, 1);
+  run_per_step(state, s);
+}
+void BM_ImuPerStep(benchmark::State& state) {
+  ImuSim s({}, 1);
+  run_per_step(state, s);
+}
+void BM_GssPerStep(benchmark::State& state) {
+  GssSim s({}, 1);
+  run_per_step(state, s);
+}
+void BM_ConeDetectorPerStep(benchmark::State& state) {
+  ConeDetectorSimOptions o;
+  o.occlusion = state.range(0) != 0;
+  ConeDetectorSim s(o, fsg19(), 1);
+  run_per_step(state, s);
+}
+BENCHMARK(BM_GnssPerStep);
+BENCHMARK(BM_ImuPerStep);
+BENCHMARK(BM_GssPerStep);
+BENCHMARK(BM_ConeDetectorPerStep)->ArgName("occlusion")->Arg(0)->Arg(1);
+
+/// One full detector frame (geometry, misses, noise, colour, false positives).
+void BM_ConeDetectorFrame(benchmark::State& state) {
+  ConeDetectorSimOptions o;
+  o.occlusion = state.range(0) != 0;
+  o.schedule.rate_hz = 1000.0;  // every 1 ms step is a frame
+  ConeDetectorSim det(o, fsg19(), 1);
+  ConeDetection out;
+  det.reserve(out);
+  const auto& poses = lap_poses();
+  std::int64_t n = 0, cones = 0;
+  for (auto _ : state) {
+    det.poll(truth_at(static_cast<double>(n) * 1e-3, poses[static_cast<std::size_t>(n) % poses.size()]), out);
+    cones += static_cast<std::int64_t>(out.cones.size());
+    ++n;
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["cones_per_frame"] = static_cast<double>(cones) / static_cast<double>(n);
+}
+BENCHMARK(BM_ConeDetectorFrame)->ArgName("occlusion")->Arg(0)->Arg(1);
+
+/// Geometry step (which cones each camera sees), ours: early range rejection,
+/// one sin/cos per frame, trig-free FOV test, sorted occlusion of candidates.
+void BM_ConeSightings(benchmark::State& state) {
+  ConeDetectorSimOptions o;
+  o.occlusion = state.range(0) != 0;
+  ConeDetectorSim det(o, fsg19(), 1);
+  std::vector<ConeSighting> out;
+  out.reserve(2 * det.world().size());
+  const auto& poses = lap_poses();
+  std::size_t i = 0, seen = 0;
+  for (auto _ : state) {
+    det.sightings(poses[i++ % poses.size()], out);
+    seen += out.size();
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["sightings"] = static_cast<double>(seen) / static_cast<double>(state.iterations());
+}
+/// Same result, naive: inverse_transform + hypot + atan2 for every cone and
+/// camera, occlusion by testing every other cone with angles.
+void BM_ConeSightingsNaive(benchmark::State& state) {
+  ConeDetectorSimOptions o;
+  o.occlusion = state.range(0) != 0;
+  const auto world = world_cones(fsg19());
+  std::vector<ConeSighting> out;
+  out.reserve(2 * world.size());
+  const auto& poses = lap_poses();
+  std::size_t i = 0, seen = 0;
+  for (auto _ : state) {
+    out.clear();
+    fsd::sim::detail::reference_sightings(o, world, poses[i++ % poses.size()], out);
+    seen += out.size();
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["sightings"] = static_cast<double>(seen) / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_ConeSightings)->ArgName("occlusion")->Arg(0)->Arg(1);
+BENCHMARK(BM_ConeSightingsNaive)->ArgName("occlusion")->Arg(0)->Arg(1);
+FSD_COMPARE("BM_ConeSightings/occlusion:0", "BM_ConeSightingsNaive/occlusion:0");
+FSD_COMPARE("BM_ConeSightings/occlusion:1", "BM_ConeSightingsNaive/occlusion:1");
+
+}  // namespace
+
+FSD_BENCHMARK_MAIN();

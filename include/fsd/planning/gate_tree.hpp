@@ -1,0 +1,677 @@
+#pragma once
+// Gate-tree centerline search (paper, "Detection of Track Centerline").
+//
+// From the car's pose every gate within `search_radius_m` is costed; the cheapest
+// `branching` become nodes and are expanded the same way up to `depth` levels (3 x 3 by
+// default). The first node of the cheapest full-depth path is committed to the centerline,
+// the other first-level branches are dropped, the kept subtree moves up one level and its
+// leaves are expanded to restore the depth. This repeats until the loop closes at the
+// start, no gate is left (end of a local view) or `max_path_gates` is reached.
+//
+// Cost of a gate g reached from node n (n's heading is the direction from its parent, so
+// a cost depends on the previous two gates only):
+//   w_d |v| + w_w (width - nominal)^2 + w_h dheading^2 + w_p passage^2 + colour(L, R)
+//   + w_c (cones inside the lane piece between n's gate and g)
+// with v = g.mid - n.pos, dheading = angle(v) - n.heading, passage = angle between the
+// gate normal and angle(v) + dheading / 2 (the arrival tangent of a smooth arc: zero on
+// straights and circles), and colour the expected cost over the left/right cone colour
+// probabilities (near zero for blue|yellow, medium for uncertain, high for equal colours,
+// very high for inverted). Hard limits: range (min_step_m, search_radius_m], heading
+// change, passage angle, max_gate_cost; a cone may not change sides between consecutive
+// gates and the two boundary edges between them may not cross.
+//
+// Selection: the cheapest sum over full-depth paths (a loop-closing node counts as full);
+// only when none exists (end of a local view), the dead end with the lowest mean cost.
+//
+// All buffers are sized by create(); search() is noexcept and allocates nothing.
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "fsd/core/angle.hpp"
+#include "fsd/core/cone.hpp"
+#include "fsd/core/pose2.hpp"
+#include "fsd/core/status.hpp"
+#include "fsd/planning/gates.hpp"
+
+namespace fsd::planning {
+
+struct GateTreeOptions {
+  double search_radius_m = 8.0;        ///< gates costed around each node (paper: 8 m)
+  std::size_t branching = 3;           ///< cheapest gates kept per node (paper: 3), 1..4
+  std::size_t depth = 3;               ///< tree depth (paper: 3), 1..4
+  double min_step_m = 1.0;             ///< gates closer than this to a node are ignored
+  double min_gate_width_m = 2.0;       ///< narrower cone pairs are no gate
+  double max_gate_width_m = 6.5;       ///< wider cone pairs are no gate
+  double nominal_gate_width_m = 3.5;   ///< width with zero width cost
+  double max_heading_change_rad = deg_to_rad(80.0);  ///< sharper turns are rejected
+  double max_passage_angle_rad = deg_to_rad(70.0);   ///< more oblique passages are rejected
+  double weight_distance = 0.3;        ///< cost per metre to the previous gate
+  double weight_width = 1.0;           ///< cost per m^2 of width deviation
+  double weight_heading = 6.0;         ///< cost per rad^2 of heading change
+  double weight_passage = 5.0;         ///< cost per rad^2 of passage angle
+  double color_correct_cost = 0.0;     ///< blue left, yellow right
+  double color_orange_cost = 0.2;      ///< an orange cone with a correct or orange partner
+  double color_uncertain_cost = 1.0;   ///< a cone of unknown colour
+  double color_same_cost = 8.0;        ///< both cones the same colour, or one on the wrong side
+  double color_inverted_cost = 30.0;   ///< yellow left and blue right
+  double weight_cone_in_lane = 3.0;    ///< cost per cone inside the lane piece between two gates
+  double max_gate_cost = 20.0;         ///< costlier gates are rejected (ends the path)
+  double close_radius_m = 2.0;         ///< a gate this close to the start closes the loop
+  double min_loop_length_m = 40.0;     ///< the loop may close only after this path length
+  std::size_t closing_gates = 3;       ///< reaching one of the first N gates also closes it
+  std::size_t min_path_gates = 3;      ///< shorter results are reported as too_short
+  std::size_t max_path_gates = 1000;   ///< the search stops after this many gates
+
+  bool valid(std::string* why) const {
+    auto fail = [&](const char* m) {
+      if (why) *why = m;
+      return false;
+    };
+    auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
+    auto nonneg = [](double v) { return std::isfinite(v) && v >= 0.0; };
+    if (!pos(search_radius_m)) return fail("search_radius_m must be finite and > 0");
+    if (branching < 1 || branching > 4) return fail("branching must be in [1, 4]");
+    if (depth < 1 || depth > 4) return fail("depth must be in [1, 4]");
+    if (!nonneg(min_step_m) || min_step_m >= search_radius_m)
+      return fail("min_step_m must be >= 0 and < search_radius_m");
+    if (!pos(min_gate_width_m) || !pos(max_gate_width_m) || min_gate_width_m > max_gate_width_m)
+      return fail("gate widths must be > 0 with min_gate_width_m <= max_gate_width_m");
+    if (!pos(nominal_gate_width_m)) return fail("nominal_gate_width_m must be > 0");
+    if (!pos(max_heading_change_rad) || max_heading_change_rad > pi_v<double>)
+      return fail("max_heading_change_rad must be in (0, pi]");
+    if (!pos(max_passage_angle_rad) || max_passage_angle_rad > pi_v<double> / 2.0)
+      return fail("max_passage_angle_rad must be in (0, pi/2]");
+    for (double w : {weight_distance, weight_width, weight_heading, weight_passage,
+                     color_correct_cost, color_orange_cost, color_uncertain_cost,
+                     color_same_cost, color_inverted_cost, weight_cone_in_lane, max_gate_cost})
+      if (!nonneg(w)) return fail("weights and colour costs must be finite and >= 0");
+    if (!nonneg(close_radius_m)) return fail("close_radius_m must be >= 0");
+    if (!nonneg(min_loop_length_m)) return fail("min_loop_length_m must be >= 0");
+    if (max_path_gates < 1) return fail("max_path_gates must be >= 1");
+    return true;
+  }
+};
+
+/// Buffer sizes fixed at create(); a search that needs more reports capacity_exceeded.
+struct GateTreeCapacity {
+  std::size_t max_cones = 512;
+  std::size_t max_gates = 16384;
+  std::size_t max_cells = 4096;  ///< spatial grid cells (the cell grows when exceeded)
+};
+
+enum class SearchOutcome : unsigned char {
+  closed_loop,        ///< reached the start again: a full lap
+  end_of_gates,       ///< no gate left ahead (normal end of a local view or open track)
+  max_gates,          ///< stopped at max_path_gates
+  too_short,          ///< fewer than min_path_gates gates found
+  no_gate_found,      ///< no gate ahead of the start pose at all
+  invalid_input,      ///< non-finite cone or pose
+  capacity_exceeded,  ///< more cones or gates than reserved
+};
+
+constexpr std::string_view to_string(SearchOutcome o) noexcept {
+  switch (o) {
+    case SearchOutcome::closed_loop: return "closed_loop";
+    case SearchOutcome::end_of_gates: return "end_of_gates";
+    case SearchOutcome::max_gates: return "max_gates";
+    case SearchOutcome::too_short: return "too_short";
+    case SearchOutcome::no_gate_found: return "no_gate_found";
+    case SearchOutcome::invalid_input: return "invalid_input";
+    case SearchOutcome::capacity_exceeded: return "capacity_exceeded";
+  }
+  return "invalid";
+}
+
+struct PathPoint {
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  std::int32_t gate = -1;  ///< index into gates(); -1 for the start pose
+  double cost = 0.0;       ///< cost of reaching this gate
+};
+
+struct SearchResult {
+  SearchOutcome outcome = SearchOutcome::no_gate_found;
+  const char* message = "";            ///< why the search stopped (static text)
+  std::span<const PathPoint> path;     ///< start pose first; valid until the next search
+  double total_cost = 0.0;
+  double length_m = 0.0;               ///< polyline length of path
+  std::size_t bad_index = static_cast<std::size_t>(-1);  ///< offending cone, if any
+  std::size_t gate_count() const noexcept { return path.empty() ? 0 : path.size() - 1; }
+  bool ok() const noexcept {
+    return outcome == SearchOutcome::closed_loop || outcome == SearchOutcome::end_of_gates ||
+           outcome == SearchOutcome::max_gates;
+  }
+  bool closed() const noexcept { return outcome == SearchOutcome::closed_loop; }
+  /// A Status for callers outside the hot path (allocates the message).
+  Status status() const {
+    if (ok()) return Status::ok_status();
+    const StatusCode c = outcome == SearchOutcome::invalid_input ? StatusCode::invalid_argument
+                         : outcome == SearchOutcome::capacity_exceeded ? StatusCode::out_of_range
+                                                                       : StatusCode::not_found;
+    return Status(c, std::string(to_string(outcome)) + ": " + message);
+  }
+};
+
+class GateTreePlanner {
+ public:
+  static Expected<GateTreePlanner> create(const GateTreeOptions& options = {},
+                                          const GateTreeCapacity& capacity = {}) {
+    std::string why;
+    if (!options.valid(&why)) return Status(StatusCode::invalid_argument, why);
+    if (capacity.max_cones < 2 || capacity.max_gates < 1 || capacity.max_cells < 1)
+      return Status(StatusCode::invalid_argument, "capacity must allow >= 2 cones, 1 gate, 1 cell");
+    GateTreePlanner p;
+    p.opt_ = options;
+    p.cap_ = capacity;
+    p.color_.reserve(capacity.max_cones);
+    p.xy_.reserve(2 * capacity.max_cones);
+    p.mid_.reserve(2 * capacity.max_gates);
+    p.gates_.reserve(capacity.max_gates);
+    p.used_.reserve(capacity.max_gates);
+    p.cell_of_.reserve(capacity.max_gates);
+    p.cell_gates_.reserve(capacity.max_gates);
+    p.cell_start_.reserve(capacity.max_cells + 1);
+    p.path_.reserve(options.max_path_gates + 1);
+    std::size_t total = 0, width = 1;
+    for (std::size_t l = 0; l <= options.depth; ++l) {
+      p.level_offset_[l] = total;
+      total += width;
+      width *= options.branching;
+    }
+    p.tree_.assign(total, Node{});
+    return p;
+  }
+
+  const GateTreeOptions& options() const noexcept { return opt_; }
+  /// Gates built by the last search (indices as in PathPoint::gate).
+  std::span<const Gate> gates() const noexcept { return gates_; }
+
+  /// The paper's search: tree of depth x branching, commit one node at a time.
+  SearchResult search(std::span<const Coned> cones, const Pose2d& start) noexcept {
+    return run(cones, start, false);
+  }
+  /// Baseline: exhaustive search of the same depth over every feasible gate (not only the
+  /// cheapest `branching`), recomputed from scratch at each step. Same costs and limits.
+  SearchResult search_exhaustive(std::span<const Coned> cones, const Pose2d& start) noexcept {
+    return run(cones, start, true);
+  }
+
+ private:
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  struct Node {
+    std::int32_t gate = -1;  // -1: empty slot
+    bool closing = false;
+    double cost = 0.0;
+    double x = 0.0, y = 0.0;  // position
+    double heading = 0.0;
+    std::int32_t left = -1, right = -1;  // the gate's cones by side (-1 for the start)
+  };
+
+  GateTreePlanner() = default;
+
+  Node& at(std::size_t level, std::size_t k) noexcept { return tree_[level_offset_[level] + k]; }
+  const Node& at(std::size_t level, std::size_t k) const noexcept {
+    return tree_[level_offset_[level] + k];
+  }
+  std::size_t pow_b(std::size_t l) const noexcept {
+    std::size_t w = 1;
+    for (std::size_t i = 0; i < l; ++i) w *= opt_.branching;
+    return w;
+  }
+
+  SearchResult fail(SearchOutcome o, const char* msg, std::size_t bad = static_cast<std::size_t>(-1)) noexcept {
+    SearchResult r;
+    r.outcome = o;
+    r.message = msg;
+    r.bad_index = bad;
+    r.path = std::span<const PathPoint>(path_.data(), path_.size());
+    return r;
+  }
+
+  SearchResult run(std::span<const Coned> cones, const Pose2d& start, bool exhaustive) noexcept {
+    path_.clear();
+    gates_.clear();
+    if (!std::isfinite(start.x) || !std::isfinite(start.y) || !std::isfinite(start.yaw))
+      return fail(SearchOutcome::invalid_input, "the start pose is not finite");
+    if (cones.size() > cap_.max_cones)
+      return fail(SearchOutcome::capacity_exceeded, "more cones than GateTreeCapacity::max_cones");
+    for (std::size_t i = 0; i < cones.size(); ++i)
+      if (!cones[i].position.allFinite())
+        return fail(SearchOutcome::invalid_input, "a cone position is not finite (see bad_index)", i);
+    if (cones.size() < 2) return fail(SearchOutcome::no_gate_found, "fewer than two cones");
+    cones_ = cones;
+    if (!build_gates()) return fail(SearchOutcome::capacity_exceeded, "more gates than GateTreeCapacity::max_gates");
+    build_grid(start);
+    used_.assign(gates_.size(), 0);
+
+    root_ = Node{};
+    root_.x = start.x;
+    root_.y = start.y;
+    root_.heading = start.yaw;
+    path_.push_back(PathPoint{Eigen::Vector2d(start.x, start.y), -1, 0.0});
+    length_m_ = 0.0;
+    double total = 0.0;
+    SearchOutcome outcome = SearchOutcome::end_of_gates;
+    const char* msg = "no gate left ahead of the path";
+
+    if (!exhaustive) initial_tree();
+    while (true) {
+      if (path_.size() > opt_.max_path_gates) {
+        outcome = SearchOutcome::max_gates;
+        msg = "stopped at max_path_gates";
+        break;
+      }
+      Node next;
+      std::size_t first = 0;
+      if (!(exhaustive ? step_exhaustive(&next) : select_tree(&next, &first))) break;
+      path_.push_back(PathPoint{Eigen::Vector2d(next.x, next.y), next.gate, next.cost});
+      length_m_ += std::hypot(next.x - root_.x, next.y - root_.y);
+      total += next.cost;
+      used_[static_cast<std::size_t>(next.gate)] = 1;
+      root_ = next;
+      if (next.closing) {
+        outcome = SearchOutcome::closed_loop;
+        msg = "the path reached the start again";
+        break;
+      }
+      if (!exhaustive) shift_and_regrow(first);
+    }
+    const std::size_t n_gates = path_.size() - 1;
+    if (n_gates == 0) {
+      outcome = SearchOutcome::no_gate_found;
+      msg = "no gate within search_radius_m ahead of the start pose";
+    } else if (n_gates < opt_.min_path_gates && outcome != SearchOutcome::closed_loop) {
+      outcome = SearchOutcome::too_short;
+      msg = "fewer than min_path_gates gates found";
+    }
+    SearchResult r;
+    r.outcome = outcome;
+    r.message = msg;
+    r.path = std::span<const PathPoint>(path_.data(), path_.size());
+    r.total_cost = total;
+    r.length_m = length_m_;
+    return r;
+  }
+
+  bool build_gates() noexcept {
+    color_.clear();
+    xy_.clear();
+    mid_.clear();
+    for (const Coned& c : cones_) {
+      color_.push_back(gate_color_probabilities(c));
+      xy_.push_back(c.position.x());
+      xy_.push_back(c.position.y());
+    }
+    const double wmin2 = opt_.min_gate_width_m * opt_.min_gate_width_m;
+    const double wmax2 = opt_.max_gate_width_m * opt_.max_gate_width_m;
+    for (std::size_t i = 0; i < cones_.size(); ++i) {
+      for (std::size_t j = i + 1; j < cones_.size(); ++j) {
+        const Eigen::Vector2d ab = cones_[j].position - cones_[i].position;
+        const double d2 = ab.squaredNorm();
+        if (d2 < wmin2 || d2 > wmax2) continue;
+        if (gates_.size() == cap_.max_gates) return false;
+        Gate g;
+        g.a = static_cast<std::uint32_t>(i);
+        g.b = static_cast<std::uint32_t>(j);
+        g.mid = 0.5 * (cones_[i].position + cones_[j].position);
+        g.width_m = std::sqrt(d2);
+        g.normal = Eigen::Vector2d(-ab.y(), ab.x()) / g.width_m;
+        gates_.push_back(g);
+        mid_.push_back(g.mid.x());
+        mid_.push_back(g.mid.y());
+      }
+    }
+    return true;
+  }
+
+  // Uniform grid with cells of search_radius_m (bigger if the map needs more cells), so a
+  // node only looks at the 3 x 3 cells around it.
+  void build_grid(const Pose2d& start) noexcept {
+    Eigen::Vector2d lo(start.x, start.y), hi = lo;
+    for (const Gate& g : gates_) {
+      lo = lo.cwiseMin(g.mid);
+      hi = hi.cwiseMax(g.mid);
+    }
+    cell_m_ = opt_.search_radius_m;
+    const Eigen::Vector2d ext = hi - lo;
+    // In doubles: far-apart (but finite) cones must not overflow an integer conversion.
+    auto cells = [&](double c) {
+      return (std::floor(ext.x() / c) + 1.0) * (std::floor(ext.y() / c) + 1.0);
+    };
+    while (cells(cell_m_) > static_cast<double>(cap_.max_cells)) cell_m_ *= 2.0;
+    nx_ = static_cast<std::size_t>(ext.x() / cell_m_) + 1;
+    ny_ = static_cast<std::size_t>(ext.y() / cell_m_) + 1;
+    grid_lo_ = lo;
+    cell_start_.assign(nx_ * ny_ + 1, 0);
+    cell_of_.clear();
+    for (const Gate& g : gates_) {
+      const std::size_t c = cell_index(g.mid);
+      cell_of_.push_back(static_cast<std::uint32_t>(c));
+      ++cell_start_[c + 1];
+    }
+    for (std::size_t c = 0; c < nx_ * ny_; ++c) cell_start_[c + 1] += cell_start_[c];
+    cell_gates_.assign(gates_.size(), 0);
+    // Fill using cell_start_ as a cursor, then restore it.
+    for (std::size_t i = 0; i < gates_.size(); ++i)
+      cell_gates_[cell_start_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t c = nx_ * ny_; c > 0; --c) cell_start_[c] = cell_start_[c - 1];
+    cell_start_[0] = 0;
+  }
+  std::size_t cell_x(double x) const noexcept {
+    const double f = (x - grid_lo_.x()) / cell_m_;
+    return f <= 0.0 ? 0 : f >= static_cast<double>(nx_ - 1) ? nx_ - 1 : static_cast<std::size_t>(f);
+  }
+  std::size_t cell_y(double y) const noexcept {
+    const double f = (y - grid_lo_.y()) / cell_m_;
+    return f <= 0.0 ? 0 : f >= static_cast<double>(ny_ - 1) ? ny_ - 1 : static_cast<std::size_t>(f);
+  }
+  std::size_t cell_index(const Eigen::Vector2d& p) const noexcept {
+    return cell_y(p.y()) * nx_ + cell_x(p.x());
+  }
+
+  // Calls f(gate_index, child) for every feasible gate from `from`; `ancestors` are the
+  // tree gates above (not reusable).
+  template <typename F, typename Bound>
+  void for_each_candidate(const Node& from, const std::int32_t* ancestors, std::size_t n_anc,
+                          F&& f, Bound&& bound) const noexcept {
+    const double r = opt_.search_radius_m;
+    const std::size_t x0 = cell_x(from.x - r), x1 = cell_x(from.x + r);
+    const std::size_t y0 = cell_y(from.y - r), y1 = cell_y(from.y + r);
+    const bool may_close = length_m_ >= opt_.min_loop_length_m;
+    const double fx = from.x, fy = from.y;
+    const double r2 = r * r, min2 = opt_.min_step_m * opt_.min_step_m;
+    const double* mid = mid_.data();
+    for (std::size_t cy = y0; cy <= y1; ++cy) {
+      for (std::size_t cx = x0; cx <= x1; ++cx) {
+        const std::size_t c = cy * nx_ + cx;
+        for (std::size_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+          const std::uint32_t gi = cell_gates_[k];
+          // Cheap range test on plain doubles first (most gates of a cell are out of range).
+          const double dx = mid[2 * gi] - fx, dy = mid[2 * gi + 1] - fy;
+          const double d2 = dx * dx + dy * dy;
+          if (d2 > r2 || d2 < min2) continue;
+          bool closing = false;
+          if (may_close) {
+            closing = (gates_[gi].mid - path_.front().position).norm() <= opt_.close_radius_m;
+            for (std::size_t q = 1; !closing && q <= opt_.closing_gates && q < path_.size(); ++q)
+              closing = path_[q].gate == static_cast<std::int32_t>(gi);
+          }
+          if (used_[gi] && !closing) continue;
+          bool dup = false;
+          for (std::size_t q = 0; q < n_anc; ++q) dup |= ancestors[q] == static_cast<std::int32_t>(gi);
+          if (dup) continue;
+          Node child;
+          if (!edge(from, gi, &child, bound())) continue;
+          child.closing = closing;
+          f(gi, child);
+        }
+      }
+    }
+  }
+
+  // Cost of reaching gate gi from `from`; false when a hard limit rejects it or it cannot
+  // beat cost_bound. Plain doubles: this is the innermost loop (Eigen is slow in Debug).
+  bool edge(const Node& from, std::uint32_t gi, Node* out, double cost_bound) const noexcept {
+    const Gate& g = gates_[gi];
+    const double mx = mid_[2 * gi], my = mid_[2 * gi + 1];
+    const double vx = mx - from.x, vy = my - from.y;
+    const double d2 = vx * vx + vy * vy;
+    const double r = opt_.search_radius_m;
+    if (d2 > r * r || d2 < opt_.min_step_m * opt_.min_step_m || d2 == 0.0) return false;
+    const double d = std::sqrt(d2);
+    const double heading = std::atan2(vy, vx);
+    const double dh = angle_diff(heading, from.heading);
+    if (std::abs(dh) > opt_.max_heading_change_rad) return false;
+    // Passage: the gate normal (oriented forward) against the tangent a smooth arc would
+    // have on arrival, chord heading + dheading / 2 (zero on a circle and a straight).
+    double nx = g.normal.x(), ny = g.normal.y();
+    if (vx * nx + vy * ny < 0.0) {
+      nx = -nx;
+      ny = -ny;
+    }
+    const double passage = angle_diff(std::atan2(ny, nx), heading + 0.5 * dh);
+    if (std::abs(passage) > opt_.max_passage_angle_rad) return false;
+    // Left cone: on the left of the travel direction.
+    const double rax = xy_[2 * g.a] - mx, ray = xy_[2 * g.a + 1] - my;
+    const bool a_left = vx * ray - vy * rax > 0.0;
+    const std::uint32_t L = a_left ? g.a : g.b, R = a_left ? g.b : g.a;
+    const auto fl = static_cast<std::uint32_t>(from.left), fr = static_cast<std::uint32_t>(from.right);
+    if (from.left >= 0) {
+      // A cone never changes sides between consecutive gates and the two boundary edges
+      // do not cross.
+      if (L == fr || R == fl) return false;
+      if (L != fl && R != fr && segments_cross(fl, L, fr, R)) return false;
+    }
+    const GateColorProbabilities& pl = color_[L];
+    const GateColorProbabilities& pr = color_[R];
+    double colour = 0.0;
+    for (std::size_t i = 0; i < kGateColorCount; ++i) {
+      if (pl[i] == 0.0) continue;
+      for (std::size_t j = 0; j < kGateColorCount; ++j) colour += pl[i] * pr[j] * color_table(i, j);
+    }
+    const double dw = g.width_m - opt_.nominal_gate_width_m;
+    out->gate = static_cast<std::int32_t>(gi);
+    out->x = mx;
+    out->y = my;
+    out->heading = heading;
+    out->left = static_cast<std::int32_t>(L);
+    out->right = static_cast<std::int32_t>(R);
+    out->cost = opt_.weight_distance * d + opt_.weight_width * dw * dw +
+                opt_.weight_heading * dh * dh + opt_.weight_passage * passage * passage + colour;
+    // The lane piece between the two gates should hold no other cone (else the step jumps
+    // across a boundary, e.g. into the returning lane of a hairpin). Counted last, and only
+    // when the gate can still make it (cost_bound: the worst kept sibling).
+    if (out->cost > cost_bound || out->cost > opt_.max_gate_cost) return false;
+    if (from.left >= 0 && opt_.weight_cone_in_lane > 0.0)
+      out->cost += opt_.weight_cone_in_lane * cones_inside(fl, L, R, fr);
+    return out->cost <= opt_.max_gate_cost;
+  }
+
+  // Do the segments cone a -> cone b and cone c -> cone d cross (properly)?
+  bool segments_cross(std::uint32_t a, std::uint32_t b, std::uint32_t c,
+                      std::uint32_t d) const noexcept {
+    const double* p = xy_.data();
+    auto cross = [&](std::uint32_t o, std::uint32_t u, std::uint32_t v) {
+      return (p[2 * u] - p[2 * o]) * (p[2 * v + 1] - p[2 * o + 1]) -
+             (p[2 * u + 1] - p[2 * o + 1]) * (p[2 * v] - p[2 * o]);
+    };
+    const double d1 = cross(a, b, c), d2 = cross(a, b, d);
+    const double d3 = cross(c, d, a), d4 = cross(c, d, b);
+    return ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0)) &&
+           ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0));
+  }
+
+  // Number of cones (other than the four corners) strictly inside the polygon
+  // fl -> L -> R -> fr (even-odd rule), with a bounding-box pre-check.
+  double cones_inside(std::uint32_t fl, std::uint32_t L, std::uint32_t R,
+                      std::uint32_t fr) const noexcept {
+    // Plain doubles: this is the innermost loop (and Eigen is slow in Debug builds).
+    const std::uint32_t id[4] = {fl, L, R, fr};
+    double qx[4], qy[4];
+    for (int k = 0; k < 4; ++k) {
+      qx[k] = xy_[2 * id[k]];
+      qy[k] = xy_[2 * id[k] + 1];
+    }
+    const double lox = std::min(std::min(qx[0], qx[1]), std::min(qx[2], qx[3]));
+    const double hix = std::max(std::max(qx[0], qx[1]), std::max(qx[2], qx[3]));
+    const double loy = std::min(std::min(qy[0], qy[1]), std::min(qy[2], qy[3]));
+    const double hiy = std::max(std::max(qy[0], qy[1]), std::max(qy[2], qy[3]));
+    int n = 0;
+    const std::size_t nc = xy_.size() / 2;
+    const double* p = xy_.data();
+    for (std::size_t i = 0; i < nc; ++i) {
+      const double px = p[2 * i], py = p[2 * i + 1];
+      if (px <= lox || px >= hix || py <= loy || py >= hiy) continue;
+      if (i == fl || i == L || i == R || i == fr) continue;
+      bool in = false;
+      for (int a = 0, b = 3; a < 4; b = a++) {
+        if ((qy[a] > py) != (qy[b] > py) &&
+            px < (qx[b] - qx[a]) * (py - qy[a]) / (qy[b] - qy[a]) + qx[a])
+          in = !in;
+      }
+      n += in;
+    }
+    return static_cast<double>(n);
+  }
+
+  // Rows: left cone colour, columns: right cone colour (blue, yellow, orange, unknown).
+  double color_table(std::size_t l, std::size_t r) const noexcept {
+    const double ok = opt_.color_correct_cost, org = opt_.color_orange_cost,
+                 unc = opt_.color_uncertain_cost, same = opt_.color_same_cost,
+                 inv = opt_.color_inverted_cost;
+    const double t[4][4] = {{same, ok, org, unc},
+                            {inv, same, same, same},
+                            {same, org, org, unc},
+                            {same, unc, unc, unc}};
+    return t[l][r];
+  }
+
+  // Expands node (level, k) into level+1 slots [k*B, k*B + B), cheapest first.
+  void expand(std::size_t level, std::size_t k) noexcept {
+    const std::size_t B = opt_.branching;
+    Node* children = &at(level + 1, k * B);
+    for (std::size_t i = 0; i < B; ++i) children[i] = Node{};
+    const Node& from = level == 0 ? root_ : at(level, k);
+    if (level > 0 && (from.gate < 0 || from.closing)) return;
+    std::array<std::int32_t, 4> anc{};
+    std::size_t n_anc = 0;
+    for (std::size_t l = level, idx = k; l >= 1; --l, idx /= B) anc[n_anc++] = at(l, idx).gate;
+    for_each_candidate(
+        from, anc.data(), n_anc,
+        [&](std::uint32_t, const Node& c) {
+          if (children[B - 1].gate >= 0 && c.cost >= children[B - 1].cost) return;
+          std::size_t pos = B - 1;
+          while (pos > 0 && (children[pos - 1].gate < 0 || c.cost < children[pos - 1].cost)) {
+            children[pos] = children[pos - 1];
+            --pos;
+          }
+          children[pos] = c;
+        },
+        [&] {
+          return children[B - 1].gate >= 0 ? children[B - 1].cost
+                                           : std::numeric_limits<double>::infinity();
+        });
+  }
+
+  void initial_tree() noexcept {
+    for (std::size_t l = 0; l < opt_.depth; ++l)
+      for (std::size_t k = 0; k < pow_b(l); ++k) expand(l, k);
+  }
+
+  // Picks the cheapest full path (depth D, or ending in a loop-closing node) by its sum of
+  // gate costs; only when there is none (end of a local view) the dead end with the lowest
+  // mean gate cost. Returns its first node.
+  bool select_tree(Node* next, std::size_t* first) const noexcept {
+    const std::size_t B = opt_.branching, D = opt_.depth;
+    double best_full = std::numeric_limits<double>::infinity();
+    double best_mean = std::numeric_limits<double>::infinity();
+    std::size_t first_full = kNone, first_mean = kNone;
+    for (std::size_t l = 1; l <= D; ++l) {
+      for (std::size_t k = 0; k < pow_b(l); ++k) {
+        const Node& n = at(l, k);
+        if (n.gate < 0) continue;
+        const bool full = n.closing || l == D;
+        if (!full && at(l + 1, k * B).gate >= 0) continue;  // not a leaf
+        double sum = 0.0;
+        std::size_t idx = k;
+        for (std::size_t q = l; q >= 1; --q, idx /= B) sum += at(q, idx).cost;
+        const std::size_t f = k / pow_b(l - 1);
+        if (full && sum < best_full) {
+          best_full = sum;
+          first_full = f;
+        } else if (!full && sum / static_cast<double>(l) < best_mean) {
+          best_mean = sum / static_cast<double>(l);
+          first_mean = f;
+        }
+      }
+    }
+    *first = first_full != kNone ? first_full : first_mean;
+    if (*first == kNone) return false;
+    *next = at(1, *first);
+    return true;
+  }
+
+  // The committed first-level node is the new root: its subtree moves up one level and
+  // the new last level is grown (the other branches are dropped).
+  void shift_and_regrow(std::size_t first) noexcept {
+    const std::size_t D = opt_.depth;
+    for (std::size_t l = 1; l < D; ++l) {
+      const std::size_t w = pow_b(l);
+      for (std::size_t k = 0; k < w; ++k) at(l, k) = at(l + 1, first * w + k);
+    }
+    if (D == 1) {
+      expand(0, 0);
+    } else {
+      for (std::size_t k = 0; k < pow_b(D - 1); ++k) expand(D - 1, k);
+    }
+  }
+
+  // Exhaustive depth-D search from root_: every feasible gate at every level, the same
+  // selection rule as select_tree().
+  bool step_exhaustive(Node* next) noexcept {
+    best_full_ = best_mean_ = std::numeric_limits<double>::infinity();
+    have_full_ = have_mean_ = false;
+    std::array<std::int32_t, 4> anc{};
+    dfs(root_, 0, 0.0, anc, Node{});
+    if (!have_full_ && !have_mean_) return false;
+    *next = have_full_ ? first_full_ : first_mean_;
+    return true;
+  }
+  void dfs(const Node& from, std::size_t level, double cost, std::array<std::int32_t, 4>& anc,
+           const Node& first) noexcept {
+    const bool full = level == opt_.depth || (level > 0 && from.closing);
+    bool any = false;
+    if (!full) {
+      for_each_candidate(
+          from, anc.data(), level,
+          [&](std::uint32_t gi, const Node& c) {
+            any = true;
+            anc[level] = static_cast<std::int32_t>(gi);
+            dfs(c, level + 1, cost + c.cost, anc, level == 0 ? c : first);
+          },
+          [] { return std::numeric_limits<double>::infinity(); });
+    }
+    if (level == 0 || any) return;
+    if (full) {
+      if (cost < best_full_) {
+        best_full_ = cost;
+        first_full_ = first;
+        have_full_ = true;
+      }
+    } else if (cost / static_cast<double>(level) < best_mean_) {
+      best_mean_ = cost / static_cast<double>(level);
+      first_mean_ = first;
+      have_mean_ = true;
+    }
+  }
+
+  GateTreeOptions opt_{};
+  GateTreeCapacity cap_{};
+  std::span<const Coned> cones_;
+  std::vector<GateColorProbabilities> color_;
+  std::vector<double> xy_;   // cone positions, x0 y0 x1 y1 ...
+  std::vector<double> mid_;  // gate midpoints, same layout
+  std::vector<Gate> gates_;
+  std::vector<unsigned char> used_;
+  std::vector<std::uint32_t> cell_of_, cell_gates_, cell_start_;
+  Eigen::Vector2d grid_lo_ = Eigen::Vector2d::Zero();
+  double cell_m_ = 8.0;
+  std::size_t nx_ = 1, ny_ = 1;
+  std::vector<PathPoint> path_;
+  std::vector<Node> tree_;
+  std::array<std::size_t, 6> level_offset_{};
+  Node root_{};
+  double length_m_ = 0.0;
+  double best_full_ = 0.0, best_mean_ = 0.0;
+  bool have_full_ = false, have_mean_ = false;
+  Node first_full_{}, first_mean_{};
+};
+
+}  // namespace fsd::planning

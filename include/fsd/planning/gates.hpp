@@ -1,0 +1,51 @@
+#pragma once
+// Track gates (paper, "Detection of Track Centerline"): every pair of cones at a plausible
+// lane width is a gate; a cone may take part in several gates; the gate's position is the
+// midpoint of its two cones. Plus the colour model the gate cost uses.
+#include <Eigen/Core>
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "fsd/core/cone.hpp"
+
+namespace fsd::planning {
+
+/// Colour classes the planner distinguishes (both orange sizes are "orange").
+enum class GateColor : unsigned char { blue = 0, yellow, orange, unknown };
+inline constexpr std::size_t kGateColorCount = 4;
+using GateColorProbabilities = std::array<double, kGateColorCount>;
+
+/// Colour probabilities of a cone: its accumulated belief when it has evidence, otherwise
+/// its class label taken as certain (`unknown` stays unknown).
+inline GateColorProbabilities gate_color_probabilities(const Coned& cone) noexcept {
+  GateColorProbabilities p{};
+  if (cone.belief.total() > 0.0f) {
+    p[0] = cone.belief.probability(ConeColor::blue);
+    p[1] = cone.belief.probability(ConeColor::yellow);
+    p[2] = cone.belief.probability(ConeColor::orange_small) +
+           cone.belief.probability(ConeColor::orange_big);
+    p[3] = cone.belief.probability(ConeColor::unknown);
+    return p;
+  }
+  switch (cone.color) {
+    case ConeColor::blue: p[0] = 1.0; break;
+    case ConeColor::yellow: p[1] = 1.0; break;
+    case ConeColor::orange_small:
+    case ConeColor::orange_big: p[2] = 1.0; break;
+    case ConeColor::unknown:
+    default: p[3] = 1.0; break;
+  }
+  return p;
+}
+
+/// A pair of cones the car may drive between.
+struct Gate {
+  std::uint32_t a = 0;                                 ///< index of the first cone
+  std::uint32_t b = 0;                                 ///< index of the second cone
+  Eigen::Vector2d mid = Eigen::Vector2d::Zero();       ///< midpoint: the path point
+  Eigen::Vector2d normal = Eigen::Vector2d::UnitX();   ///< unit normal of a->b
+  double width_m = 0.0;                                ///< distance between the cones
+};
+
+}  // namespace fsd::planning

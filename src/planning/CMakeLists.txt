@@ -1,0 +1,1 @@
+fsd_add_module(planning HEADER_ONLY DEPS fsd::core fsd::models)

@@ -1,0 +1,32 @@
+include(${CMAKE_CURRENT_LIST_DIR}/cli_helpers.cmake)
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+
+# info --json on the built-in default and on a file: the keys and the counts.
+run(0 o e info --json)
+foreach(key blue yellow orange_small orange_big unknown closed left_length_m right_length_m min_width_m max_width_m)
+  expect_contains("${o}" "\"${key}\": ")
+endforeach()
+expect_contains("${o}" "\"blue\": 82, \"yellow\": 73")
+run(0 o e info ${DATA}/tracks/eufs_sim/comp_2021.csv --json)
+expect_contains("${o}" "\"blue\": 156, \"yellow\": 156, \"orange_small\": 0, \"orange_big\": 4")
+
+# convert -> canonical -> info gives the same counts; plot writes a PNG.
+run(0 o e convert ${DATA}/tracks/track_database/fsds_competition_1_cones.csv ${WORK}/epfl.csv)
+run(0 o e info ${WORK}/epfl.csv --json)
+expect_contains("${o}" "\"blue\": 85, \"yellow\": 85")
+run(0 o e plot ${DATA}/tracks/pacsim/skidpad.yaml -o ${WORK}/skidpad.png)
+if(NOT EXISTS ${WORK}/skidpad.png)
+  message(FATAL_ERROR "plot did not write the PNG")
+endif()
+
+# Bad files: message naming the file and line on stderr, exit 2.
+file(WRITE ${WORK}/broken.csv "tag,x,y,direction,x_variance,y_variance,xy_covariance\nblue,1,oops,0,0,0,0\n")
+run(2 o e info ${WORK}/broken.csv)
+expect_contains("${e}" "broken.csv:2: column 'y': 'oops' is not a number")
+run(2 o e info ${WORK}/does_not_exist.yaml)
+expect_contains("${e}" "cannot open file")
+run(2 o e info builtin:Monza)
+# Usage errors.
+run(64 o e frobnicate)
+run(64 o e plot)
