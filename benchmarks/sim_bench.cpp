@@ -5,6 +5,10 @@
 // calls not due), the cost of one cone-detector frame on FSG19, and the
 // detector's geometry step beside a naive reference (full trig per cone and
 // camera, all-pairs occlusion with angles).
+//
+// Closed loop: a full 10-lap Trackdrive on FSG19 with the oracle driver and all
+// sensors (counter realtime_factor = simulated seconds / CPU seconds; goal
+// >= 200x), beside the same run without sensor simulation.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -19,6 +23,9 @@
 #include "fsd/sim/gnss_sim.hpp"
 #include "fsd/sim/gss_sim.hpp"
 #include "fsd/sim/imu_sim.hpp"
+#include "fsd/sim/oracle_driver.hpp"
+#include "fsd/sim/runner.hpp"
+#include "fsd/sim/scenario.hpp"
 
 namespace {
 
@@ -171,5 +178,30 @@ FSD_COMPARE("BM_ConeSightings/occlusion:0", "BM_ConeSightingsNaive/occlusion:0")
 FSD_COMPARE("BM_ConeSightings/occlusion:1", "BM_ConeSightingsNaive/occlusion:1");
 
 }  // namespace
+
+// ----------------------------------------------------------------- closed loop
+
+void BM_Trackdrive(benchmark::State& state) {
+  const bool sensors = state.range(0) != 0;
+  const auto track = fsd::io::builtin_track("FSG19");
+  fsd::sim::RunOptions opt;
+  opt.laps = 10;
+  opt.simulate_sensors = sensors;
+  const auto sc = fsd::sim::make_scenario(*track, fsd::sim::Discipline::trackdrive, opt.vehicle);
+  if (!sc) {
+    state.SkipWithError(sc.error().message().c_str());
+    return;
+  }
+  double sim_s = 0.0;
+  for (auto _ : state) {
+    fsd::sim::OracleDriver oracle(*sc->path, sc->profile, opt.vehicle);
+    const auto r = fsd::sim::run(*sc, oracle, opt);
+    if (!r.finished) state.SkipWithError("oracle did not finish");
+    sim_s += r.sim_time_s;
+    benchmark::DoNotOptimize(r.time_s);
+  }
+  state.counters["realtime_factor"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Trackdrive)->ArgName("sensors")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 FSD_BENCHMARK_MAIN();

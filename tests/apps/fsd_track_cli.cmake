@@ -30,3 +30,18 @@ run(2 o e info builtin:Monza)
 # Usage errors.
 run(64 o e frobnicate)
 run(64 o e plot)
+
+# Rules check: real layouts pass; a generated track passes; a hand-broken one fails (exit 3).
+run(0 o e check)
+expect_contains("${o}" "all track rules met")
+run(0 o e generate 11 ${WORK}/gen11.csv)
+run(0 o e check ${WORK}/gen11.csv)
+file(WRITE ${WORK}/tiny.csv "fsd_track,1\nclosed,1\nstart,0,0,0\n")
+# 4 cones per side on circles of radius 3 and 6 m: lap far too short, turn too tight.
+file(APPEND ${WORK}/tiny.csv "cone,blue,0,3,0,0,0\ncone,blue,-3,0,0,0,0\ncone,blue,0,-3,0,0,0\ncone,blue,3,0,0,0,0\n")
+file(APPEND ${WORK}/tiny.csv "cone,yellow,0,6,0,0,0\ncone,yellow,-6,0,0,0,0\ncone,yellow,0,-6,0,0,0\ncone,yellow,6,0,0,0,0\n")
+run(3 o e check ${WORK}/tiny.csv)
+# Centerline search closes the FSG19 lap.
+run(0 o e centerline --json)
+expect_contains("${o}" "\"closed\": true")
+run(64 o e generate notanumber ${WORK}/x.csv)
