@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "noise_stats.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -18,17 +20,7 @@
 namespace fsd::sim {
 namespace {
 
-struct Moments {
-  double n = 0, mean = 0, m2 = 0;
-  void add(double x) {
-    n += 1;
-    const double d = x - mean;
-    mean += d / n;
-    m2 += d * (x - mean);
-  }
-  double sd() const { return std::sqrt(m2 / (n - 1)); }
-};
-
+using fsd::testing::Moments;
 /// A world cone with the base radius of its class.
 WorldCone wc(const Eigen::Vector2d& p, ConeColor c) {
   return {p, c == ConeColor::orange_big ? kBigConeBaseRadius_m : kSmallConeBaseRadius_m, c};

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "noise_stats.hpp"
+
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -11,22 +13,8 @@
 namespace fsd::sim {
 namespace {
 
-struct Moments {
-  double n = 0, mean = 0, m2 = 0;
-  void add(double x) {
-    n += 1;
-    const double d = x - mean;
-    mean += d / n;
-    m2 += d * (x - mean);
-  }
-  double sd() const { return std::sqrt(m2 / (n - 1)); }
-};
-
-// mean within 5 standard errors of the expectation, sd within 5 %.
-void expect_noise(const Moments& m, double mean, double sigma, const char* what) {
-  EXPECT_NEAR(m.mean, mean, 5.0 * sigma / std::sqrt(m.n)) << what;
-  EXPECT_NEAR(m.sd(), sigma, 0.05 * sigma) << what;
-}
+using fsd::testing::Moments;
+using fsd::testing::expect_noise;
 
 TruthSample truth_at(double t) {
   TruthSample s;

@@ -14,6 +14,7 @@
 #include "fsd/core/angle.hpp"
 #include "fsd/core/status.hpp"
 #include "fsd/sim/sensor_readings.hpp"
+#include "fsd/sim/scheduled_sensor.hpp"
 #include "fsd/sim/sensor_schedule.hpp"
 #include "fsd/sim/sim_random.hpp"
 #include "fsd/sim/truth.hpp"
@@ -47,27 +48,14 @@ struct GnssSimOptions {
   }
 };
 
-class GnssSim {
+class GnssSim : public ScheduledSensor<GnssSim, GnssSimOptions> {
  public:
-  using Options = GnssSimOptions;
   using Reading = GnssReading;
   static constexpr std::uint64_t kSeedStream = 0x474E5353;  // "GNSS"
 
   /// Invalid options give a sensor that never fires; status() says why.
   GnssSim(Options options, std::uint64_t seed)
-      : options_(std::move(options)), schedule_(options_.schedule), rng_(derive_seed(seed, kSeedStream)) {
-    std::string why;
-    if (!options_.valid(&why)) {
-      status_ = Status(StatusCode::invalid_argument, "GnssSimOptions: " + why);
-      schedule_.disable();
-    }
-  }
-  /// Like the constructor, but invalid options are an error instead of a dead sensor.
-  static Expected<GnssSim> create(Options options, std::uint64_t seed) {
-    GnssSim s(std::move(options), seed);
-    if (!s.status().ok()) return s.status();
-    return s;
-  }
+      : ScheduledSensor(std::move(options), seed, kSeedStream, "GnssSimOptions") {}
 
   /// Call every physics step. True when a sample time has been reached (and is
   /// not in an outage): `out` is then overwritten with a reading of `truth`
@@ -97,16 +85,6 @@ class GnssSim {
     return true;
   }
 
-  const Options& options() const noexcept { return options_; }
-  const SensorSchedule& schedule() const noexcept { return schedule_; }
-  const Status& status() const noexcept { return status_; }
-  PollError last_error() const noexcept { return schedule_.last_error(); }
-
- private:
-  Options options_;
-  SensorSchedule schedule_;
-  SimRandom rng_;
-  Status status_{};
 };
 
 }  // namespace fsd::sim

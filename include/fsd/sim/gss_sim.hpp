@@ -11,6 +11,7 @@
 
 #include "fsd/core/status.hpp"
 #include "fsd/sim/sensor_readings.hpp"
+#include "fsd/sim/scheduled_sensor.hpp"
 #include "fsd/sim/sensor_schedule.hpp"
 #include "fsd/sim/sim_random.hpp"
 #include "fsd/sim/truth.hpp"
@@ -39,26 +40,14 @@ inline Eigen::Vector2d gss_velocity(const Eigen::Vector2d& v_cg_mps, double yaw_
   return {v_cg_mps.x() - yaw_rate_radps * lever_arm_m.y(), v_cg_mps.y() + yaw_rate_radps * lever_arm_m.x()};
 }
 
-class GssSim {
+class GssSim : public ScheduledSensor<GssSim, GssSimOptions> {
  public:
-  using Options = GssSimOptions;
   using Reading = GssReading;
   static constexpr std::uint64_t kSeedStream = 0x475353;  // "GSS"
 
   /// Invalid options give a sensor that never fires; status() says why.
   GssSim(Options options, std::uint64_t seed)
-      : options_(std::move(options)), schedule_(options_.schedule), rng_(derive_seed(seed, kSeedStream)) {
-    std::string why;
-    if (!options_.valid(&why)) {
-      status_ = Status(StatusCode::invalid_argument, "GssSimOptions: " + why);
-      schedule_.disable();
-    }
-  }
-  static Expected<GssSim> create(Options options, std::uint64_t seed) {
-    GssSim s(std::move(options), seed);
-    if (!s.status().ok()) return s.status();
-    return s;
-  }
+      : ScheduledSensor(std::move(options), seed, kSeedStream, "GssSimOptions") {}
 
   /// Call every physics step; true when a reading stamped with the exact sample
   /// time was written to `out` (see sensor_schedule.hpp for the timing rules).
@@ -73,16 +62,6 @@ class GssSim {
     return true;
   }
 
-  const Options& options() const noexcept { return options_; }
-  const SensorSchedule& schedule() const noexcept { return schedule_; }
-  const Status& status() const noexcept { return status_; }
-  PollError last_error() const noexcept { return schedule_.last_error(); }
-
- private:
-  Options options_;
-  SensorSchedule schedule_;
-  SimRandom rng_;
-  Status status_{};
 };
 
 }  // namespace fsd::sim

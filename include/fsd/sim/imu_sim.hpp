@@ -10,6 +10,7 @@
 
 #include "fsd/core/status.hpp"
 #include "fsd/sim/sensor_readings.hpp"
+#include "fsd/sim/scheduled_sensor.hpp"
 #include "fsd/sim/sensor_schedule.hpp"
 #include "fsd/sim/sim_random.hpp"
 #include "fsd/sim/truth.hpp"
@@ -36,26 +37,14 @@ struct ImuSimOptions {
   }
 };
 
-class ImuSim {
+class ImuSim : public ScheduledSensor<ImuSim, ImuSimOptions> {
  public:
-  using Options = ImuSimOptions;
   using Reading = ImuReading;
   static constexpr std::uint64_t kSeedStream = 0x494D55;  // "IMU"
 
   /// Invalid options give a sensor that never fires; status() says why.
   ImuSim(Options options, std::uint64_t seed)
-      : options_(std::move(options)), schedule_(options_.schedule), rng_(derive_seed(seed, kSeedStream)) {
-    std::string why;
-    if (!options_.valid(&why)) {
-      status_ = Status(StatusCode::invalid_argument, "ImuSimOptions: " + why);
-      schedule_.disable();
-    }
-  }
-  static Expected<ImuSim> create(Options options, std::uint64_t seed) {
-    ImuSim s(std::move(options), seed);
-    if (!s.status().ok()) return s.status();
-    return s;
-  }
+      : ScheduledSensor(std::move(options), seed, kSeedStream, "ImuSimOptions") {}
 
   /// Call every physics step; true when a reading stamped with the exact sample
   /// time was written to `out` (see sensor_schedule.hpp for the timing rules).
@@ -71,16 +60,6 @@ class ImuSim {
     return true;
   }
 
-  const Options& options() const noexcept { return options_; }
-  const SensorSchedule& schedule() const noexcept { return schedule_; }
-  const Status& status() const noexcept { return status_; }
-  PollError last_error() const noexcept { return schedule_.last_error(); }
-
- private:
-  Options options_;
-  SensorSchedule schedule_;
-  SimRandom rng_;
-  Status status_{};
 };
 
 }  // namespace fsd::sim
