@@ -1,0 +1,1 @@
+fsd_add_module(estimation HEADER_ONLY DEPS fsd::models)
