@@ -4,7 +4,7 @@ add_subdirectory(common)
 file(GLOB _fsd_app_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 # An app is skipped when the module it is built on was not built.
 set(_fsd_app_module_fsd-track planning)
-set(_fsd_app_module_fsd-sim sim)
+set(_fsd_app_module_fsd-sim estimation)
 set(_fsd_app_module_fsd-ebs ebs)
 set(_fsd_app_module_fsd-can can)
 set(_fsd_app_module_fsd-car mission)

@@ -11,6 +11,7 @@
 #include "fsd/io/track_io.hpp"
 #include "fsd/sim.hpp"
 #include "report.hpp"
+#include "sim_estimation.hpp"
 
 namespace {
 
@@ -19,10 +20,12 @@ constexpr int kExitOk = 0, kExitDnf = 1, kExitBadInput = 2, kExitUsage = 64;
 const char* kUsage =
     "usage: fsd-sim [--mission acceleration|skidpad|autocross|trackdrive]\n"
     "               [--track FILE|builtin:NAME|handbook|random]\n"
-    "               [--laps N] [--seed N] [--driver oracle] [--out DIR] [--quiet]\n"
+    "               [--laps N] [--seed N] [--driver oracle] [--estimator on|off] [--out DIR] [--quiet]\n"
     "Defaults: trackdrive, 10 laps, builtin:FSG19, seed 1, oracle driver, --out out.\n"
     "Acceleration and skidpad default to the handbook layouts ('handbook'); 'random'\n"
     "generates a rules-compliant closed track from --seed.\n"
+    "--estimator on (default): the vehicle EKF runs on the simulated sensors and the\n"
+    "oracle steers on its estimate; off: the oracle steers on the truth.\n"
     "Writes DIR/report.png, DIR/timeseries.csv, DIR/summary.json.\n"
     "Exit codes: 0 finished, 1 DNF, 2 bad input (nothing written), 64 usage error.\n";
 
@@ -51,7 +54,7 @@ bool write_file(const std::filesystem::path& p, const std::string& content) {
 int main(int argc, char** argv) {
   std::string mission = "trackdrive", track_arg, driver = "oracle", out_dir = "out";
   long laps = 10, seed = 1;
-  bool quiet = false, laps_given = false;
+  bool quiet = false, laps_given = false, estimator = true;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* name) -> const char* {
@@ -66,6 +69,11 @@ int main(int argc, char** argv) {
     else if (a == "--driver") driver = value("--driver");
     else if (a == "--out") out_dir = value("--out");
     else if (a == "--quiet") quiet = true;
+    else if (a == "--estimator") {
+      const std::string v = value("--estimator");
+      if (v != "on" && v != "off") return bad_input("--estimator must be on or off");
+      estimator = v == "on";
+    }
     else if (a == "--laps") {
       if (!parse_long(value("--laps"), 1, 1000, laps)) return bad_input("--laps must be an integer in [1, 1000]");
       laps_given = true;
@@ -133,13 +141,22 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "fsd-sim: %s on %s (%.0f m centerline, QSS bound %.2f s/lap), oracle driver\n",
                  mission.c_str(), track->name.c_str(), scenario->path->length_m(), scenario->profile.flying_lap_s);
   const auto t0 = std::chrono::steady_clock::now();
-  const fsd::sim::RunResult result = fsd::sim::run(*scenario, oracle, opt, progress);
+  fsd::app::EstimatingDriver<fsd::sim::OracleDriver> estimating(oracle, opt.sensors);
+  const fsd::sim::RunResult result =
+      estimator ? fsd::sim::run(*scenario, estimating, opt, progress) : fsd::sim::run(*scenario, oracle, opt, progress);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!quiet && tty) std::fprintf(stderr, "\n");
 
   fsd::app::RunInfo info{mission, track->name, driver, static_cast<unsigned long>(seed),
-                         result.sim_time_s / std::max(wall, 1e-9), wall};
+                         result.sim_time_s / std::max(wall, 1e-9), wall, {}};
+  if (estimator) info.estimation = fsd::app::estimation_summary(estimating);
   std::cout << fsd::app::results_table(result, info);
+  if (estimator) {
+    const auto& e = estimating.errors();
+    std::printf("estimator (EKF on simulated sensors, oracle steers on it): RMSE vx %.3f m/s, vy %.3f m/s, "
+                "r %.4f rad/s, position %.3f m, heading %.4f rad; NEES in 95%% bounds %.0f%%\n",
+                e.rmse_vx(), e.rmse_vy(), e.rmse_r(), e.rmse_pos(), e.rmse_yaw(), 100.0 * e.nees_in_bounds_fraction());
+  }
 
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);

@@ -42,6 +42,7 @@ std::string summary_json(const sim::Scenario& sc, const sim::RunResult& r, const
   o.add("time_s", r.time_s).add("penalised_time_s", r.penalised_time_s);
   o.add("bound_flying_lap_s", sc.profile.flying_lap_s);
   o.add("sim_time_s", r.sim_time_s).add("realtime_factor", info.realtime_factor);
+  if (!info.estimation.empty()) o.raw("estimation", info.estimation);
   if (sc.discipline == sim::Discipline::skidpad) {
     JsonObject s;
     s.add("sequence_ok", r.skidpad.sequence_ok).add("error", r.skidpad.error)

@@ -13,6 +13,7 @@ struct RunInfo {
   unsigned long seed = 0;
   double realtime_factor = 0.0;
   double wall_s = 0.0;
+  std::string estimation;  ///< JSON object with the EKF figures, empty without estimator
 };
 
 std::string summary_json(const sim::Scenario& sc, const sim::RunResult& r, const RunInfo& info);

@@ -45,3 +45,13 @@ foreach(d bad1 bad2 bad3 bad4 bad5)
     message(FATAL_ERROR "bad input still wrote ${d}")
   endif()
 endforeach()
+
+# The estimator block (on by default) and --estimator off.
+expect_contains("${s}" "\"estimation\": {\"rmse_vx_mps\": ")
+run(0 o e --laps 1 --estimator off --out ${WORK}/noest --quiet)
+file(READ ${WORK}/noest/summary.json s2)
+string(FIND "${s2}" "\"estimation\"" pos)
+if(NOT pos EQUAL -1)
+  message(FATAL_ERROR "--estimator off still reports estimation")
+endif()
+run(2 o e --estimator maybe --out ${WORK}/bad6)

@@ -50,6 +50,7 @@ struct VehicleParams {
   double max_recuperation_force_N = 1800.0;  ///< braking the motors can do
   double max_brake_force_N = 4500.0;         ///< hydraulic brakes (and EBS)
   double max_power_W = 80000.0;
+  double force_time_constant_s = 0.03;  ///< motor/brake force response (first-order lag)
 
   double wheelbase_m() const { return lf_m + lr_m; }
   /// Max steering rate implied by the lock-to-lock time.
@@ -87,6 +88,7 @@ struct VehicleParams {
     if (!nonneg(max_drive_force_N) || !nonneg(max_recuperation_force_N) || !nonneg(max_brake_force_N))
       return fail("force limits must be finite and >= 0");
     if (!pos(max_power_W)) return fail("max_power_W must be finite and > 0");
+    if (!nonneg(force_time_constant_s)) return fail("force_time_constant_s must be finite and >= 0");
     return true;
   }
 };

@@ -66,7 +66,11 @@ class OracleDriver {
 
     const double v_target = stopping_ ? 0.0 : target_speed(s_ + v * o_.speed_preview_s);
     double accel = o_.speed_gain_per_s * (v_target - v);
-    if (stopping_) accel = std::max(accel, -o_.stop_decel_mps2);
+    if (stopping_) {
+      // Ramp the braking in (jerk ~ 20 m/s^3) instead of a step.
+      stop_decel_ = std::min(o_.stop_decel_mps2, stop_decel_ + 0.2);
+      accel = std::max(accel, -stop_decel_);
+    }
     if (stopping_ && v < 0.05) accel = -o_.stop_decel_mps2;  // hold at rest
     cmd.force_N = p_.mass_kg * accel + resistance_force(p_, v);
     return cmd;
@@ -89,6 +93,7 @@ class OracleDriver {
   double s_ = 0.0;
   bool have_s_ = false;
   bool stopping_ = false;
+  double stop_decel_ = 0.0;
 };
 
 }  // namespace fsd::sim

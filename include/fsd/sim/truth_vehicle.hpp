@@ -25,6 +25,7 @@ class TruthVehicle {
     x_[kYaw] = start.yaw;
     steering_.reset();
     force_N_ = 0.0;
+    requested_N_ = 0.0;
     t_s_ = 0.0;
     xdot_.setZero();
   }
@@ -32,7 +33,11 @@ class TruthVehicle {
   /// Advances the world by dt under `cmd`.
   void step(const VehicleCommand& cmd, double dt_s) noexcept {
     const double steer = steering_.step(cmd.steer_rad, dt_s);
-    force_N_ = drivetrain_.force(cmd.force_N, x_[kVx]);
+    // Motors and brakes answer with a first-order lag, then their limits apply.
+    const double tau = params_.force_time_constant_s;
+    requested_N_ += (std::isfinite(cmd.force_N) ? cmd.force_N - requested_N_ : 0.0) *
+                    (tau > 0.0 ? std::min(1.0, dt_s / tau) : 1.0);
+    force_N_ = drivetrain_.force(requested_N_, x_[kVx]);
     const VehicleInput<double> u(steer, force_N_);
     x_ = rk4_step(model_, x_, u, dt_s);
     x_[kYaw] = wrap_angle(x_[kYaw]);
@@ -71,6 +76,7 @@ class TruthVehicle {
   VehicleState<double> x_ = VehicleState<double>::Zero();
   VehicleState<double> xdot_ = VehicleState<double>::Zero();
   double force_N_ = 0.0;
+  double requested_N_ = 0.0;  ///< lagged force request
   double t_s_ = 0.0;
 };
 
