@@ -1,15 +1,14 @@
 #include "fsd/ebs/checkup.hpp"
 
+#include "option_checks.hpp"
+
 #include <cmath>
 
 namespace fsd::ebs {
 namespace {
+using detail::fail_why;
+using detail::pos;
 
-bool pos(double v) { return std::isfinite(v) && v > 0.0; }
-bool fail_why(std::string* why, const char* msg) {
-  if (why) *why = msg;
-  return false;
-}
 constexpr std::size_t kSlotSteady = 0;
 constexpr std::size_t kSlotOther = 1;   // +circuit
 constexpr std::size_t kSlotLost = 3;    // +circuit

@@ -1,14 +1,13 @@
 #include "fsd/ebs/monitor.hpp"
 
+#include "option_checks.hpp"
+
 #include <cmath>
 
 namespace fsd::ebs {
 namespace {
-bool pos(double v) { return std::isfinite(v) && v > 0.0; }
-bool fail_why(std::string* why, const char* msg) {
-  if (why) *why = msg;
-  return false;
-}
+using detail::fail_why;
+using detail::pos;
 }  // namespace
 
 bool MonitorOptions::valid(std::string* why) const {

@@ -1,13 +1,15 @@
 #include "fsd/ebs/pneumatic_circuit.hpp"
 
+#include "option_checks.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace fsd::ebs {
 namespace {
+using detail::pos;
 
-bool pos(double v) { return std::isfinite(v) && v > 0.0; }
 bool fail(std::string* why, const char* msg) {
   if (why) *why = msg;
   return false;

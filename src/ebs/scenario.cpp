@@ -1,16 +1,15 @@
 #include "fsd/ebs/scenario.hpp"
 
+#include "option_checks.hpp"
+
 #include <algorithm>
 #include <cmath>
 
 namespace fsd::ebs {
 namespace {
+using detail::fail_why;
+using detail::pos;
 
-bool pos(double v) { return std::isfinite(v) && v > 0.0; }
-bool fail_why(std::string* why, const char* msg) {
-  if (why) *why = msg;
-  return false;
-}
 
 /// splitmix64: deterministic per-seed parameter spread.
 struct SplitMix {
