@@ -147,7 +147,7 @@ int main(int argc, char** argv) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!quiet && tty) std::fprintf(stderr, "\n");
 
-  fsd::app::RunInfo info{mission, track->name, driver, static_cast<unsigned long>(seed),
+  fsd::app::RunInfo info{mission, track->name, estimator ? driver + " on the EKF estimate" : driver, static_cast<unsigned long>(seed),
                          result.sim_time_s / std::max(wall, 1e-9), wall, {}};
   if (estimator) info.estimation = fsd::app::estimation_summary(estimating);
   std::cout << fsd::app::results_table(result, info);

@@ -124,7 +124,7 @@ bool write_report_png(const sim::Scenario& sc, const sim::RunResult& r, const Ru
     cv::drawMarker(canvas.image(), q, colors::purple, cv::MARKER_TILTED_CROSS, 22, 3);
   }
   canvas.scale_bar();
-  canvas.title(info.mission + " on " + info.track + " (" + info.driver + " driver, seed " +
+  canvas.title(info.mission + " on " + info.track + " (driver: " + info.driver + ", seed " +
                std::to_string(info.seed) + ") - " + status_text(r));
   canvas.legend({{"blue", colors::blue}, {"yellow", colors::yellow}, {"orange", colors::orange},
                  {"cone hit (x)", colors::purple}, {"start pose", colors::red}});
