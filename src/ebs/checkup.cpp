@@ -169,15 +169,7 @@ bool CheckupSequence::steady_conditions(double, const std::array<CircuitPressure
                                         CircuitId* circuit) noexcept {
   for (std::size_t c = 0; c < kNumCircuits; ++c) {
     const auto id = static_cast<CircuitId>(c);
-    FailureReason bad = FailureReason::none;
-    if (o_.tank_sensor_fitted && p[c].tank_bar < o_.tank_min_bar) bad = FailureReason::tank_pressure_low;
-    else if (o_.tank_sensor_fitted && p[c].tank_bar > o_.tank_max_bar) bad = FailureReason::tank_pressure_high;
-    else if (p[c].line_bar < o_.line_min_bar) bad = FailureReason::line_pressure_low;
-    else if (p[c].line_bar > o_.line_max_bar) bad = FailureReason::line_pressure_high;
-    else if (o_.tank_sensor_fitted && p[c].line_bar > p[c].tank_bar + o_.line_over_tank_tol_bar)
-      bad = FailureReason::sensors_inconsistent;
-    else if (check_brake && p[c].brake_bar > o_.brake_released_max_bar)
-      bad = FailureReason::brake_not_released;
+    const FailureReason bad = detail::steady_violation(o_, p[c], check_brake);
     if (bad != FailureReason::none) {
       *r = bad;
       *circuit = id;

@@ -79,14 +79,7 @@ MonitorOutput DrivingMonitor::step(double t, const SensorVoltages& v) noexcept {
       latch(t, FailureReason::sensor_out_of_range, id);  // no debounce for a dead signal
       return out_;
     }
-    FailureReason bad = FailureReason::none;
-    if (o_.tank_sensor_fitted && p[c].tank_bar < o_.tank_min_bar) bad = FailureReason::tank_pressure_low;
-    else if (o_.tank_sensor_fitted && p[c].tank_bar > o_.tank_max_bar) bad = FailureReason::tank_pressure_high;
-    else if (p[c].line_bar < o_.line_min_bar) bad = FailureReason::line_pressure_low;
-    else if (p[c].line_bar > o_.line_max_bar) bad = FailureReason::line_pressure_high;
-    else if (o_.tank_sensor_fitted && p[c].line_bar > p[c].tank_bar + o_.line_over_tank_tol_bar)
-      bad = FailureReason::sensors_inconsistent;
-    else if (p[c].brake_bar > o_.brake_released_max_bar) bad = FailureReason::brake_not_released;
+    const FailureReason bad = detail::steady_violation(o_, p[c], /*check_brake=*/true);
     if (bad == FailureReason::none) {
       violated_since_[c] = -1.0;
       continue;
