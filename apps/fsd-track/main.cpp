@@ -1,7 +1,11 @@
 // fsd-track: inspect, convert and plot track files.
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -27,6 +31,9 @@ const char* kUsage =
     "       fsd-track check [FILE]            FS track rules (exit 3 when violated)\n"
     "       fsd-track generate SEED OUT       random rules-compliant closed track\n"
     "       fsd-track centerline [FILE] [--json] [-o OUT.png]   gate-tree centerline search\n"
+    "       fsd-track plan-local [FILE] --poses POSES.csv [--range-m 20] [--fov-deg 125]\n"
+    "                 [--colour-blind] [--json]   plan on the cones seen from each pose\n"
+    "                 (POSES.csv: header with columns x,y,heading [rad]; others ignored)\n"
     "FILE is a PacSim/fssim YAML, EUFS/EPFL CSV or fsd_csv track, or builtin:NAME\n"
     "(builtin: FSG19, acceleration, skidpad). Without FILE: builtin:FSG19.\n"
     "Exit codes: 0 ok, 1 output not written, 2 bad track file, 3 rules violated or\n"
@@ -48,7 +55,125 @@ struct Args {
   std::vector<std::string> positional;
   bool json = false;
   std::string output;
+  std::string poses;           // plan-local
+  double range_m = 20.0;       // plan-local
+  double fov_deg = 125.0;      // plan-local
+  bool colour_blind = false;   // plan-local
 };
+
+struct PoseRow {
+  int line = 0;
+  fsd::Pose2d pose;
+};
+
+// Reads the x, y, heading columns (by header name) of a poses CSV; *why names the file,
+// line and problem on failure.
+bool read_poses(const std::string& path, std::vector<PoseRow>* out, std::string* why) {
+  std::ifstream in(path);
+  if (!in) {
+    *why = path + ": cannot open";
+    return false;
+  }
+  std::string line;
+  if (!std::getline(in, line)) {
+    *why = path + ": empty file (expected a header with x,y,heading)";
+    return false;
+  }
+  auto split = [](const std::string& l) {
+    std::vector<std::string> cells;
+    std::stringstream ss(l);
+    std::string c;
+    while (std::getline(ss, c, ',')) {
+      const auto a = c.find_first_not_of(" \t\r"), b = c.find_last_not_of(" \t\r");
+      cells.push_back(a == std::string::npos ? std::string() : c.substr(a, b - a + 1));
+    }
+    return cells;
+  };
+  const std::vector<std::string> header = split(line);
+  int col[3] = {-1, -1, -1};
+  const char* names[3] = {"x", "y", "heading"};
+  for (std::size_t i = 0; i < header.size(); ++i)
+    for (int k = 0; k < 3; ++k)
+      if (header[i] == names[k]) col[k] = static_cast<int>(i);
+  for (int k = 0; k < 3; ++k)
+    if (col[k] < 0) {
+      *why = path + ":1: header has no column '" + names[k] + "' (need x,y,heading)";
+      return false;
+    }
+  int n = 1;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::vector<std::string> cells = split(line);
+    double v[3];
+    for (int k = 0; k < 3; ++k) {
+      const auto c = static_cast<std::size_t>(col[k]);
+      if (c >= cells.size()) {
+        *why = path + ":" + std::to_string(n) + ": missing column '" + names[k] + "'";
+        return false;
+      }
+      char* end = nullptr;
+      v[k] = std::strtod(cells[c].c_str(), &end);
+      if (cells[c].empty() || *end != '\0' || !std::isfinite(v[k])) {
+        *why = path + ":" + std::to_string(n) + ": '" + names[k] + "' is not a finite number: '" +
+               cells[c] + "'";
+        return false;
+      }
+    }
+    out->push_back({n, fsd::Pose2d{v[0], v[1], v[2]}});
+  }
+  return true;
+}
+
+int plan_local(const fsd::Track& t, const Args& a) {
+  std::vector<PoseRow> poses;
+  std::string why;
+  if (!read_poses(a.poses, &poses, &why)) {
+    std::cerr << "fsd-track: " << why << "\n";
+    return kExitBadInput;
+  }
+  fsd::planning::LocalViewOptions view;
+  view.range_m = a.range_m;
+  view.fov_rad = fsd::deg_to_rad(a.fov_deg);
+  view.colour_blind = a.colour_blind;
+  if (!view.valid(&why)) return usage("plan-local: " + why);
+  auto planner = fsd::planning::GateTreePlanner::create();
+  if (!planner) {
+    std::cerr << "fsd-track: " << planner.error().message() << "\n";
+    return kExitFailure;
+  }
+  const std::vector<fsd::Coned> cones = fsd::planning::all_cones(t);
+  std::vector<fsd::Coned> seen;
+  int ok = 0;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const fsd::Pose2d& pose = poses[i].pose;
+    fsd::planning::select_local_view(cones, pose, view, &seen);
+    const auto t0 = std::chrono::steady_clock::now();
+    const fsd::planning::SearchResult r = planner->search(seen, fsd::Pose2d{});
+    const auto t1 = std::chrono::steady_clock::now();
+    const double us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+    ok += r.ok();
+    std::string pts = "[";
+    for (std::size_t k = 0; k < r.path.size(); ++k) {
+      const Eigen::Vector2d p = pose.transform(r.path[k].position);
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%s[%.3f, %.3f]", k ? ", " : "", p.x(), p.y());
+      pts += buf;
+    }
+    if (a.json) {
+      fsd::app::JsonObject o;
+      o.add("i", i).add("status", std::string(fsd::planning::to_string(r.outcome)))
+          .add("cones", seen.size()).raw("points", pts + "]").add("time_us", us);
+      std::cout << o.str() << "\n";
+    } else {
+      std::printf("pose %zu (line %d): %s, %zu cones in view, %zu gates, %.1f m, %.1f us\n", i,
+                  poses[i].line, std::string(fsd::planning::to_string(r.outcome)).c_str(), seen.size(),
+                  r.gate_count(), r.length_m, us);
+    }
+  }
+  if (!a.json) std::printf("%d of %zu poses gave a path\n", ok, poses.size());
+  return kExitOk;
+}
 
 int info(const fsd::Track& t, bool json) {
   using fsd::ConeColor;
@@ -165,8 +290,22 @@ int main(int argc, char** argv) {
   a.command = argv[1];
   for (int i = 2; i < argc; ++i) {
     const std::string s = argv[i];
+    auto number = [&](double* v) {  // the next argument as a finite number
+      if (++i >= argc) return false;
+      char* end = nullptr;
+      *v = std::strtod(argv[i], &end);
+      return *argv[i] != '\0' && *end == '\0' && std::isfinite(*v);
+    };
     if (s == "--json") a.json = true;
-    else if (s == "-o" || s == "--output") {
+    else if (s == "--colour-blind" || s == "--color-blind") a.colour_blind = true;
+    else if (s == "--poses") {
+      if (++i >= argc) return usage("--poses needs a file name");
+      a.poses = argv[i];
+    } else if (s == "--range-m") {
+      if (!number(&a.range_m)) return usage("--range-m needs a finite number");
+    } else if (s == "--fov-deg") {
+      if (!number(&a.fov_deg)) return usage("--fov-deg needs a finite number");
+    } else if (s == "-o" || s == "--output") {
       if (++i >= argc) return usage("-o needs a file name");
       a.output = argv[i];
     } else if (s == "-h" || s == "--help") {
@@ -180,7 +319,8 @@ int main(int argc, char** argv) {
     return kExitOk;
   }
   const bool known = a.command == "info" || a.command == "plot" || a.command == "convert" ||
-                     a.command == "check" || a.command == "generate" || a.command == "centerline";
+                     a.command == "check" || a.command == "generate" || a.command == "centerline" ||
+                     a.command == "plan-local";
   if (!known) return usage("unknown command '" + a.command + "'");
   const std::size_t max_pos = a.command == "convert" || a.command == "generate" ? 2 : 1;
   if (a.positional.size() > max_pos) return usage("too many arguments");
@@ -204,6 +344,7 @@ int main(int argc, char** argv) {
     return kExitOk;
   }
   if (a.command == "plot" && a.output.empty()) return usage("plot needs -o OUT.png");
+  if (a.command == "plan-local" && a.poses.empty()) return usage("plan-local needs --poses POSES.csv");
 
   const auto track = load(a.positional.empty() ? "" : a.positional[0]);
   if (!track) {
@@ -214,6 +355,7 @@ int main(int argc, char** argv) {
   if (a.command == "plot") return plot(*track, a.output);
   if (a.command == "check") return check(*track);
   if (a.command == "centerline") return centerline(*track, a.json, a.output);
+  if (a.command == "plan-local") return plan_local(*track, a);
   const fsd::Status s = fsd::io::write_track(*track, a.positional[1]);
   if (!s.ok()) {
     std::cerr << "fsd-track: " << s.message() << "\n";

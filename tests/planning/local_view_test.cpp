@@ -1,8 +1,9 @@
 // Local-view evaluation: the car on the true centerline every 2 m, the cones it sees
 // within 20 m / 125 deg, the planner run in the vehicle frame; a pose passes when the
-// first 10 m of the path stay inside the lane. The issue asks for the simulator's cone
-// detector here; until fsd::sim exists the detector is emulated (misses, colour flips,
-// false positives, position noise) with a fixed seed.
+// first 10 m of the path stay inside the lane. Perfect cones, true colours and
+// colour-blind; plus a quick emulated detector (misses, colour flips, false positives,
+// position noise, fixed seed) as a cheap regression check. The issue's detector figure
+// uses the simulator's cone detector along the oracle's trajectory: detector_view_test.cpp.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -39,27 +40,6 @@ std::vector<Pose2d> poses_along(const std::vector<Eigen::Vector2d>& center, doub
     out.push_back({dense[i].x(), dense[i].y(), std::atan2(d.y(), d.x())});
   }
   return out;
-}
-
-// The first `len` metres of a global-frame path (all of it when shorter: the view may
-// end earlier in tight corners) stay in the lane, checked every 0.25 m. *length gets the
-// path length.
-bool first_metres_in_lane(const std::vector<Eigen::Vector2d>& path, const Lane& lane, double len,
-                          double* length) {
-  double s = 0;
-  for (std::size_t i = 1; i < path.size(); ++i) s += (path[i] - path[i - 1]).norm();
-  *length = s;
-  s = 0;
-  for (std::size_t i = 1; i < path.size(); ++i) {
-    const Eigen::Vector2d a = path[i - 1], b = path[i];
-    const double seg = (b - a).norm();
-    for (double u = 0; u < seg; u += 0.25) {
-      if (s + u > len) return true;
-      if (!lane.contains(a + (b - a) * (u / seg))) return false;
-    }
-    s += seg;
-  }
-  return lane.contains(path.back());
 }
 
 Eval evaluate(const fsd::Track& t, const std::vector<Eigen::Vector2d>& center, bool blind,
@@ -193,8 +173,8 @@ TEST(LocalView, PerfectConesColourBlind) {
 
 TEST(LocalView, EmulatedDetectorNoise) {
   // 10 % unknown colour, 5 % swapped colour, 5 % misses, 1 false positive per frame,
-  // 5 cm position noise. (The issue asks >= 98 % with the simulator's detector; this
-  // emulation reaches ~97.8 % on EPFL + FSG19, so the floor here is 97 %.)
+  // 5 cm position noise: a regression floor (measured 97.8 % on EPFL + FSG19). The
+  // issue's >= 98 % is asserted with the simulator's detector in detector_view_test.cpp.
   const Totals t = run_all(false, Noise{0.10, 0.05, 0.05, 1, 0.05}, "emulated detector");
   EXPECT_GE(t.main(), 0.97);
   EXPECT_GE(t.eufs(), 0.88);

@@ -241,4 +241,25 @@ inline std::vector<Eigen::Vector2d> midline(const Track& t) {
   return out;
 }
 
+// The first `len` metres of a global-frame path (all of it when shorter: the view may
+// end earlier in tight corners) stay in the lane, checked every 0.25 m. *length gets the
+// path length.
+inline bool first_metres_in_lane(const std::vector<Eigen::Vector2d>& path, const Lane& lane, double len,
+                          double* length) {
+  double s = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) s += (path[i] - path[i - 1]).norm();
+  *length = s;
+  s = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Eigen::Vector2d a = path[i - 1], b = path[i];
+    const double seg = (b - a).norm();
+    for (double u = 0; u < seg; u += 0.25) {
+      if (s + u > len) return true;
+      if (!lane.contains(a + (b - a) * (u / seg))) return false;
+    }
+    s += seg;
+  }
+  return lane.contains(path.back());
+}
+
 }  // namespace fsd::planning::testing

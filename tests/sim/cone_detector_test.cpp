@@ -272,6 +272,32 @@ TEST(ConeDetectorSim, ColourConfusionAndUnknownRates) {
   EXPECT_NEAR(correct / n, 0.80, tol(0.80));
 }
 
+TEST(ConeDetectorSim, BlueYellowSwapRate) {
+  ConeDetectorSimOptions o = ideal_options();
+  o.color_swap_probability = 0.05;
+  std::vector<WorldCone> world;
+  const ConeColor classes[] = {ConeColor::blue, ConeColor::yellow, ConeColor::orange_big};
+  for (int i = 0; i < 18; ++i) world.push_back(wc(Eigen::Vector2d(4.0 + 0.5 * i, -4.0 + 0.4 * i), classes[i % 3]));
+  ConeDetectorSim det(o, world, 11);
+  ConeDetection out;
+  double blue_yellow = 0, swapped = 0;
+  for (int k = 0; k < 4000; ++k) {
+    ASSERT_TRUE(det.poll(truth_at(k / 20.0, Pose2d{}), out));
+    for (const DetectedCone& c : out.cones) {
+      const ConeColor truth = world[static_cast<std::size_t>(c.true_index)].color;
+      if (truth == ConeColor::orange_big) {
+        EXPECT_EQ(c.color, ConeColor::orange_big);  // only blue and yellow are swapped
+        continue;
+      }
+      blue_yellow += 1;
+      const ConeColor other = truth == ConeColor::blue ? ConeColor::yellow : ConeColor::blue;
+      if (c.color == other) swapped += 1;
+      else EXPECT_EQ(c.color, truth);
+    }
+  }
+  EXPECT_NEAR(swapped / blue_yellow, 0.05, 4.0 * std::sqrt(0.05 * 0.95 / blue_yellow));
+}
+
 TEST(ConeDetectorSim, MissProbabilityPerCameraAndDedup) {
   ConeDetectorSimOptions o = ideal_options();
   o.near_camera.miss_probability = 0.2;
@@ -487,6 +513,12 @@ TEST(ConeDetectorSim, InvalidOptionsNameTheField) {
          o.color_confusion_probability = 0.6;
        },
        "color_unknown_probability + color_confusion_probability"},
+      {[](ConeDetectorSimOptions& o) { o.color_swap_probability = -0.5; }, "color_swap_probability"},
+      {[](ConeDetectorSimOptions& o) {
+         o.color_unknown_probability = 0.5;
+         o.color_swap_probability = 0.6;
+       },
+       "color_unknown_probability + color_confusion_probability + color_swap_probability"},
       {[](ConeDetectorSimOptions& o) { o.false_positive_mean_per_frame = -1.0; }, "false_positive_mean_per_frame"},
       {[](ConeDetectorSimOptions& o) { o.max_false_positives_per_frame = 5000; }, "max_false_positives_per_frame"},
   };

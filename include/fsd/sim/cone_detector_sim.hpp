@@ -20,7 +20,9 @@
 //     exactly the one of the noise applied: sigma_r^2 u u^T + sigma_t^2 t t^T
 //     with u the unit ray and t its normal;
 //  4. colour: unknown with color_unknown_probability, otherwise one of the three
-//     other known classes (uniformly) with color_confusion_probability;
+//     other known classes (uniformly) with color_confusion_probability, otherwise
+//     blue and yellow swapped with color_swap_probability (the classifier's most
+//     likely confusion; orange is kept);
 //  5. false positives: Poisson(false_positive_mean_per_frame) of them (clamped
 //     to max_false_positives_per_frame), uniform over the FOV areas of the
 //     enabled cameras, random known colour (or unknown), same noise model.
@@ -132,6 +134,7 @@ struct ConeDetectorSimOptions {
   ConeCameraOptions stereo_camera = default_stereo_camera();
   double color_unknown_probability = 0.05;    ///< reported colour unknown
   double color_confusion_probability = 0.02;  ///< reported as another known class
+  double color_swap_probability = 0.0;        ///< blue reported yellow and vice versa
   double false_positive_mean_per_frame = 0.1;  ///< Poisson mean, >= 0
   unsigned max_false_positives_per_frame = 8;  ///< clamp (bounds the output size), <= 1000
   bool occlusion = false;                      ///< hide cones behind nearer cones (WorldCone::radius_m)
@@ -147,8 +150,11 @@ struct ConeDetectorSimOptions {
       return fail_with(why, "", "color_unknown_probability must be in [0, 1]");
     if (!detail::probability(color_confusion_probability))
       return fail_with(why, "", "color_confusion_probability must be in [0, 1]");
-    if (!(color_unknown_probability + color_confusion_probability <= 1.0))
-      return fail_with(why, "", "color_unknown_probability + color_confusion_probability must be <= 1");
+    if (!detail::probability(color_swap_probability))
+      return fail_with(why, "", "color_swap_probability must be in [0, 1]");
+    if (!(color_unknown_probability + color_confusion_probability + color_swap_probability <= 1.0))
+      return fail_with(why, "",
+                       "color_unknown_probability + color_confusion_probability + color_swap_probability must be <= 1");
     if (!(detail::finite_nonneg(false_positive_mean_per_frame) && false_positive_mean_per_frame <= 100.0))
       return fail_with(why, "", "false_positive_mean_per_frame must be in [0, 100]");
     if (max_false_positives_per_frame > 1000) return fail_with(why, "", "max_false_positives_per_frame must be <= 1000");
@@ -410,13 +416,18 @@ class ConeDetectorSim {
   ConeColor report_color(ConeColor truth) noexcept {
     if (truth == ConeColor::unknown) return ConeColor::unknown;
     const double pu = options_.color_unknown_probability, pc = options_.color_confusion_probability;
-    if (pu <= 0.0 && pc <= 0.0) return truth;
+    const double ps = options_.color_swap_probability;
+    if (pu <= 0.0 && pc <= 0.0 && ps <= 0.0) return truth;
     const double u = rng_.uniform();
     if (u < pu) return ConeColor::unknown;
     if (u < pu + pc) {
       const auto t = static_cast<std::uint64_t>(truth);
       const std::uint64_t k = rng_.uniform_index(3);
       return static_cast<ConeColor>(k >= t ? k + 1 : k);
+    }
+    if (u < pu + pc + ps) {
+      if (truth == ConeColor::blue) return ConeColor::yellow;
+      if (truth == ConeColor::yellow) return ConeColor::blue;
     }
     return truth;
   }

@@ -1,0 +1,245 @@
+// Hard layouts for the gate-tree search, built from their geometry: a missing cone, a
+// hairpin whose returning lane runs 2 m beside it, a slalom-like sinusoidal lane and a
+// chicane, and views where only one boundary is visible. Each is run with true colours
+// and colour-blind; a pass means the path stays between the boundaries (no crossing) and
+// reaches the far end.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <vector>
+
+#include "fsd/planning/centerline.hpp"
+#include "test_tracks.hpp"
+
+namespace {
+
+using namespace fsd;
+using namespace fsd::planning;
+using namespace fsd::planning::testing;
+constexpr double kPi = std::numbers::pi;
+
+// An open lane from a centerline: blue `half_width` to the left, yellow to the right,
+// cones every `spacing_m`.
+Track lane_from(const std::vector<Eigen::Vector2d>& center, double half_width = 1.75,
+                double spacing_m = 3.0) {
+  Track t;
+  t.closed = false;
+  const auto pts = densify(center, false, 0.05);
+  double s = 0, next = 0;
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+    if (s >= next) {
+      const Eigen::Vector2d d = (pts[i + 1] - pts[i]).normalized();
+      const Eigen::Vector2d n(-d.y(), d.x());
+      Coned l, r;
+      l.position = pts[i] + half_width * n;
+      l.color = ConeColor::blue;
+      r.position = pts[i] - half_width * n;
+      r.color = ConeColor::yellow;
+      t.add(l);
+      t.add(r);
+      next += spacing_m;
+    }
+    s += (pts[i + 1] - pts[i]).norm();
+  }
+  t.start = Pose2d{center[0].x(), center[0].y(),
+                   std::atan2(center[1].y() - center[0].y(), center[1].x() - center[0].x())};
+  return t;
+}
+
+void make_blind(Track* t) {
+  for (auto& v : t->cones)
+    for (auto& c : v) c.color = ConeColor::unknown;
+}
+
+struct Outcome {
+  bool ok = false;
+  int crossings = 0;
+  double reach_m = 0;  ///< distance of the path's end from the lane's far end
+};
+
+Outcome plan_full(const Track& t, const Eigen::Vector2d& end) {
+  auto planner = GateTreePlanner::create();
+  EXPECT_TRUE(planner);
+  const auto cones = all_cones(t);
+  const SearchResult r = planner->search(cones, t.start);
+  Outcome o;
+  o.ok = r.ok();
+  std::vector<Eigen::Vector2d> path;
+  for (const PathPoint& p : r.path) path.push_back(p.position);
+  if (path.size() >= 2) o.crossings = boundary_crossings(path, false, t);
+  o.reach_m = path.empty() ? 1e9 : (path.back() - end).norm();
+  return o;
+}
+
+// Local views (20 m, 125 deg) every 2 m along the centerline up to 12 m before its end.
+struct ViewFailures {
+  int poses = 0;
+  int no_path = 0;     ///< fewer than 3 gates in view
+  int crossings = 0;   ///< the first 10 m of the path cross (or touch) a boundary
+  int forbidden = 0;   ///< the first 10 m enter the region `forbidden` (e.g. the returning lane)
+};
+template <typename Region>
+ViewFailures local_views(const Track& t, const std::vector<Eigen::Vector2d>& center, Region forbidden) {
+  auto planner = GateTreePlanner::create();
+  const auto cones = all_cones(t);
+  const auto pts = densify(resample_polyline(center, false, 2.0), false, 2.0);
+  std::vector<Coned> seen;
+  ViewFailures f;
+  double total = 0;
+  for (std::size_t i = 1; i < pts.size(); ++i) total += (pts[i] - pts[i - 1]).norm();
+  double s = 0;
+  for (std::size_t i = 0; i + 1 < pts.size(); ++i) {
+    s += i ? (pts[i] - pts[i - 1]).norm() : 0.0;
+    if (s > total - 12.0) break;
+    const Eigen::Vector2d d = pts[i + 1] - pts[i];
+    const Pose2d pose{pts[i].x(), pts[i].y(), std::atan2(d.y(), d.x())};
+    ++f.poses;
+    const auto plan = plan_local(cones, pose, LocalViewOptions{}, *planner, &seen);
+    if (!plan || plan->outcome == SearchOutcome::too_short || plan->points.size() < 2) {
+      ++f.no_path;
+      continue;
+    }
+    std::vector<Eigen::Vector2d> first{plan->points[0]};
+    double len = 0;
+    for (std::size_t k = 1; k < plan->points.size() && len < 10.0; ++k) {
+      len += (plan->points[k] - plan->points[k - 1]).norm();
+      first.push_back(plan->points[k]);
+    }
+    f.crossings += boundary_crossings(first, false, t) > 0;
+    bool in = false;
+    for (const auto& p : densify(first, false, 0.25)) in |= forbidden(pose, p);
+    f.forbidden += in;
+  }
+  return f;
+}
+
+void expect_drivable(const std::vector<Eigen::Vector2d>& center, const char* name, double spacing_m = 3.0) {
+  for (bool blind : {false, true}) {
+    Track t = lane_from(center, 1.75, spacing_m);
+    if (blind) make_blind(&t);
+    const Outcome o = plan_full(t, center.back());
+    EXPECT_TRUE(o.ok) << name << (blind ? " colour-blind" : "");
+    EXPECT_EQ(o.crossings, 0) << name << (blind ? " colour-blind" : "");
+    EXPECT_LT(o.reach_m, 4.0) << name << (blind ? " colour-blind" : "");
+    const ViewFailures v = local_views(t, center, [](const Pose2d&, const Eigen::Vector2d&) { return false; });
+    EXPECT_EQ(v.no_path, 0) << name << (blind ? " colour-blind" : "");
+    EXPECT_EQ(v.crossings, 0) << name << (blind ? " colour-blind" : "") << " (of " << v.poses << " views)";
+  }
+}
+
+TEST(Adversarial, OneMissingConeOnAStraight) {
+  std::vector<Eigen::Vector2d> c{{0, 0}, {80, 0}};
+  for (bool blind : {false, true}) {
+    Track t = lane_from(c, 1.75, 5.0);
+    // Remove the left cone at x = 20 m.
+    auto& blue = t.cones[static_cast<std::size_t>(ConeColor::blue)];
+    const auto before = blue.size();
+    std::erase_if(blue, [](const Coned& k) { return std::abs(k.position.x() - 20.0) < 0.1; });
+    ASSERT_EQ(blue.size(), before - 1);
+    if (blind) make_blind(&t);
+    auto planner = GateTreePlanner::create();
+    const auto cones = all_cones(t);
+    const SearchResult r = planner->search(cones, t.start);
+    ASSERT_TRUE(r.ok()) << r.message;
+    EXPECT_GT(r.length_m, 50.0);
+    // The first 60 m (the last gates of an artificial lane end are end effects).
+    for (const PathPoint& p : r.path)
+      if (p.position.x() < 60.0) {
+        EXPECT_LT(std::abs(p.position.y()), 0.3) << "x = " << p.position.x();
+      }
+  }
+}
+
+TEST(Adversarial, HairpinWithTheReturningLaneTwoMetresAway) {
+  // Left U-turn: outer radius 4.5 m (the rules' 9 m minimum outside diameter), inner 1 m;
+  // the two lanes' inner (blue) boundaries are 2 m apart.
+  std::vector<Eigen::Vector2d> c;
+  const double r = 2.75;  // centerline radius
+  for (double x = 0; x < 30; x += 1) c.push_back({x, 0});
+  for (int k = 0; k <= 36; ++k) {
+    const double a = -kPi / 2 + kPi * k / 36.0;
+    c.push_back({30 + r * std::cos(a), r + r * std::sin(a)});
+  }
+  // The returning lane runs on past the start of the first one (a lane end beside the
+  // other lane would give the search an artificial U-turn between the two lane ends).
+  for (double x = 29; x >= -12; x -= 1) c.push_back({x, 2 * r});
+  for (bool blind : {false, true}) {
+    Track t = lane_from(c, 1.75, 2.0);
+    if (blind) make_blind(&t);
+    const Outcome o = plan_full(t, c.back());
+    EXPECT_TRUE(o.ok);
+    EXPECT_EQ(o.crossings, 0);
+    EXPECT_LT(o.reach_m, 4.0);
+    // Local views from the first straight: the path never jumps into the returning lane
+    // (y > 3.75 before the turn).
+    // Near the apex the 125 deg view holds fewer than 3 gates (no path) and at the end of
+    // the view the last gate may pair two outer cones (a boundary touch): both counted.
+    const ViewFailures v = local_views(t, c, [](const Pose2d& pose, const Eigen::Vector2d& p) {
+      return pose.y < 0.5 && pose.x < 28.0 && p.x() < 29.0 && p.y() > 3.75;
+    });
+    std::printf("hairpin%s: %d views, %d from the first straight into the returning lane, %d no path (apex), %d boundary touches\n",
+                blind ? " colour-blind" : "", v.poses, v.forbidden, v.no_path, v.crossings);
+    EXPECT_EQ(v.forbidden, 0);
+    EXPECT_LE(v.no_path, 2);
+    if (!blind) {
+      EXPECT_EQ(v.crossings, 0);
+    }
+  }
+}
+
+TEST(Adversarial, SlalomLikeSinusoidalLane) {
+  // Lateral amplitude 1.5 m, 20 m period (cones of a slalom 10 m apart, alternating).
+  std::vector<Eigen::Vector2d> c;
+  for (double x = 0; x <= 80; x += 0.5) c.push_back({x, 1.5 * std::sin(2 * kPi * x / 20.0)});
+  expect_drivable(c, "slalom");
+}
+
+TEST(Adversarial, Chicane) {
+  // 3.5 m sideways shift over 10 m, twice (right then left).
+  std::vector<Eigen::Vector2d> c;
+  auto shift = [](double u) { return 0.5 - 0.5 * std::cos(kPi * std::clamp(u, 0.0, 1.0)); };
+  for (double x = 0; x <= 70; x += 0.5)
+    c.push_back({x, -3.5 * shift((x - 15) / 10.0) + 3.5 * shift((x - 40) / 10.0)});
+  expect_drivable(c, "chicane");
+}
+
+TEST(Adversarial, OnlyOneBoundaryVisibleGivesAClearStatus) {
+  // A left-hand curve where the view holds only the blue boundary: no gate can be built,
+  // the search says so instead of inventing a path.
+  std::vector<Coned> blue;
+  for (int k = 0; k < 8; ++k) {
+    const double a = -kPi / 2 + 0.25 * k;
+    Coned c;
+    c.position = {8.0 * std::cos(a), 8.0 + 8.0 * std::sin(a) + 1.75};
+    c.color = ConeColor::blue;
+    blue.push_back(c);
+  }
+  auto planner = GateTreePlanner::create();
+  const SearchResult r = planner->search(blue, Pose2d{});
+  EXPECT_FALSE(r.ok());
+  EXPECT_TRUE(r.outcome == SearchOutcome::no_gate_found || r.outcome == SearchOutcome::too_short)
+      << to_string(r.outcome);
+  EXPECT_FALSE(std::string(r.message).empty());
+  EXPECT_FALSE(r.status().ok());
+}
+
+TEST(Adversarial, NoConesNanConesAndAllConesBehind) {
+  auto planner = GateTreePlanner::create();
+  std::vector<Coned> none;
+  EXPECT_EQ(planner->search(none, Pose2d{}).outcome, SearchOutcome::no_gate_found);
+  Track t = lane_from({{0, 0}, {30, 0}});
+  auto cones = all_cones(t);
+  cones[3].position.y() = std::nan("");
+  const SearchResult bad = planner->search(cones, t.start);
+  EXPECT_EQ(bad.outcome, SearchOutcome::invalid_input);
+  EXPECT_EQ(bad.bad_index, 3u);
+  // All cones behind the car: nothing ahead to plan through.
+  cones = all_cones(t);
+  const SearchResult behind = planner->search(cones, Pose2d{35.0, 0.0, 0.0});
+  EXPECT_FALSE(behind.ok());
+  EXPECT_EQ(behind.gate_count(), 0u) << to_string(behind.outcome);
+}
+
+}  // namespace

@@ -1,0 +1,184 @@
+// Local views from the simulator's cone detector along the true trajectory of the
+// oracle driver (issue: range 20 m, 125 deg FOV, 10 % unknown colour, 5 % blue/yellow
+// swapped, 5 % misses, 1 false positive per frame): a frame passes when the first 10 m
+// of the planned path stay inside the lane.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "fsd/io/track_io.hpp"
+#include "fsd/planning/centerline.hpp"
+#include "fsd/sim/cone_detector_sim.hpp"
+#include "fsd/sim/oracle_driver.hpp"
+#include "fsd/sim/runner.hpp"
+#include "fsd/sim/scenario.hpp"
+#include "fsd/sim/track_generator.hpp"
+#include "test_tracks.hpp"
+
+#ifdef FSD_HAVE_CANVAS
+#include <cstdlib>
+#include <filesystem>
+
+#include "canvas.hpp"
+#endif
+
+namespace {
+
+using namespace fsd;
+using namespace fsd::planning;
+using namespace fsd::planning::testing;
+
+/// The detector the issue describes: one 125 deg / 20 m view (the stereo camera's noise
+/// model, 0.4 m radial sigma at 20 m, growing with range squared), no second camera.
+sim::ConeDetectorSimOptions issue_detector() {
+  sim::ConeDetectorSimOptions o;
+  o.schedule.latency_s = 0.0;  // frames are evaluated at the pose they were taken from
+  o.near_camera = sim::default_stereo_camera();
+  o.near_camera.fov_rad = deg_to_rad(125.0);
+  o.near_camera.min_range_m = 0.5;
+  o.near_camera.max_range_m = 20.0;
+  o.near_camera.miss_probability = 0.05;
+  o.stereo_camera.enabled = false;
+  o.color_unknown_probability = 0.10;
+  o.color_confusion_probability = 0.0;
+  o.color_swap_probability = 0.05;
+  o.false_positive_mean_per_frame = 1.0;
+  return o;
+}
+
+/// Truth poses every 50 ms of one oracle lap (autocross).
+std::vector<sim::TruthSample> oracle_lap(const Track& track) {
+  VehicleParams vehicle;
+  auto sc = sim::make_scenario(track, sim::Discipline::autocross, vehicle);
+  EXPECT_TRUE(sc) << (sc ? std::string() : sc.error().message());
+  if (!sc) return {};
+  sim::OracleDriver oracle(*sc->path, sc->profile, vehicle);
+  sim::RunOptions opt;
+  opt.simulate_sensors = false;
+  opt.log_rate_hz = 20.0;
+  const sim::RunResult r = sim::run(*sc, oracle, opt);
+  EXPECT_TRUE(r.finished) << track.name << ": " << r.dnf_reason;
+  std::vector<sim::TruthSample> out;
+  for (const sim::LogRow& row : r.log) {
+    sim::TruthSample t;
+    t.t_s = row.t_s;
+    t.pose = Pose2d{row.x_m, row.y_m, row.yaw_rad};
+    t.velocity_mps = {row.vx_mps, row.vy_mps};
+    if (row.vx_mps > 1.0) out.push_back(t);  // moving: the car waits on the line first
+  }
+  return out;
+}
+
+// With FSD_PLANNING_FIGURES=DIR (and the apps' canvas built), the first failures of each
+// track are drawn to DIR/<track>-frame<N>.png for docs/planning.md.
+void draw_failure(const Track& track, const sim::TruthSample& t, const std::vector<Coned>& cones,
+                  const std::vector<Eigen::Vector2d>& path, int frame) {
+#ifdef FSD_HAVE_CANVAS
+  const char* dir = std::getenv("FSD_PLANNING_FIGURES");
+  if (!dir) return;
+  BoundingBox box;
+  const Eigen::Vector2d c(t.pose.x, t.pose.y);
+  box.extend(c - Eigen::Vector2d(22, 22));
+  box.extend(c + Eigen::Vector2d(22, 22));
+  app::Canvas canvas(box, 700, 40, 40);
+  canvas.grid(5.0);
+  for (const auto& cls : track.cones)
+    for (const Coned& k : cls)
+      if ((k.position - c).norm() < 30) canvas.dot(k.position, 5, app::colors::grey, false);
+  for (const Coned& k : cones) {
+    const Eigen::Vector2d g = t.pose.transform(k.position);
+    canvas.dot(g, 4, app::cone_color(k.color), true);
+  }
+  canvas.polyline(path, app::colors::red, 2);
+  canvas.arrow(c, t.pose.yaw, 3.0, app::colors::dark);
+  canvas.scale_bar();
+  canvas.title(track.name + ", frame " + std::to_string(frame) + ": path leaves the lane");
+  canvas.legend({{"true cones", app::colors::grey}, {"detections (reported colour)", app::colors::blue},
+                 {"planned path", app::colors::red}});
+  std::filesystem::create_directories(dir);
+  std::string stem = track.name;
+  for (char& ch : stem)
+    if (ch == ' ' || ch == '/') ch = '_';
+  canvas.save(std::filesystem::path(dir) / (stem + "-frame" + std::to_string(frame) + ".png"));
+#else
+  (void)track, (void)t, (void)cones, (void)path, (void)frame;
+#endif
+}
+
+struct Score {
+  int frames = 0, passed = 0;
+  std::vector<int> failures;
+};
+
+Score score_track(const Track& track, std::uint64_t seed) {
+  const std::vector<sim::TruthSample> lap = oracle_lap(track);
+  sim::ConeDetectorSim detector(issue_detector(), track, seed);
+  EXPECT_TRUE(detector.status().ok()) << detector.status().message();
+  auto planner = GateTreePlanner::create();
+  EXPECT_TRUE(planner);
+  const Lane lane(track);
+  sim::ConeDetection frame;
+  std::vector<Coned> cones;
+  Score s;
+  for (const sim::TruthSample& t : lap) {
+    if (!detector.poll(t, frame)) continue;
+    cones.clear();
+    for (const sim::DetectedCone& d : frame.cones) {
+      Coned c;
+      c.position = d.position_m;
+      c.color = d.color;
+      cones.push_back(c);
+    }
+    const SearchResult r = planner->search(cones, Pose2d{});
+    std::vector<Eigen::Vector2d> path;
+    for (const PathPoint& p : r.path) path.push_back(t.pose.transform(p.position));
+    double length = 0;
+    const bool ok = r.ok() && first_metres_in_lane(path, lane, 10.0, &length);
+    s.passed += ok;
+    if (!ok) {
+      if (s.failures.size() < 3) draw_failure(track, t, cones, path, s.frames);
+      s.failures.push_back(s.frames);
+    }
+    ++s.frames;
+  }
+  std::printf("%-28s %4d/%4d frames pass (%6.2f %%)", track.name.c_str(), s.passed, s.frames,
+              100.0 * s.passed / std::max(1, s.frames));
+  for (std::size_t k = 0; k < s.failures.size() && k < 10; ++k) std::printf(" %d", s.failures[k]);
+  std::printf("\n");
+  return s;
+}
+
+Track load(const std::string& rel) {
+  auto t = io::read_track(data_dir() + "/tracks/" + rel);
+  EXPECT_TRUE(t) << rel << ": " << (t ? std::string() : t.error().message());
+  return t ? *t : Track{};
+}
+
+TEST(DetectorView, SimulatedDetectorOnPublicAndGeneratedTracks) {
+  int frames = 0, passed = 0;
+  auto add = [&](const Score& s) {
+    frames += s.frames;
+    passed += s.passed;
+  };
+  add(score_track(load("pacsim/FSG19.yaml"), 1));
+  add(score_track(load("track_database/fsds_competition_1_cones.csv"), 2));
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    auto t = sim::generate_track(seed);
+    ASSERT_TRUE(t) << (t ? std::string() : t.error().message());
+    t->name = "generated seed " + std::to_string(seed);
+    add(score_track(*t, 100 + seed));
+  }
+  const double rate = static_cast<double>(passed) / frames;
+  std::printf("total %d/%d frames pass (%.2f %%)\n", passed, frames, 100.0 * rate);
+  EXPECT_GE(rate, 0.98);
+}
+
+TEST(DetectorView, EufsComp2021IsReportedWithAFloor) {
+  // Hairpins with ~1 m inner radius and 5 m gaps: see docs/planning.md.
+  const Score s = score_track(load("eufs_sim/comp_2021.csv"), 3);
+  EXPECT_GE(static_cast<double>(s.passed) / s.frames, 0.78);  // measured 79.9 %
+}
+
+}  // namespace
