@@ -17,12 +17,7 @@
 #include "fsd/sim/track_generator.hpp"
 #include "test_tracks.hpp"
 
-#ifdef FSD_HAVE_CANVAS
-#include <cstdlib>
-#include <filesystem>
-
-#include "canvas.hpp"
-#endif
+#include "failure_figure.hpp"
 
 namespace {
 
@@ -71,42 +66,6 @@ std::vector<sim::TruthSample> oracle_lap(const Track& track) {
   return out;
 }
 
-// With FSD_PLANNING_FIGURES=DIR (and the apps' canvas built), the first failures of each
-// track are drawn to DIR/<track>-frame<N>.png for docs/planning.md.
-void draw_failure(const Track& track, const sim::TruthSample& t, const std::vector<Coned>& cones,
-                  const std::vector<Eigen::Vector2d>& path, int frame) {
-#ifdef FSD_HAVE_CANVAS
-  const char* dir = std::getenv("FSD_PLANNING_FIGURES");
-  if (!dir) return;
-  BoundingBox box;
-  const Eigen::Vector2d c(t.pose.x, t.pose.y);
-  box.extend(c - Eigen::Vector2d(22, 22));
-  box.extend(c + Eigen::Vector2d(22, 22));
-  app::Canvas canvas(box, 700, 40, 40);
-  canvas.grid(5.0);
-  for (const auto& cls : track.cones)
-    for (const Coned& k : cls)
-      if ((k.position - c).norm() < 30) canvas.dot(k.position, 5, app::colors::grey, false);
-  for (const Coned& k : cones) {
-    const Eigen::Vector2d g = t.pose.transform(k.position);
-    canvas.dot(g, 4, app::cone_color(k.color), true);
-  }
-  canvas.polyline(path, app::colors::red, 2);
-  canvas.arrow(c, t.pose.yaw, 3.0, app::colors::dark);
-  canvas.scale_bar();
-  canvas.title(track.name + ", frame " + std::to_string(frame) + ": path leaves the lane");
-  canvas.legend({{"true cones", app::colors::grey}, {"detections (reported colour)", app::colors::blue},
-                 {"planned path", app::colors::red}});
-  std::filesystem::create_directories(dir);
-  std::string stem = track.name;
-  for (char& ch : stem)
-    if (ch == ' ' || ch == '/') ch = '_';
-  canvas.save(std::filesystem::path(dir) / (stem + "-frame" + std::to_string(frame) + ".png"));
-#else
-  (void)track, (void)t, (void)cones, (void)path, (void)frame;
-#endif
-}
-
 struct Score {
   int frames = 0, passed = 0;
   std::vector<int> failures;
@@ -138,7 +97,7 @@ Score score_track(const Track& track, std::uint64_t seed) {
     const bool ok = r.ok() && first_metres_in_lane(path, lane, 10.0, &length);
     s.passed += ok;
     if (!ok) {
-      if (s.failures.size() < 3) draw_failure(track, t, cones, path, s.frames);
+      if (s.failures.size() < 3) draw_view_failure(track, t.pose, cones, path, s.frames);
       s.failures.push_back(s.frames);
     }
     ++s.frames;

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "fsd/planning/centerline.hpp"
+#include "failure_figure.hpp"
 #include "test_tracks.hpp"
 
 namespace {
@@ -89,6 +90,7 @@ Eval evaluate(const fsd::Track& t, const std::vector<Eigen::Vector2d>& center, b
       ++e.passed;
       e.shorter += length < 10.0;
     } else {
+      if (e.failures.size() < 6) draw_view_failure(t, pose, det, path, i);
       e.failures.push_back(i);
     }
     ++i;
