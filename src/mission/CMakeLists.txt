@@ -1,0 +1,1 @@
+fsd_add_module(mission HEADER_ONLY DEPS fsd::core)
