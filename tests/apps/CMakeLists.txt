@@ -9,3 +9,8 @@ if(TARGET fsd-sim)
            -DDATA=${PROJECT_SOURCE_DIR}/data -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_sim
            -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_sim_cli.cmake)
 endif()
+if(TARGET fsd-ebs)
+  add_test(NAME app.fsd_ebs COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fsd-ebs>
+           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_ebs
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_ebs_cli.cmake)
+endif()
