@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <utility>
+
 #include <cmath>
 
 #include "alloc_counter.hpp"
@@ -12,9 +14,20 @@ namespace {
 
 constexpr double kDt = 0.00025, kPeriod = 0.001;
 
+// Named locals instead of `*create(...)` on the temporary: GCC 12 at -O3 reports a false
+// -Wdangling-pointer for the latter.
+EbsCircuit make_plant() {
+  auto c = EbsCircuit::create({}, {}, ManualValve::closed_for_autonomous, 11);
+  return std::move(*c);
+}
+DrivingMonitor make_monitor() {
+  auto m = DrivingMonitor::create({});
+  return std::move(*m);
+}
+
 struct Drive {
-  EbsCircuit plant = *EbsCircuit::create({}, {}, ManualValve::closed_for_autonomous, 11);
-  DrivingMonitor mon = *DrivingMonitor::create({});
+  EbsCircuit plant = make_plant();
+  DrivingMonitor mon = make_monitor();
   double t = 0;
   ValveCommands cmd = ValveCommands::all(true);
   Drive() {
