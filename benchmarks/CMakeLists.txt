@@ -6,6 +6,9 @@
 find_package(Ceres REQUIRED)
 set(FSD_BENCH_LIBS_models Ceres::ceres)
 set(FSD_BENCH_LIBS_sim fsd::io)
+set(FSD_BENCH_LIBS_control Ceres::ceres)
+# The perception benchmark runs cv::solvePnP, the colour detector and the renderer of fsd::vision.
+set(FSD_BENCH_LIBS_perception fsd::vision)
 
 get_property(FSD_BUILT_MODULES GLOBAL PROPERTY FSD_BUILT_MODULES)
 foreach(m IN LISTS FSD_BUILT_MODULES)

@@ -10,6 +10,7 @@
 #include <Eigen/Dense>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 
 #include "fsd/estimation.hpp"
 
@@ -17,7 +18,16 @@ namespace fe = fsd::estimation;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+// The paired timings use this thread's CPU time: the benchmark machine is
+// shared, and wall time would charge preemption to whichever side ran then.
+struct Clock {
+  using time_point = std::chrono::duration<double, std::nano>;
+  static time_point now() noexcept {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return time_point(static_cast<double>(ts.tv_sec) * 1e9 + static_cast<double>(ts.tv_nsec));
+  }
+};
 constexpr double kDt = 0.005;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 bool g_factored = false;  // dynamic baseline: textbook Joseph (false) or the same factored form as fe::Ekf
@@ -135,9 +145,9 @@ void paired(benchmark::State& state, FixedOp fixed, DynOp dynamic) {
     const auto a = Clock::now();
     for (benchmark::IterationCount i = 0; i < n; ++i) dynamic();
     const auto b = Clock::now();
-    return std::chrono::duration<double, std::nano>(b - a).count() / static_cast<double>(n);
+    return (b - a).count() / static_cast<double>(n);
   };
-  const double fixed_ns = std::chrono::duration<double, std::nano>(t1 - t0).count() / static_cast<double>(n);
+  const double fixed_ns = (t1 - t0).count() / static_cast<double>(n);
   const double dyn_ns = time_dynamic(false);
   const double dyn_same_ns = time_dynamic(true);
   state.counters["fixed_ns"] = fixed_ns;
@@ -156,7 +166,7 @@ void BM_Predict(benchmark::State& state) {
   paired(
       state,
       [&] {
-        (void)ekf.predict(fe::Discretized<fe::RigidBodyProcess>{}, kDt, Q);
+        (void)ekf.predict(fe::RigidBodyStep{}, kDt, Q);
         benchmark::DoNotOptimize(ekf.x().data());
       },
       [&] {
@@ -165,6 +175,26 @@ void BM_Predict(benchmark::State& state) {
       });
 }
 BENCHMARK(BM_Predict);
+
+// The same predict through the generic path (Discretized<RigidBodyProcess>:
+// dense Jacobian products and dense F P F'), to show what the structure buys.
+void BM_PredictGeneric(benchmark::State& state) {
+  fe::Ekf<double, 8> ekf(start_state(), start_cov());
+  DynamicEkf dyn{start_state(), start_cov()};
+  const auto Q = process_noise();
+  const Eigen::MatrixXd Qd = Q;
+  paired(
+      state,
+      [&] {
+        (void)ekf.predict(fe::Discretized<fe::RigidBodyProcess>{}, kDt, Q);
+        benchmark::DoNotOptimize(ekf.x().data());
+      },
+      [&] {
+        dyn.predict(kDt, Qd);
+        benchmark::DoNotOptimize(dyn.x.data());
+      });
+}
+BENCHMARK(BM_PredictGeneric);
 
 // ------------------------------------------------------------------ updates --
 // Each iteration restores the prior (a 72-double copy, in both versions) so
@@ -231,7 +261,7 @@ void BM_PredictPlusUpdate(benchmark::State& state) {
   paired(
       state,
       [&] {
-        (void)ekf.predict(fe::Discretized<fe::RigidBodyProcess>{}, kDt, Q);
+        (void)ekf.predict(fe::RigidBodyStep{}, kDt, Q);
         benchmark::DoNotOptimize(ekf.update(fe::ImuAccelModel{}, z, R, kInf));
       },
       [&] {
@@ -256,7 +286,7 @@ void BM_ImuCycle(benchmark::State& state) {
   paired(
       state,
       [&] {
-        (void)ekf.predict(fe::Discretized<fe::RigidBodyProcess>{}, kDt, Q);
+        (void)ekf.predict(fe::RigidBodyStep{}, kDt, Q);
         benchmark::DoNotOptimize(ekf.update(fe::ImuAccelModel{}, za, Ra, kInf));
         benchmark::DoNotOptimize(ekf.update(fe::ImuYawRateModel{}, zr, Rr, kInf));
       },

@@ -1,4 +1,10 @@
 add_executable(fsd-sim main.cpp report.cpp)
 target_link_libraries(fsd-sim PRIVATE fsd::sim fsd::estimation fsd::io fsd_app_common)
+if(TARGET fsd::slam)
+  target_link_libraries(fsd-sim PRIVATE fsd::slam)
+endif()
 fsd_warnings(fsd-sim PRIVATE)
+# The end-to-end tests (tests/apps) run several closed-loop simulations with the EKF and
+# FastSLAM; the simulation loop is compiled optimised even in Debug builds to keep them fast.
+set_source_files_properties(main.cpp PROPERTIES COMPILE_OPTIONS "-O2")
 install(TARGETS fsd-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

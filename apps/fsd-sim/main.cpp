@@ -12,6 +12,7 @@
 #include "fsd/sim.hpp"
 #include "report.hpp"
 #include "sim_estimation.hpp"
+#include "sim_slam.hpp"
 
 namespace {
 
@@ -20,12 +21,14 @@ constexpr int kExitOk = 0, kExitDnf = 1, kExitBadInput = 2, kExitUsage = 64;
 const char* kUsage =
     "usage: fsd-sim [--mission acceleration|skidpad|autocross|trackdrive]\n"
     "               [--track FILE|builtin:NAME|handbook|random]\n"
-    "               [--laps N] [--seed N] [--driver oracle] [--estimator on|off] [--out DIR] [--quiet]\n"
+    "               [--laps N] [--seed N] [--driver oracle] [--estimator on|off] [--slam on|off] [--out DIR] [--quiet]\n"
     "Defaults: trackdrive, 10 laps, builtin:FSG19, seed 1, oracle driver, --out out.\n"
     "Acceleration and skidpad default to the handbook layouts ('handbook'); 'random'\n"
     "generates a rules-compliant closed track from --seed.\n"
     "--estimator on (default): the vehicle EKF runs on the simulated sensors and the\n"
     "oracle steers on its estimate; off: the oracle steers on the truth.\n"
+    "--slam on (default for trackdrive/autocross, needs the estimator): FastSLAM maps the\n"
+    "simulated cone detections with the EKF's velocities (map frozen after lap 1).\n"
     "Writes DIR/report.png, DIR/timeseries.csv, DIR/summary.json.\n"
     "Exit codes: 0 finished, 1 DNF, 2 bad input (nothing written), 64 usage error.\n";
 
@@ -54,7 +57,7 @@ bool write_file(const std::filesystem::path& p, const std::string& content) {
 int main(int argc, char** argv) {
   std::string mission = "trackdrive", track_arg, driver = "oracle", out_dir = "out";
   long laps = 10, seed = 1;
-  bool quiet = false, laps_given = false, estimator = true;
+  bool quiet = false, laps_given = false, estimator = true, slam = true, slam_given = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* name) -> const char* {
@@ -73,6 +76,12 @@ int main(int argc, char** argv) {
       const std::string v = value("--estimator");
       if (v != "on" && v != "off") return bad_input("--estimator must be on or off");
       estimator = v == "on";
+    }
+    else if (a == "--slam") {
+      const std::string v = value("--slam");
+      if (v != "on" && v != "off") return bad_input("--slam must be on or off");
+      slam = v == "on";
+      slam_given = true;
     }
     else if (a == "--laps") {
       if (!parse_long(value("--laps"), 1, 1000, laps)) return bad_input("--laps must be an integer in [1, 1000]");
@@ -142,17 +151,42 @@ int main(int argc, char** argv) {
                  mission.c_str(), track->name.c_str(), scenario->path->length_m(), scenario->profile.flying_lap_s);
   const auto t0 = std::chrono::steady_clock::now();
   fsd::app::EstimatingDriver<fsd::sim::OracleDriver> estimating(oracle, opt.sensors);
-  const fsd::sim::RunResult result =
-      estimator ? fsd::sim::run(*scenario, estimating, opt, progress) : fsd::sim::run(*scenario, oracle, opt, progress);
+  // FastSLAM maps trackdrive/autocross (the acceleration/skidpad priors are not wired here yet).
+  const bool mapping_event = !handbook_event;
+  if (slam && slam_given && (!estimator || !mapping_event))
+    return bad_input("--slam on needs --estimator on and a trackdrive/autocross mission");
+  slam = slam && estimator && mapping_event;
+  fsd::app::SimSlamOptions slam_options;
+  slam_options.filter.particles = 60;  // as the closed-loop tests (docs/slam.md)
+  if (*discipline == fsd::sim::Discipline::trackdrive) slam_options.freeze_after_m = scenario->path->length_m() + 5.0;
+  fsd::app::SlamDriver<fsd::sim::OracleDriver> slamming(oracle, scenario->track, opt.sensors, slam_options);
+  const fsd::sim::RunResult result = slam        ? fsd::sim::run(*scenario, slamming, opt, progress)
+                                     : estimator ? fsd::sim::run(*scenario, estimating, opt, progress)
+                                                 : fsd::sim::run(*scenario, oracle, opt, progress);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!quiet && tty) std::fprintf(stderr, "\n");
 
   fsd::app::RunInfo info{mission, track->name, estimator ? driver + " on the EKF estimate" : driver, static_cast<unsigned long>(seed),
-                         result.sim_time_s / std::max(wall, 1e-9), wall, {}};
-  if (estimator) info.estimation = fsd::app::estimation_summary(estimating);
+                         result.sim_time_s / std::max(wall, 1e-9), wall, {}, {}, {}};
+  if (estimator) info.estimation = slam ? fsd::app::estimation_summary(slamming.estimator())
+                                        : fsd::app::estimation_summary(estimating);
+  if (slam) {
+    info.slam = fsd::app::slam_summary(slamming);
+    slamming.slam().for_each_best_landmark([&](const fsd::slam::Landmark& l) {
+      if (l.n_seen >= 2) info.slam_map.push_back(l.mean);
+    });
+  }
   std::cout << fsd::app::results_table(result, info);
+  if (slam) {
+    const auto& s = slamming.errors();
+    std::printf("slam (FastSLAM, %zu particles, map frozen after lap 1: %s): map RMSE %.3f m, pose error p95 %.3f m, "
+                "%zu mapped, %zu duplicates, %zu missed, %zu false\n",
+                slamming.slam().size(), s.frozen ? "yes" : "no", s.map_at_freeze.rmse_m,
+                fsd::app::SlamErrors::percentile(s.all_pose_errors(), 0.95), s.map_at_freeze.mapped,
+                s.map_at_freeze.duplicates, s.map_at_freeze.missed, s.map_at_freeze.false_cones);
+  }
   if (estimator) {
-    const auto& e = estimating.errors();
+    const auto& e = slam ? slamming.estimator().errors() : estimating.errors();
     std::printf("estimator (EKF on simulated sensors, oracle steers on it): RMSE vx %.3f m/s, vy %.3f m/s, "
                 "r %.4f rad/s, position %.3f m, heading %.4f rad; NEES in 95%% bounds %.0f%%\n",
                 e.rmse_vx(), e.rmse_vy(), e.rmse_r(), e.rmse_pos(), e.rmse_yaw(), 100.0 * e.nees_in_bounds_fraction());

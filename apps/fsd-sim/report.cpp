@@ -43,6 +43,7 @@ std::string summary_json(const sim::Scenario& sc, const sim::RunResult& r, const
   o.add("bound_flying_lap_s", sc.profile.flying_lap_s);
   o.add("sim_time_s", r.sim_time_s).add("realtime_factor", info.realtime_factor);
   if (!info.estimation.empty()) o.raw("estimation", info.estimation);
+  if (!info.slam.empty()) o.raw("slam", info.slam);
   if (sc.discipline == sim::Discipline::skidpad) {
     JsonObject s;
     s.add("sequence_ok", r.skidpad.sequence_ok).add("error", r.skidpad.error)
@@ -123,11 +124,16 @@ bool write_report_png(const sim::Scenario& sc, const sim::RunResult& r, const Ru
     const cv::Point q = canvas.px(cones[i].position);
     cv::drawMarker(canvas.image(), q, colors::purple, cv::MARKER_TILTED_CROSS, 22, 3);
   }
+  // FastSLAM's map over the true cones: a small ring per mapped cone.
+  for (const auto& m : info.slam_map) cv::circle(canvas.image(), canvas.px(m), 7, colors::red, 1, cv::LINE_AA);
   canvas.scale_bar();
   canvas.title(info.mission + " on " + info.track + " (driver: " + info.driver + ", seed " +
                std::to_string(info.seed) + ") - " + status_text(r));
-  canvas.legend({{"blue", colors::blue}, {"yellow", colors::yellow}, {"orange", colors::orange},
-                 {"cone hit (x)", colors::purple}, {"start pose", colors::red}});
+  std::vector<std::pair<std::string, cv::Scalar>> legend{{"blue", colors::blue}, {"yellow", colors::yellow},
+                                                          {"orange", colors::orange}, {"cone hit (x)", colors::purple},
+                                                          {"start pose", colors::red}};
+  if (!info.slam_map.empty()) legend.push_back({"SLAM map (o)", colors::red});
+  canvas.legend(legend);
   // Speed scale, top right of the track area.
   cv::Mat& img = canvas.image();
   const int x0 = img.cols - 330, y0 = 62;

@@ -2,6 +2,9 @@
 // fsd-sim outputs: report.png, timeseries.csv, summary.json.
 #include <filesystem>
 #include <string>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "fsd/sim/runner.hpp"
 #include "fsd/sim/scenario.hpp"
@@ -14,6 +17,8 @@ struct RunInfo {
   double realtime_factor = 0.0;
   double wall_s = 0.0;
   std::string estimation;  ///< JSON object with the EKF figures, empty without estimator
+  std::string slam;        ///< JSON object with the FastSLAM figures, empty without --slam
+  std::vector<Eigen::Vector2d> slam_map;  ///< FastSLAM's final map (best particle), drawn over the true cones
 };
 
 std::string summary_json(const sim::Scenario& sc, const sim::RunResult& r, const RunInfo& info);

@@ -14,3 +14,9 @@ if(TARGET fsd-ebs)
            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_ebs
            -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_ebs_cli.cmake)
 endif()
+if(TARGET fsd-can)
+  add_test(NAME app.fsd_can COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fsd-can>
+           -DDATA=${PROJECT_SOURCE_DIR}/data -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_can
+           -DCORPUS=${PROJECT_SOURCE_DIR}/tests/can/corpus
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_can_cli.cmake)
+endif()

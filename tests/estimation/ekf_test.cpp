@@ -149,3 +149,51 @@ TEST(EstimationEkf, JosephFormKeepsCovariancePsdWithTinyNoise) {
     ASSERT_EQ((ekf.P() - ekf.P().transpose()).cwiseAbs().maxCoeff(), 0.0);
   }
 }
+
+namespace {
+/// z = x[0..M) of a 4-state filter, dense Jacobian (no kFirstState).
+template <int M>
+struct FirstStates {
+  static constexpr int kDim = M;
+  Eigen::Matrix<double, M, 1> operator()(const Eigen::Vector4d& x) const { return x.head<M>(); }
+  void jacobian(const Eigen::Vector4d&, Eigen::Matrix<double, M, 4>& H) const {
+    H.setZero();
+    for (int i = 0; i < M; ++i) H(i, i) = 1.0;
+  }
+};
+
+template <int M>
+void expect_non_pd_rejected(const Eigen::Matrix<double, M, M>& R, const char* what) {
+  const Eigen::Vector4d x0(1, 2, 3, 4);
+  const Eigen::Matrix4d P0 = Eigen::Matrix4d::Identity();
+  fe::Ekf<double, 4> ekf(x0, P0);
+  const auto r = ekf.update(FirstStates<M>{}, Eigen::Matrix<double, M, 1>::Zero(), R, kInf);
+  EXPECT_EQ(r.status, fe::UpdateStatus::rejected_invalid) << what;
+  EXPECT_STREQ(r.reason, "innovation covariance is not positive definite") << what;
+  EXPECT_EQ(ekf.x(), x0) << what;
+  EXPECT_EQ(ekf.P(), P0) << what;
+}
+}  // namespace
+
+TEST(EstimationEkf, IndefiniteInnovationCovarianceRejectedForEverySize) {
+  // S = I + R: the closed-form 1x1 and 2x2 inverses and the Cholesky (3x3)
+  // must all see an indefinite S, including one with a positive S(0, 0).
+  expect_non_pd_rejected<1>(Eigen::Matrix<double, 1, 1>(-1.0), "1x1 S = 0");
+  Eigen::Matrix2d R2 = Eigen::Vector2d(1.0, -3.0).asDiagonal();
+  expect_non_pd_rejected<2>(R2, "2x2 S = diag(2, -2)");
+  R2 << 0.0, 1.5, 1.5, 0.0;  // S = [[1, 1.5], [1.5, 1]], det < 0
+  expect_non_pd_rejected<2>(R2, "2x2 S with det < 0");
+  Eigen::Matrix3d R3 = Eigen::Vector3d(1.0, 1.0, -2.0).asDiagonal();
+  expect_non_pd_rejected<3>(R3, "3x3 S = diag(2, 2, -1)");
+  // A positive definite 3x3 S goes through (same as the 2x2 path's answer on
+  // the first two states when the third is uncorrelated).
+  fe::Ekf<double, 4> a(Eigen::Vector4d(1, 2, 3, 4), Eigen::Matrix4d::Identity());
+  fe::Ekf<double, 4> b = a;
+  const auto ra = a.update(FirstStates<3>{}, Eigen::Vector3d(0, 0, 3), Eigen::Matrix3d::Identity(), kInf);
+  const auto rb = b.update(FirstStates<2>{}, Eigen::Vector2d(0, 0), Eigen::Matrix2d::Identity(), kInf);
+  ASSERT_TRUE(ra.accepted());
+  ASSERT_TRUE(rb.accepted());
+  EXPECT_NEAR(ra.nis, rb.nis, 1e-12);
+  EXPECT_LE((a.x().head<2>() - b.x().head<2>()).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_NEAR(ra.nis, 0.5 + 2.0, 1e-12);  // (1 + 4) / 2 from x, y; 0 from the third
+}

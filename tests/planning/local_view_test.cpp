@@ -10,6 +10,7 @@
 #include <random>
 
 #include "fsd/planning/centerline.hpp"
+#include "fsd/sim/track_generator.hpp"
 #include "failure_figure.hpp"
 #include "test_tracks.hpp"
 
@@ -125,12 +126,19 @@ const std::vector<Case>& cases() {
     fsd::Track eufs = read_eufs(d + "eufs_sim/comp_2021.csv");
     v.push_back({"EUFS comp_2021", eufs, midline(eufs)});
     for (Case& k : v) orient_centerline(&k.center, k.track);
+    // Generated tracks carry their true centerline (fsd::sim's generator).
+    for (std::uint64_t seed = 0; seed < 10; ++seed) {
+      auto g = fsd::sim::generate_track(seed);
+      if (!g) continue;  // TrackFilesParseAsExpected counts them
+      v.push_back({"generated", *g, centerline_points(*g)});
+    }
     return v;
   }();
   return c;
 }
 
 TEST(LocalView, TrackFilesParseAsExpected) {
+  EXPECT_EQ(cases().size(), 13u);  // 3 public layouts + 10 generated tracks
   for (const Case& c : cases()) {
     EXPECT_GT(c.track.count(ConeColor::blue), 50u) << c.name;
     EXPECT_GT(c.track.count(ConeColor::yellow), 50u) << c.name;
@@ -141,35 +149,50 @@ TEST(LocalView, TrackFilesParseAsExpected) {
   }
 }
 
-// EPFL and FSG19 carry the thresholds. EUFS comp_2021 (hairpins with a ~1 m inner
+// EPFL and FSG19 carry the thresholds, and so do the generated tracks with true
+// colours. Colour-blind, the generated tracks (staggered left/right cones: two cones of one
+// side make as good a gate as a cross pair) and EUFS comp_2021 (hairpins with a ~1 m inner
 // radius, 5 m gaps in 1.7 m cone spacing, the continuation often outside the 125 deg view)
-// is reported with regression floors only: see docs/planning.md.
+// are below them and carry regression floors: see docs/planning.md.
 struct Totals {
-  int passed = 0, poses = 0, eufs_passed = 0, eufs_poses = 0;
+  int passed = 0, poses = 0, eufs_passed = 0, eufs_poses = 0, gen_passed = 0, gen_poses = 0;
   double main() const { return static_cast<double>(passed) / poses; }
   double eufs() const { return static_cast<double>(eufs_passed) / eufs_poses; }
+  double generated() const { return static_cast<double>(gen_passed) / gen_poses; }
 };
 Totals run_all(bool blind, const Noise& n, const char* what) {
   Totals t;
+  Eval generated;
   for (const Case& c : cases()) {
     const Eval e = evaluate(c.track, c.center, blind, n);
-    report((std::string(c.name) + " " + what).c_str(), e);
+    if (std::string(c.name) == "generated") {
+      generated.poses += e.poses;
+      generated.passed += e.passed;
+      generated.shorter += e.shorter;
+      for (int f : e.failures) generated.failures.push_back(f);
+    } else {
+      report((std::string(c.name) + " " + what).c_str(), e);
+    }
     const bool eufs = std::string(c.name).rfind("EUFS", 0) == 0;
-    (eufs ? t.eufs_passed : t.passed) += e.passed;
-    (eufs ? t.eufs_poses : t.poses) += e.poses;
+    const bool gen = std::string(c.name) == "generated";
+    (eufs ? t.eufs_passed : gen ? t.gen_passed : t.passed) += e.passed;
+    (eufs ? t.eufs_poses : gen ? t.gen_poses : t.poses) += e.poses;
   }
+  report((std::string("10 generated tracks ") + what).c_str(), generated);
   return t;
 }
 
 TEST(LocalView, PerfectConesTrueColours) {
   const Totals t = run_all(false, {}, "colours");
   EXPECT_EQ(t.passed, t.poses);
+  EXPECT_EQ(t.gen_passed, t.gen_poses);
   EXPECT_GE(t.eufs(), 0.90);
 }
 
 TEST(LocalView, PerfectConesColourBlind) {
   const Totals t = run_all(true, {}, "colour-blind");
   EXPECT_GE(t.main(), 0.996);
+  EXPECT_GE(t.generated(), 0.96);  // measured 96.47 %: below the 99.6 % (open)
   EXPECT_GE(t.eufs(), 0.84);
 }
 
@@ -179,6 +202,7 @@ TEST(LocalView, EmulatedDetectorNoise) {
   // issue's >= 98 % is asserted with the simulator's detector in detector_view_test.cpp.
   const Totals t = run_all(false, Noise{0.10, 0.05, 0.05, 1, 0.05}, "emulated detector");
   EXPECT_GE(t.main(), 0.97);
+  EXPECT_GE(t.generated(), 0.98);  // measured 99.15 %
   EXPECT_GE(t.eufs(), 0.88);
 }
 

@@ -81,11 +81,42 @@ struct Discretized {
   }
 };
 
-/// Whether every coefficient is finite (NaN and Inf fail).
+/// Whether every coefficient is finite (NaN and Inf fail): x * 0 is 0 for a
+/// finite x and NaN otherwise, so one vectorised sum decides (Eigen's
+/// allFinite() is an out-of-line compare per coefficient).
 template <typename Derived>
 bool all_finite(const Eigen::MatrixBase<Derived>& m) noexcept {
-  return m.allFinite();
+  using T = typename Derived::Scalar;
+  return (m.array() * T(0)).sum() == T(0);
 }
+
+namespace detail {
+/// Inverse of a small symmetric matrix S, false unless S is positive definite.
+/// M = 1 and M = 2 (every measurement of the vehicle EKF) are closed form, a
+/// 2x2 is positive definite iff s00 > 0 and det > 0; larger M use Cholesky.
+template <typename T, int M>
+bool invert_spd(const Eigen::Matrix<T, M, M>& S, Eigen::Matrix<T, M, M>& Sinv) noexcept {
+  if constexpr (M == 1) {
+    if (!(S(0, 0) > T(0))) return false;
+    Sinv(0, 0) = T(1) / S(0, 0);
+    return true;
+  } else if constexpr (M == 2) {
+    const T det = S(0, 0) * S(1, 1) - S(0, 1) * S(1, 0);
+    if (!(S(0, 0) > T(0)) || !(det > T(0))) return false;
+    const T inv = T(1) / det;
+    Sinv(0, 0) = S(1, 1) * inv;
+    Sinv(1, 1) = S(0, 0) * inv;
+    Sinv(0, 1) = Sinv(1, 0) = -S(0, 1) * inv;
+    return true;
+  } else {
+    const Eigen::LLT<Eigen::Matrix<T, M, M>> llt(S);
+    if (llt.info() != Eigen::Success) return false;
+    Sinv = llt.solve(Eigen::Matrix<T, M, M>::Identity());
+    Sinv = T(0.5) * (Sinv + Sinv.transpose());
+    return true;
+  }
+}
+}  // namespace detail
 
 template <typename T, int N>
 class Ekf {
@@ -126,7 +157,11 @@ class Ekf {
     Covariance F;
     const State x_new = model.step(x_, dt, F);
     Covariance P_new;
-    P_new.noalias() = F * P_ * F.transpose();
+    if constexpr (requires { Model::propagate_covariance(F, P_, P_new); }) {
+      Model::propagate_covariance(F, P_, P_new);  // the model knows F's sparsity
+    } else {
+      P_new.noalias() = F * P_ * F.transpose();
+    }
     P_new += Q;
     if (!all_finite(x_new) || !all_finite(P_new)) return false;
     x_ = x_new;
@@ -150,8 +185,20 @@ class Ekf {
     if (!all_finite(R)) return reject(res, UpdateStatus::rejected_invalid, "measurement covariance is not finite");
     if ((R - R.transpose()).cwiseAbs().maxCoeff() > T(1e-9) * (T(1) + R.cwiseAbs().maxCoeff()))
       return reject(res, UpdateStatus::rejected_invalid, "measurement covariance is not symmetric");
+    // A selection model (z = x[I..I+M), H = [0 I 0]) reads P H' and H P H'
+    // as blocks of P instead of multiplying by H.
+    constexpr bool kSelection = requires { Model::kFirstState; };
     Eigen::Matrix<T, M, N> H;
-    h.jacobian(x_, H);
+    Eigen::Matrix<T, N, M> PHt;
+    Eigen::Matrix<T, M, M> S;
+    if constexpr (kSelection) {
+      PHt = P_.template middleCols<M>(Model::kFirstState);
+      S = P_.template block<M, M>(Model::kFirstState, Model::kFirstState);
+    } else {
+      h.jacobian(x_, H);
+      PHt.noalias() = P_ * H.transpose();
+      S.noalias() = H * PHt;
+    }
     const Eigen::Matrix<T, M, 1> zhat = h(x_);
     Eigen::Matrix<T, M, 1> y;
     if constexpr (requires { h.residual(z, zhat); }) {
@@ -159,32 +206,35 @@ class Ekf {
     } else {
       y = z - zhat;
     }
-    const Eigen::Matrix<T, N, M> PHt = P_ * H.transpose();
-    Eigen::Matrix<T, M, M> S = H * PHt;
     S += R;
     S = T(0.5) * (S + S.transpose());
     if (!all_finite(y) || !all_finite(S))
       return reject(res, UpdateStatus::rejected_invalid, "innovation is not finite");
-    const Eigen::LLT<Eigen::Matrix<T, M, M>> llt(S);
-    if (llt.info() != Eigen::Success)
+    Eigen::Matrix<T, M, M> Sinv;
+    if (!detail::invert_spd(S, Sinv))
       return reject(res, UpdateStatus::rejected_invalid, "innovation covariance is not positive definite");
-    const Eigen::Matrix<T, M, 1> Sinv_y = llt.solve(y);
-    res.nis = y.dot(Sinv_y);
+    res.nis = y.dot(Sinv * y);
     if (!(res.nis >= T(0))) return reject(res, UpdateStatus::rejected_invalid, "NIS is not finite");
     if (res.nis > gate) return reject(res, UpdateStatus::rejected_gate, "NIS above the chi-square gate");
-    // K = P H' S^-1  (S symmetric: K' = S^-1 H P).
-    const Eigen::Matrix<T, N, M> K = llt.solve(PHt.transpose()).transpose();
+    Eigen::Matrix<T, N, M> K;
+    K.noalias() = PHt * Sinv;  // K = P H' S^-1
     const State x_new = x_ + K * y;
     // Joseph form in product order without forming the N x N matrix I - K H:
-    //   A = (I - K H) P = P - K (P H')',   A (I - K H)' = A - (A H') K',
-    // O(N^2 M) instead of O(N^3); no term relies on K being optimal.
+    //   A = (I - K H) P = P - K (P H')',
+    //   A (I - K H)' + K R K' = A - (A H' - K R) K',
+    // two rank-M updates, O(N^2 M) instead of O(N^3); no term relies on K
+    // being optimal. For a selection H, A H' is a block of A.
     Covariance A = P_;
     A.noalias() -= K * PHt.transpose();
-    const Eigen::Matrix<T, N, M> AHt = A * H.transpose();
+    Eigen::Matrix<T, N, M> D;
+    if constexpr (kSelection) {
+      D = A.template middleCols<M>(Model::kFirstState);
+    } else {
+      D.noalias() = A * H.transpose();
+    }
+    D.noalias() -= K * R;
     Covariance P_new = A;
-    P_new.noalias() -= AHt * K.transpose();
-    const Eigen::Matrix<T, N, M> KR = K * R;
-    P_new.noalias() += KR * K.transpose();
+    P_new.noalias() -= D * K.transpose();
     if (!all_finite(x_new) || !all_finite(P_new))
       return reject(res, UpdateStatus::rejected_invalid, "update produced a non-finite state");
     x_ = x_new;

@@ -30,6 +30,7 @@
 #include "fsd/core/status.hpp"
 #include "fsd/estimation/chi_square.hpp"
 #include "fsd/estimation/ekf.hpp"
+#include "fsd/estimation/rigid_body_step.hpp"
 #include "fsd/estimation/sensor_health.hpp"
 #include "fsd/estimation/sensor_samples.hpp"
 #include "fsd/estimation/update_result.hpp"
@@ -373,7 +374,7 @@ class VehicleEkf {
                                                        options_.kinematic_relaxation_s}};
         (void)c.ekf.predict(f, h, Q);
       } else {
-        (void)c.ekf.predict(Discretized<RigidBodyProcess>{}, h, Q);
+        (void)c.ekf.predict(RigidBodyStep{}, h, Q);  // = Discretized<RigidBodyProcess>, structured
       }
       c.ekf.mutable_x()[kRbYaw] = wrap_angle(c.ekf.x()[kRbYaw]);
     }

@@ -97,6 +97,7 @@ namespace detail {
 template <int I, int M>
 struct DirectMeasurement {
   static constexpr int kDim = M;
+  static constexpr int kFirstState = I;  ///< H is a selection: Ekf::update reads blocks of P
   template <typename S>
   Eigen::Matrix<S, M, 1> operator()(const RigidBodyState<S>& x) const {
     return x.template segment<M>(I);

@@ -1,0 +1,238 @@
+// fsd-can: inspect DBC files, decode candump logs and encode frames (what cantools users expect).
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "fsd/can/candump.hpp"
+#include "fsd/can/codec.hpp"
+#include "fsd/can/dbc.hpp"
+#include "json_writer.hpp"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitBadInput = 2;  // unreadable or malformed DBC/log, bad signal values
+constexpr int kExitUsage = 64;
+
+const char* kUsage =
+    "usage: fsd-can info FILE.dbc [--json]          messages: id, name, length, signal count\n"
+    "       fsd-can decode FILE.dbc LOG             each frame of a candump log as physical values\n"
+    "       fsd-can encode FILE.dbc MESSAGE NAME=VALUE ... [--interface IF]\n"
+    "                                               one candump line (VALUE: number or value name)\n"
+    "Errors name file:line:column on stderr. Exit codes: 0 ok, 2 bad input, 64 usage error.\n";
+
+int usage(const std::string& why) {
+  std::cerr << "fsd-can: " << why << "\n" << kUsage;
+  return kExitUsage;
+}
+
+bool load_dbc(const std::string& path, fsd::can::Database* db) {
+  auto r = fsd::can::read_dbc_file(path);
+  if (!r) {
+    std::cerr << r.error().message() << "\n";
+    return false;
+  }
+  for (const fsd::can::TextError& w : r->warnings)
+    std::cerr << path << ":" << w.line << ":" << w.column << ": warning: " << w.message << "\n";
+  *db = std::move(*r);
+  return true;
+}
+
+std::string hex_id(const fsd::can::Message& m) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, m.extended ? "0x%08X" : "0x%03X", static_cast<unsigned>(m.id));
+  return buf;
+}
+
+int info(const std::string& path, bool json) {
+  fsd::can::Database db;
+  if (!load_dbc(path, &db)) return kExitBadInput;
+  if (json) {
+    std::string list;
+    for (const auto& m : db.messages) {
+      fsd::app::JsonObject o;
+      o.add("id", static_cast<unsigned long>(m.id)).add("name", m.name)
+          .add("length", static_cast<int>(m.length)).add("signals", static_cast<unsigned long>(m.signals.size()));
+      list += (list.empty() ? "" : ", ") + o.str();
+    }
+    std::cout << fsd::app::JsonObject().raw("messages", "[" + list + "]").str() << "\n";
+    return kExitOk;
+  }
+  std::size_t signals = 0;
+  for (const auto& m : db.messages) signals += m.signals.size();
+  std::cout << path << ": " << db.messages.size() << " messages, " << signals << " signals, "
+            << db.nodes.size() << " nodes\n";
+  char line[160];
+  std::snprintf(line, sizeof line, "  %-11s %-28s %6s %7s  %s\n", "id", "name", "length", "signals", "flags");
+  std::cout << line;
+  for (const auto& m : db.messages) {
+    std::string flags = m.extended ? "extended" : "standard";
+    if (m.fd) flags += " fd";
+    if (m.is_multiplexed()) flags += " multiplexed";
+    std::snprintf(line, sizeof line, "  %-11s %-28s %6d %7zu  %s\n", hex_id(m).c_str(), m.name.c_str(),
+                  m.length, m.signals.size(), flags.c_str());
+    std::cout << line;
+  }
+  return kExitOk;
+}
+
+// Decimals enough to show one step of the signal's factor (0.01 -> 2), at most 9.
+std::string format_value(const fsd::can::Signal& s, double v) {
+  char buf[64];
+  if (s.value_type != fsd::can::ValueType::integer) {
+    std::snprintf(buf, sizeof buf, "%.9g", v);
+    return buf;
+  }
+  int decimals = 0;
+  double f = std::abs(s.factor);
+  while (decimals < 9 && std::abs(f - std::round(f)) > 1e-9 * std::max(1.0, f)) {
+    f *= 10.0;
+    ++decimals;
+  }
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+int decode(const std::string& dbc_path, const std::string& log_path) {
+  fsd::can::Database db;
+  if (!load_dbc(dbc_path, &db)) return kExitBadInput;
+  std::ifstream in(log_path, std::ios::binary);
+  if (!in) {
+    std::cerr << log_path << ": cannot open file\n";
+    return kExitBadInput;
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const fsd::can::CandumpLog log = fsd::can::parse_candump(ss.str());
+  bool bad = !log.errors.empty();
+  for (const auto& e : log.errors) std::cerr << e.to_string(log_path) << "\n";
+  std::vector<fsd::can::SignalValue> values;
+  for (std::size_t k = 0; k < log.records.size(); ++k) {
+    const fsd::can::LogRecord& r = log.records[k];
+    std::string head;
+    if (r.has_timestamp) {
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "(%lld.%06lld) ", static_cast<long long>(r.time_ns / 1000000000),
+                    static_cast<long long>((r.time_ns % 1000000000) / 1000));
+      head = buf;
+    }
+    head += std::string(r.interface_name()) + " ";
+    const fsd::can::Message* m = db.find_message(r.frame.id, r.frame.extended);
+    if (!m) {
+      char buf[16];
+      std::snprintf(buf, sizeof buf, r.frame.extended ? "%08X" : "%03X", static_cast<unsigned>(r.frame.id));
+      std::cout << head << buf << " (unknown id)\n";
+      continue;
+    }
+    const fsd::Status st = fsd::can::decode_message(*m, r.frame, &values);
+    if (!st.ok()) {
+      std::cerr << log_path << ":" << log.record_lines[k] << ":1: frame of " << m->name << " has "
+                << int(r.frame.length) << " bytes, the message needs " << int(m->length) << "\n";
+      bad = true;
+      continue;
+    }
+    std::string out = head + m->name + ":";
+    for (const auto& v : values) {
+      const fsd::can::Signal& s = m->signals[static_cast<std::size_t>(v.signal)];
+      out += " " + s.name + "=";
+      const std::string_view name = fsd::can::value_name(s, v.raw);
+      if (!name.empty()) out += std::string(name) + "(" + format_value(s, v.physical) + ")";
+      else out += format_value(s, v.physical) + (s.unit.empty() ? "" : " " + s.unit);
+    }
+    std::cout << out << "\n";
+  }
+  return bad ? kExitBadInput : kExitOk;
+}
+
+int encode(const std::string& dbc_path, const std::string& message, const std::vector<std::string>& assignments,
+           const std::string& interface) {
+  fsd::can::Database db;
+  if (!load_dbc(dbc_path, &db)) return kExitBadInput;
+  const fsd::can::Message* m = db.find_message(message);
+  if (!m) {
+    std::cerr << "fsd-can: " << dbc_path << " has no message '" << message << "'\n";
+    return kExitBadInput;
+  }
+  std::vector<std::string> names;
+  std::vector<fsd::can::NamedValue> values;
+  names.reserve(assignments.size());
+  for (const std::string& a : assignments) {
+    const auto eq = a.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      std::cerr << "fsd-can: expected NAME=VALUE, got '" << a << "'\n";
+      return kExitBadInput;
+    }
+    names.push_back(a.substr(0, eq));
+    const std::string text = a.substr(eq + 1);
+    const fsd::can::Signal* s = m->find_signal(names.back());
+    if (!s) {
+      std::cerr << "fsd-can: message " << m->name << " has no signal '" << names.back() << "'\n";
+      return kExitBadInput;
+    }
+    double v = 0.0;
+    const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (r.ec != std::errc() || r.ptr != text.data() + text.size()) {
+      bool found = false;  // a value-table name gives its raw value
+      for (const auto& [raw, name] : s->values)
+        if (name == text) {
+          v = static_cast<double>(raw) * s->factor + s->offset;
+          found = true;
+        }
+      if (!found) {
+        std::cerr << "fsd-can: " << names.back() << ": '" << text << "' is neither a number nor a value name\n";
+        return kExitBadInput;
+      }
+    }
+    values.push_back({{}, v});
+  }
+  for (std::size_t k = 0; k < values.size(); ++k) values[k].name = names[k];
+  auto f = fsd::can::encode_message(*m, values);
+  if (!f) {
+    std::cerr << "fsd-can: " << f.error().message() << "\n";
+    return kExitBadInput;
+  }
+  fsd::can::LogRecord rec;
+  rec.frame = *f;
+  if (!rec.set_interface(interface)) return usage("interface name longer than 16 characters");
+  std::cout << fsd::can::format_candump_line(rec) << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty()) return usage("missing command");
+  const std::string cmd = args[0];
+  std::vector<std::string> pos;
+  bool json = false;
+  std::string interface = "can0";
+  for (std::size_t i = 1; i < args.size(); ++i) {
+    if (args[i] == "--json") json = true;
+    else if (args[i] == "--interface" && i + 1 < args.size()) interface = args[++i];
+    else if (args[i].rfind("--", 0) == 0) return usage("unknown option '" + args[i] + "'");
+    else pos.push_back(args[i]);
+  }
+  if (cmd == "info") {
+    if (pos.size() != 1) return usage("info needs FILE.dbc");
+    return info(pos[0], json);
+  }
+  if (cmd == "decode") {
+    if (pos.size() != 2) return usage("decode needs FILE.dbc and LOG");
+    return decode(pos[0], pos[1]);
+  }
+  if (cmd == "encode") {
+    if (pos.size() < 2) return usage("encode needs FILE.dbc and MESSAGE");
+    return encode(pos[0], pos[1], std::vector<std::string>(pos.begin() + 2, pos.end()), interface);
+  }
+  if (cmd == "-h" || cmd == "--help" || cmd == "help") {
+    std::cout << kUsage;
+    return kExitOk;
+  }
+  return usage("unknown command '" + cmd + "'");
+}

@@ -1,0 +1,859 @@
+#pragma once
+// FastSLAM 1.0 on cones (paper, "Localization and Mapping"; Montemerlo et al.,
+// "FastSLAM", 2002). Every particle holds a 2D pose and a map of cones, each
+// cone a 2D EKF (landmark.hpp). One cycle:
+//  predict(dt, v_x, v_y, r): integrate the estimator's velocities with
+//      sampled noise (a different sample per particle);
+//  update(observations): per particle, transform each observed cone into the
+//      world with the particle's pose, associate it by the Mahalanobis
+//      likelihood with the summed covariance Sigma = P_cone + R_obs (only cones
+//      within association_radius_m of the car; a random choice among the most
+//      likely, or maximum likelihood), update the cone's EKF or insert a new
+//      cone, then count the mapped cones in sensor range that were not seen
+//      (n_n, deleted when n_s / (n_s + n_n) < min_quality). The particle's weight
+//      is multiplied, in log space, by the paper's total-weight equation
+//        w_{n+1} = w_n * w_no^i * w_or^j * w_nc^k * prod w_m * prod w_p
+//      with w_m = N(z - z_hat; 0, Sigma). Low-variance resampling when
+//      n_eff < resample_threshold * N, then ~20 % of the particles are
+//      re-spread for exploration.
+//  update_gnss(pose): w_p per axis (x, y, yaw) when a GNSS pose is valid.
+// Modes: mapping (autocross, lap 1), localisation (freeze_map(): Monte Carlo
+// localisation against the frozen map of the best particle, with a kidnap
+// alarm and a global pose search), and the acceleration / skidpad priors
+// (prior_maps.hpp; every particle carries its own lane width in acceleration).
+//
+// Templated on the map storage: FastSlam uses the shared copy-on-write map
+// (shared_cone_map.hpp), NaiveFastSlam the per-particle vectors (benchmark
+// baseline). Hot paths are noexcept and, after construction, allocation-free
+// as long as the map pools were reserved large enough (see reserve_map()).
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <numbers>
+#include <span>
+#include <type_traits>
+#include <string>
+#include <vector>
+
+#include "fsd/core/angle.hpp"
+#include "fsd/core/cone.hpp"
+#include "fsd/core/pose2.hpp"
+#include "fsd/core/status.hpp"
+#include "fsd/slam/fast_slam_options.hpp"
+#include "fsd/slam/landmark.hpp"
+#include "fsd/slam/naive_cone_map.hpp"
+#include "fsd/slam/prior_maps.hpp"
+#include "fsd/slam/resampling.hpp"
+#include "fsd/slam/shared_cone_map.hpp"
+#include "fsd/slam/slam_random.hpp"
+
+namespace fsd::slam {
+
+enum class SlamMode : unsigned char { mapping, localisation, acceleration_prior, skidpad_prior };
+
+constexpr const char* to_string(SlamMode m) noexcept {
+  switch (m) {
+    case SlamMode::mapping: return "mapping";
+    case SlamMode::localisation: return "localisation";
+    case SlamMode::acceleration_prior: return "acceleration_prior";
+    case SlamMode::skidpad_prior: return "skidpad_prior";
+  }
+  return "invalid";
+}
+
+/// Outcome of one update (allocation-free: no message strings).
+struct SlamUpdateResult {
+  StatusCode status = StatusCode::ok;
+  std::size_t observations_used = 0;
+  std::size_t invalid_observations = 0;  ///< non-finite, too uncertain, too far, or beyond the buffer
+  std::size_t matched = 0;               ///< of the best particle
+  std::size_t new_cones = 0;             ///< of the best particle
+  double match_fraction = 1.0;           ///< matched / used, best particle
+  double n_eff = 0.0;                    ///< before resampling
+  bool resampled = false;
+  bool weights_reset = false;  ///< degenerate weights (all zero / NaN): reset to uniform
+  bool kidnap_alarm = false;
+  bool relocalised = false;
+};
+
+/// Weighted mean pose over the particles (circular mean of the yaw).
+struct PoseEstimate {
+  Pose2d pose{};
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  ///< (x, y, yaw)
+};
+
+template <typename Map>
+class BasicFastSlam {
+ public:
+  using Handle = typename Map::Handle;
+  static constexpr std::size_t kMaxObservations = 128;
+  static constexpr std::uint32_t kNoAssociation = 0xFFFFFFFFu;
+
+  struct Particle {
+    Pose2d pose{};
+    double lane_width_m = 0.0;  ///< acceleration prior: this particle's width hypothesis
+    Handle map = Map::kNull;
+  };
+
+  explicit BasicFastSlam(const FastSlamOptions& options = {}) : o_(options), map_(options.cell_size_m), rng_(options.seed) {
+    std::string why;
+    if (!o_.valid(&why)) {
+      status_ = Status(StatusCode::invalid_argument, "FastSlamOptions: " + why);
+      o_ = FastSlamOptions{};
+      o_.particles = 1;
+    }
+    const std::size_t n = o_.particles;
+    particles_.resize(n);
+    next_.resize(n);
+    log_w_.assign(n, 0.0);
+    w_.assign(n, 1.0 / static_cast<double>(n));
+    parents_.resize(n);
+    matched_.resize(n);
+    assoc_.assign(n * kMaxObservations, kNoAssociation);
+    used_.resize(n);
+    obs_.reserve(kMaxObservations);
+    reloc_cones_.reserve(2048);
+    reserve_map(512);
+  }
+  ~BasicFastSlam() {
+    for (auto& p : particles_) map_.release(p.map);
+  }
+  BasicFastSlam(const BasicFastSlam&) = delete;
+  BasicFastSlam& operator=(const BasicFastSlam&) = delete;
+
+  /// Options were valid (otherwise the filter runs with defaults and one particle).
+  const Status& status() const noexcept { return status_; }
+  const FastSlamOptions& options() const noexcept { return o_; }
+  SlamMode mode() const noexcept { return mode_; }
+  std::size_t size() const noexcept { return particles_.size(); }
+  const Particle& particle(std::size_t i) const noexcept { return particles_[i]; }
+  std::span<const double> weights() const noexcept { return w_; }
+  Map& map_store() noexcept { return map_; }
+  const Map& map_store() const noexcept { return map_; }
+
+  /// Pool space for about `cones_per_map` cones (shared: nodes for the
+  /// particles' private paths; naive: 2N vectors of that capacity).
+  void reserve_map(std::size_t cones_per_map) {
+    const std::size_t n = particles_.size();
+    if constexpr (std::is_same_v<Map, SharedConeMap>) {
+      map_.reserve(8 * n + 4 * cones_per_map + 256, 24 * n + 2 * cones_per_map + 256);
+    } else {
+      map_.reserve(2 * n + 2, cones_per_map);
+    }
+  }
+
+  /// Mapping mode from `start` (particles spread by the sigmas), empty maps.
+  Status reset(const Pose2d& start, double position_sigma_m = 0.0, double yaw_sigma_rad = 0.0) {
+    if (!finite_pose(start) || !(position_sigma_m >= 0.0) || !(yaw_sigma_rad >= 0.0) || !std::isfinite(position_sigma_m) ||
+        !std::isfinite(yaw_sigma_rad))
+      return {StatusCode::invalid_argument, "reset: start pose and sigmas must be finite, sigmas >= 0"};
+    clear_particles();
+    spread(start, position_sigma_m, yaw_sigma_rad);
+    mode_ = SlamMode::mapping;
+    return {};
+  }
+
+  /// Seeds every particle with the same map (one shared copy): a prior or a
+  /// stored map; `sigma_m` is the cone standard deviation.
+  Status seed_map(std::span<const Coned> cones, double sigma_m) {
+    if (!(std::isfinite(sigma_m) && sigma_m > 0.0)) return {StatusCode::invalid_argument, "seed_map: sigma_m must be > 0"};
+    Handle h = map_.empty();
+    for (const Coned& c : cones) {
+      if (!c.position.allFinite()) continue;
+      Landmark l;
+      l.mean = c.position;
+      l.covariance = Eigen::Matrix2d::Identity() * sigma_m * sigma_m;
+      l.n_seen = 1;
+      l.tag = kSeededTag | static_cast<std::uint32_t>(&c - cones.data());
+      l.belief.add(c.color, 1.0f);
+      (void)map_.insert(h, l);
+    }
+    for (auto& p : particles_) {
+      map_.release(p.map);
+      p.map = map_.share(h);
+    }
+    map_.release(h);
+    return {};
+  }
+
+  /// Acceleration: each particle draws a lane width in [width_min, width_max]
+  /// (default a margin around the 3-5 m of public layouts, so 3 and 5 are not edges)
+  /// and a start pose around `start_guess` (start frame: x along the lane).
+  Status start_acceleration(const Pose2d& start_guess, double position_sigma_m, double yaw_sigma_rad,
+                            double width_min_m = 2.5, double width_max_m = 5.5) {
+    if (!finite_pose(start_guess) || !(width_min_m > 0.0) || !(width_max_m >= width_min_m) || !std::isfinite(width_max_m) ||
+        !(position_sigma_m >= 0.0) || !(yaw_sigma_rad >= 0.0))
+      return {StatusCode::invalid_argument, "start_acceleration: need finite pose, 0 < width_min <= width_max"};
+    clear_particles();
+    spread(start_guess, position_sigma_m, yaw_sigma_rad);
+    const std::size_t n = particles_.size();
+    for (std::size_t i = 0; i < n; ++i)  // stratified widths: every hypothesis is covered
+      particles_[i].lane_width_m = width_min_m + (width_max_m - width_min_m) * (static_cast<double>(i) + rng_.uniform()) / static_cast<double>(n);
+    mode_ = SlamMode::acceleration_prior;
+    return {};
+  }
+
+  /// Skidpad: the handbook circles are the map; the pose is known from the start.
+  Status start_skidpad(const Pose2d& start, double position_sigma_m = 0.05, double yaw_sigma_rad = 0.01,
+                       const SkidpadGeometry& g = {}) {
+    if (!finite_pose(start) || !(position_sigma_m >= 0.0) || !(yaw_sigma_rad >= 0.0))
+      return {StatusCode::invalid_argument, "start_skidpad: need a finite pose and sigmas >= 0"};
+    clear_particles();
+    spread(start, position_sigma_m, yaw_sigma_rad);
+    skidpad_ = g;
+    mode_ = SlamMode::skidpad_prior;
+    return {};
+  }
+
+  /// The mission's signal after lap 1: every particle takes the best
+  /// particle's map (O(1) each with the shared map) and the filter continues
+  /// as Monte Carlo localisation.
+  void freeze_map() {
+    const Handle best = map_.share(particles_[best_].map);
+    for (auto& p : particles_) {
+      map_.release(p.map);
+      p.map = map_.share(best);
+    }
+    map_.release(best);
+    mode_ = SlamMode::localisation;
+    bad_updates_ = 0;
+  }
+
+  /// Integrates the estimator's vehicle-frame velocities over dt with noise.
+  StatusCode predict(double dt_s, double vx_mps, double vy_mps, double yaw_rate_radps) noexcept {
+    if (!(std::isfinite(dt_s) && dt_s >= 0.0 && dt_s < 10.0) || !std::isfinite(vx_mps) || !std::isfinite(vy_mps) ||
+        !std::isfinite(yaw_rate_radps))
+      return StatusCode::invalid_argument;
+    if (dt_s == 0.0) return StatusCode::ok;
+    const double sq = std::sqrt(dt_s);
+    const double speed = std::hypot(vx_mps, vy_mps);
+    const double sp = (o_.position_noise_m_per_sqrt_s + o_.position_noise_per_speed_per_sqrt_s * speed) * sq;
+    const double sy = (o_.yaw_noise_rad_per_sqrt_s + o_.yaw_noise_per_yaw_rate_per_sqrt_s * std::abs(yaw_rate_radps)) * sq;
+    const double sw = o_.lane_width_noise_m_per_sqrt_s * sq;
+    for (auto& p : particles_) {
+      // Constant twist over dt (midpoint heading), then the sampled noise.
+      const double dyaw = yaw_rate_radps * dt_s;
+      const double ym = p.pose.yaw + 0.5 * dyaw;
+      const double c = std::cos(ym), s = std::sin(ym);
+      p.pose.x += (c * vx_mps - s * vy_mps) * dt_s + rng_.normal(sp);
+      p.pose.y += (s * vx_mps + c * vy_mps) * dt_s + rng_.normal(sp);
+      p.pose.yaw = wrap_angle(p.pose.yaw + dyaw + rng_.normal(sy));
+      if (mode_ == SlamMode::acceleration_prior) p.lane_width_m = std::max(0.5, p.lane_width_m + rng_.normal(sw));
+    }
+    return StatusCode::ok;
+  }
+
+  /// w_p: GNSS pose weights per axis (Gaussian, the receiver's sigmas).
+  StatusCode update_gnss(const Pose2d& measured, double sigma_xy_m, double sigma_yaw_rad) noexcept {
+    if (!finite_pose(measured) || !(sigma_xy_m > 0.0) || !(sigma_yaw_rad > 0.0) || !std::isfinite(sigma_xy_m) ||
+        !std::isfinite(sigma_yaw_rad))
+      return StatusCode::invalid_argument;
+    for (std::size_t i = 0; i < particles_.size(); ++i) {
+      const Pose2d& p = particles_[i].pose;
+      log_w_[i] += log_gauss1(p.x - measured.x, sigma_xy_m) + log_gauss1(p.y - measured.y, sigma_xy_m) +
+                   log_gauss1(angle_diff(p.yaw, measured.yaw), sigma_yaw_rad);
+    }
+    return StatusCode::ok;
+  }
+
+  /// One observation step (cones in the vehicle frame, taken at the pose the
+  /// last predict() reached).
+  SlamUpdateResult update(std::span<const ConeObservation> observations) noexcept {
+    SlamUpdateResult r;
+    ++stamp_;
+    prepare_observations(observations, r);
+    const std::size_t n = particles_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      double lw = 0.0;
+      switch (mode_) {
+        case SlamMode::mapping: lw = update_mapping(particles_[i], i); break;
+        case SlamMode::localisation: lw = update_localisation(particles_[i], i); break;
+        case SlamMode::acceleration_prior:
+        case SlamMode::skidpad_prior: lw = update_prior(particles_[i], i); break;
+      }
+      log_w_[i] += lw;
+    }
+    finish_update(r);
+    return r;
+  }
+
+  /// For each input observation of the last update (index < kMaxObservations):
+  /// the tag of the cone the best particle associated it with (its own new
+  /// tag when it created a cone, kNoAssociation when it was invalid or
+  /// unexplained in localisation).
+  std::span<const std::uint32_t> best_associations() const noexcept {
+    return best_assoc_;
+  }
+  /// Tag a cone created from input observation j in update number `update` gets.
+  static std::uint32_t birth_tag(std::uint32_t update, std::size_t j) noexcept {
+    return update * static_cast<std::uint32_t>(kMaxObservations) + static_cast<std::uint32_t>(j);
+  }
+  std::uint32_t update_count() const noexcept { return stamp_; }
+
+  /// Injects non-finite weights (tests of the degenerate-weight path).
+  void debug_set_log_weight(std::size_t i, double lw) noexcept { log_w_[i] = lw; }
+
+  // ---- outputs ----
+  std::size_t best_index() const noexcept { return best_; }
+  const Pose2d& best_pose() const noexcept { return particles_[best_].pose; }
+  Handle best_map() const noexcept { return particles_[best_].map; }
+  std::size_t best_map_size() const noexcept { return map_.size(particles_[best_].map); }
+  double last_n_eff() const noexcept { return last_n_eff_; }
+
+  PoseEstimate mean_pose() const noexcept {
+    PoseEstimate e;
+    double sx = 0, sy = 0, sc = 0, ss = 0;
+    for (std::size_t i = 0; i < particles_.size(); ++i) {
+      const Pose2d& p = particles_[i].pose;
+      sx += w_[i] * p.x;
+      sy += w_[i] * p.y;
+      sc += w_[i] * std::cos(p.yaw);
+      ss += w_[i] * std::sin(p.yaw);
+    }
+    e.pose = Pose2d{sx, sy, std::atan2(ss, sc)};
+    for (std::size_t i = 0; i < particles_.size(); ++i) {
+      const Pose2d& p = particles_[i].pose;
+      const Eigen::Vector3d d(p.x - sx, p.y - sy, angle_diff(p.yaw, e.pose.yaw));
+      e.covariance += w_[i] * d * d.transpose();
+    }
+    return e;
+  }
+  /// Weighted mean of the acceleration lane width hypotheses.
+  double lane_width_m() const noexcept {
+    double s = 0.0;
+    for (std::size_t i = 0; i < particles_.size(); ++i) s += w_[i] * particles_[i].lane_width_m;
+    return s;
+  }
+  /// Calls f(const Landmark&) for every cone of the best particle's map.
+  template <typename F>
+  void for_each_best_landmark(F&& f) const {
+    map_.for_each(particles_[best_].map, [&](LandmarkId, const Landmark& l) { f(l); });
+  }
+  /// The best particle's map as cones (allocates: for outputs, not the hot loop).
+  void copy_best_map(std::vector<Coned>& out, int min_seen = 2) const {
+    out.clear();
+    for_each_best_landmark([&](const Landmark& l) {
+      if (l.n_seen >= min_seen) out.push_back(l.to_cone());
+    });
+  }
+
+ private:
+  struct Obs {
+    Eigen::Vector2d z;  // vehicle frame
+    Eigen::Matrix2d R;  // vehicle frame, floored
+    ConeColor color;
+    double range;
+    std::size_t input;  // index in the caller's span
+  };
+  struct Candidate {
+    LandmarkId id;
+    double log_lik;
+    Eigen::Vector2d nu;
+    Eigen::Matrix2d S_inv;
+  };
+  static constexpr std::size_t kMaxCandidates = 16;
+
+  static bool finite_pose(const Pose2d& p) noexcept {
+    return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw);
+  }
+  static double log_gauss1(double d, double sigma) noexcept {
+    return -0.5 * d * d / (sigma * sigma) - std::log(sigma) - 0.5 * std::log(2.0 * std::numbers::pi);
+  }
+
+  void clear_particles() noexcept {
+    for (auto& p : particles_) {
+      map_.release(p.map);
+      p = Particle{};
+    }
+    std::fill(log_w_.begin(), log_w_.end(), 0.0);
+    std::fill(w_.begin(), w_.end(), 1.0 / static_cast<double>(particles_.size()));
+    best_ = 0;
+    bad_updates_ = 0;
+  }
+  void spread(const Pose2d& c, double sp, double sy) noexcept {
+    for (std::size_t i = 0; i < particles_.size(); ++i) {
+      // Particle 0 sits on the given pose, so a zero-noise filter is exact.
+      const bool centre = i == 0;
+      particles_[i].pose = Pose2d{c.x + (centre ? 0.0 : rng_.normal(sp)), c.y + (centre ? 0.0 : rng_.normal(sp)),
+                                  wrap_angle(c.yaw + (centre ? 0.0 : rng_.normal(sy)))};
+    }
+  }
+
+  void prepare_observations(std::span<const ConeObservation> in, SlamUpdateResult& r) noexcept {
+    obs_.clear();
+    const double floor = o_.min_variance_m2;
+    const double max_var = o_.max_observation_sigma_m * o_.max_observation_sigma_m;
+    for (const auto& c : in) {
+      const bool finite = c.position_m.allFinite() && c.covariance_m2.allFinite();
+      const double range = finite ? c.position_m.norm() : 0.0;
+      const Eigen::Matrix2d R = finite ? Eigen::Matrix2d(0.5 * (c.covariance_m2 + c.covariance_m2.transpose())) : Eigen::Matrix2d::Zero();
+      const bool psd = finite && R(0, 0) >= 0.0 && R(1, 1) >= 0.0 && R.determinant() >= -1e-12;
+      if (!psd || R.trace() > 2.0 * max_var || range > o_.observation_max_range_m ||
+          static_cast<std::size_t>(&c - in.data()) >= kMaxObservations) {
+        ++r.invalid_observations;
+        continue;
+      }
+      obs_.push_back(Obs{c.position_m, R + Eigen::Matrix2d::Identity() * floor, c.color, range,
+                         static_cast<std::size_t>(&c - in.data())});
+    }
+    r.observations_used = obs_.size();
+  }
+
+  /// The sensor region (annular sector sensor_min/max_range_m x sensor_fov_rad)
+  /// of one particle pose: the trigonometry is done once per particle, the
+  /// test per cone is a rotation and two comparisons (|bearing| <= fov/2 as
+  /// cos(bearing) >= cos(fov/2), no atan2), and lo/hi bound the sector so the
+  /// map queries visit only the cells it can touch.
+  struct SensorRegion {
+    double x, y, c, s, min2, max2, cos_half;
+    bool all_bearings;
+    Eigen::Vector2d lo, hi;
+
+    bool contains(const Eigen::Vector2d& w) const noexcept {
+      const double dx = w.x() - x, dy = w.y() - y;
+      const double vx = c * dx + s * dy, vy = -s * dx + c * dy;
+      const double d2 = vx * vx + vy * vy;
+      if (!(d2 >= min2 && d2 <= max2)) return false;
+      return all_bearings || vx >= std::sqrt(d2) * cos_half;
+    }
+  };
+  SensorRegion sensor_region(const Pose2d& p) const noexcept {
+    SensorRegion r;
+    const double rmin = o_.sensor_min_range_m, rmax = o_.sensor_max_range_m, h = 0.5 * o_.sensor_fov_rad;
+    r.x = p.x;
+    r.y = p.y;
+    r.c = std::cos(p.yaw);
+    r.s = std::sin(p.yaw);
+    r.min2 = rmin * rmin;
+    r.max2 = rmax * rmax;
+    r.cos_half = std::cos(h);
+    r.all_bearings = h >= std::numbers::pi;
+    const Eigen::Vector2d car(p.x, p.y);
+    if (r.all_bearings || !std::isfinite(p.yaw)) {
+      r.lo = car - Eigen::Vector2d::Constant(rmax);
+      r.hi = car + Eigen::Vector2d::Constant(rmax);
+      return r;
+    }
+    // A linear function on the sector peaks at a corner or on the outer arc
+    // where the arc crosses an axis direction (bearing of the axis <= h).
+    const double ch = r.cos_half, sh = std::sin(h);
+    const Eigen::Vector2d right(r.c * ch + r.s * sh, r.s * ch - r.c * sh);  // yaw - h
+    const Eigen::Vector2d left(r.c * ch - r.s * sh, r.s * ch + r.c * sh);   // yaw + h
+    r.lo = r.hi = car + rmin * right;
+    auto add = [&](const Eigen::Vector2d& q) {
+      r.lo = r.lo.cwiseMin(q);
+      r.hi = r.hi.cwiseMax(q);
+    };
+    add(car + rmax * right);
+    add(car + rmin * left);
+    add(car + rmax * left);
+    if (r.c >= ch) add(car + Eigen::Vector2d(rmax, 0.0));
+    if (-r.c >= ch) add(car - Eigen::Vector2d(rmax, 0.0));
+    if (r.s >= ch) add(car + Eigen::Vector2d(0.0, rmax));
+    if (-r.s >= ch) add(car - Eigen::Vector2d(0.0, rmax));
+    // Margin for the rounding of contains() at the border.
+    const Eigen::Vector2d eps = Eigen::Vector2d::Constant(1e-6 * (1.0 + rmax));
+    r.lo -= eps;
+    r.hi += eps;
+    return r;
+  }
+
+  /// Gathers gated candidates for one world observation; returns their count.
+  std::size_t gather(const Particle& p, const Eigen::Vector2d& zw, const Eigen::Matrix2d& Rw,
+                     std::array<Candidate, kMaxCandidates>& cand) const noexcept {
+    std::size_t nc = 0;
+    const Eigen::Vector2d g = Eigen::Vector2d::Constant(o_.gate_distance_m);
+    const Eigen::Vector2d car(p.pose.x, p.pose.y);
+    const double r2 = o_.association_radius_m * o_.association_radius_m;
+    map_.for_each_in_box(p.map, zw - g, zw + g, [&](LandmarkId id, const Landmark& l) {
+      if ((l.mean - car).squaredNorm() > r2 || nc >= kMaxCandidates) return;
+      const Eigen::Vector2d nu = zw - l.mean;
+      const Eigen::Matrix2d S = l.covariance + Rw;
+      const double det = S.determinant();
+      if (!(det > 0.0) || !std::isfinite(det)) return;
+      const Eigen::Matrix2d S_inv = S.inverse();
+      const double d2 = nu.dot(S_inv * nu);
+      if (!(d2 <= o_.gate_chi2)) return;
+      // Paper eq. (mahalanobis-weight): w_m = exp(-d^2 / 2) / (2 pi sqrt(det Sigma)).
+      cand[nc++] = Candidate{id, -0.5 * d2 - std::log(2.0 * std::numbers::pi) - 0.5 * std::log(det), nu, S_inv};
+    });
+    return nc;
+  }
+
+  std::size_t choose(const std::array<Candidate, kMaxCandidates>& cand, std::size_t nc, bool ml) noexcept {
+    std::size_t best = 0;
+    for (std::size_t k = 1; k < nc; ++k)
+      if (cand[k].log_lik > cand[best].log_lik) best = k;
+    if (ml || nc == 1) return best;
+    // Random choice among the most likely, proportional to the likelihood.
+    const double cut = cand[best].log_lik - 0.5 * o_.ambiguity_chi2;
+    double total = 0.0;
+    for (std::size_t k = 0; k < nc; ++k)
+      if (cand[k].log_lik >= cut) total += std::exp(cand[k].log_lik - cand[best].log_lik);
+    double u = rng_.uniform() * total;
+    for (std::size_t k = 0; k < nc; ++k) {
+      if (cand[k].log_lik < cut) continue;
+      u -= std::exp(cand[k].log_lik - cand[best].log_lik);
+      if (u <= 0.0) return k;
+    }
+    return best;
+  }
+
+  double update_mapping(Particle& p, std::size_t i) noexcept {
+    double lw = 0.0;
+    std::size_t matched = 0;
+    const double c = std::cos(p.pose.yaw), s = std::sin(p.pose.yaw);
+    Eigen::Matrix2d rot;
+    rot << c, -s, s, c;
+    // Pose2d::transform with the trigonometry done once per particle.
+    const auto to_world = [c, s, &p](const Eigen::Vector2d& z) {
+      return Eigen::Vector2d(c * z.x() - s * z.y() + p.pose.x, s * z.x() + c * z.y() + p.pose.y);
+    };
+    const double log_w_nc = std::log(o_.w_nc), log_w_or = std::log(o_.w_or), log_w_no = std::log(o_.w_no);
+    const double floor2 = o_.landmark_min_sigma_m * o_.landmark_min_sigma_m;
+    const SensorRegion region = sensor_region(p.pose);
+    std::array<Candidate, kMaxCandidates> cand;
+    std::uint32_t* assoc = assoc_.data() + i * kMaxObservations;
+    std::fill(assoc, assoc + kMaxObservations, kNoAssociation);
+    for (const Obs& ob : obs_) {
+      const Eigen::Vector2d zw = to_world(ob.z);
+      const Eigen::Matrix2d Rw = rot * ob.R * rot.transpose();
+      const std::size_t nc = gather(p, zw, Rw, cand);
+      if (nc == 0) {
+        Landmark l;
+        l.mean = zw;
+        l.covariance = Rw;
+        l.n_seen = 1;
+        l.last_seen_update = stamp_;
+        l.tag = birth_tag(stamp_, ob.input);
+        assoc[ob.input] = l.tag;
+        if (ob.color != ConeColor::unknown) l.belief.add(ob.color);
+        (void)map_.insert(p.map, l);  // a full cell drops the cone (still weighted as new)
+        lw += log_w_nc;
+        continue;
+      }
+      const Candidate& k = cand[choose(cand, nc, o_.association == AssociationMode::maximum_likelihood)];
+      lw += k.log_lik;
+      ++matched;
+      Landmark* l = map_.mutate(p.map, k.id);
+      if (!l) continue;
+      assoc[ob.input] = l->tag;
+      if (!region.contains(l->mean)) lw += log_w_or;
+      // Landmark EKF with H = I in the world frame: K = P S^-1.
+      const Eigen::Matrix2d K = l->covariance * k.S_inv;
+      l->mean += K * k.nu;
+      Eigen::Matrix2d P = (Eigen::Matrix2d::Identity() - K) * l->covariance;
+      P = 0.5 * (P + P.transpose());
+      P(0, 0) = std::max(P(0, 0), floor2);
+      P(1, 1) = std::max(P(1, 1), floor2);
+      l->covariance = P;
+      if (l->n_seen < 0xFFFF) ++l->n_seen;
+      l->last_seen_update = stamp_;
+      if (ob.color != ConeColor::unknown) l->belief.add(ob.color);
+      const Eigen::Vector2d merged_at = l->mean;
+      const std::uint32_t keep_tag = l->tag;
+      (void)map_.rehome(p.map, k.id);
+      // Two landmarks both "most likely" for one observation and closer than
+      // merge_distance_m are one cone mapped twice (the random choice would
+      // keep feeding both): drop the other one. Found again by tag, as the
+      // update above may have moved slots.
+      for (std::size_t c = 0; c < nc; ++c) {
+        if (&cand[c] == &k || cand[c].log_lik < k.log_lik - 0.5 * o_.ambiguity_chi2 - o_.gate_chi2) continue;
+        erase_duplicate(p, merged_at, keep_tag);
+        break;
+      }
+    }
+    // Negative evidence: cones in sensor range this particle did not see.
+    const std::uint32_t stamp = stamp_;
+    const bool del = o_.delete_low_quality;
+    const double minq = o_.min_quality;
+    map_.edit_box(
+        p.map, region.lo, region.hi,
+        [&](const Landmark& l) { return l.last_seen_update != stamp && region.contains(l.mean); },
+        [&](Landmark& l) {
+          if (l.n_missed < 0xFFFF) ++l.n_missed;
+          lw += log_w_no;
+          return !(del && l.quality() < minq);
+        });
+    matched_[i] = matched;
+    used_[i] = obs_.size();
+    return lw;
+  }
+
+  void erase_duplicate(Particle& p, const Eigen::Vector2d& at, std::uint32_t keep_tag) noexcept {
+    const Eigen::Vector2d r = Eigen::Vector2d::Constant(o_.merge_distance_m);
+    LandmarkId dup{};
+    bool found = false;
+    map_.for_each_in_box(p.map, at - r, at + r, [&](LandmarkId id, const Landmark& l) {
+      if (!found && l.tag != keep_tag && (l.mean - at).squaredNorm() < o_.merge_distance_m * o_.merge_distance_m) {
+        dup = id;
+        found = true;
+      }
+    });
+    if (found) map_.erase(p.map, dup);
+  }
+
+  double update_localisation(Particle& p, std::size_t i) noexcept {
+    double lw = 0.0;
+    std::size_t matched = 0;
+    const double c = std::cos(p.pose.yaw), s = std::sin(p.pose.yaw);
+    Eigen::Matrix2d rot;
+    rot << c, -s, s, c;
+    // Pose2d::transform with the trigonometry done once per particle.
+    const auto to_world = [c, s, &p](const Eigen::Vector2d& z) {
+      return Eigen::Vector2d(c * z.x() - s * z.y() + p.pose.x, s * z.x() + c * z.y() + p.pose.y);
+    };
+    const double log_w_nc = std::log(o_.w_nc), log_w_or = std::log(o_.w_or), log_w_no = std::log(o_.w_no);
+    const SensorRegion region = sensor_region(p.pose);
+    std::array<Candidate, kMaxCandidates> cand;
+    std::uint32_t* assoc = assoc_.data() + i * kMaxObservations;
+    std::fill(assoc, assoc + kMaxObservations, kNoAssociation);
+    for (const Obs& ob : obs_) {
+      const Eigen::Vector2d zw = to_world(ob.z);
+      const std::size_t nc = gather(p, zw, rot * ob.R * rot.transpose(), cand);
+      if (nc == 0) {
+        lw += log_w_nc;  // unexplained by the frozen map: an outlier
+        continue;
+      }
+      const Candidate& k = cand[choose(cand, nc, true)];
+      lw += k.log_lik;
+      ++matched;
+      if (const Landmark* l = map_.find(p.map, k.id)) {
+        assoc[ob.input] = l->tag;
+        if (!region.contains(l->mean)) lw += log_w_or;
+      }
+    }
+    // Cones in range the map predicts but nobody saw (read-only count; with
+    // few observations a miss is likely, so only judged when we saw something).
+    if (!obs_.empty()) {
+      std::size_t predicted = 0;
+      map_.for_each_in_box(p.map, region.lo, region.hi, [&](LandmarkId, const Landmark& l) {
+        if (region.contains(l.mean)) ++predicted;
+      });
+      if (predicted > matched) lw += log_w_no * static_cast<double>(predicted - matched);
+    }
+    matched_[i] = matched;
+    used_[i] = obs_.size();
+    return lw;
+  }
+
+  double update_prior(Particle& p, std::size_t i) noexcept {
+    double lw = 0.0;
+    std::size_t matched = 0;
+    const double log_w_nc = std::log(o_.w_nc);
+    const double s2p = o_.prior_cone_sigma_m * o_.prior_cone_sigma_m;
+    for (const Obs& ob : obs_) {
+      const Eigen::Vector2d zw = p.pose.transform(ob.z);
+      double d;
+      double var = 0.5 * ob.R.trace() + s2p;
+      if (mode_ == SlamMode::acceleration_prior) {
+        if (zw.x() < -5.0) {
+          lw += log_w_nc;
+          continue;
+        }
+        d = acceleration_line_distance(zw, p.lane_width_m);
+        // Lateral variance of the observation in the world frame.
+        const double c = std::cos(p.pose.yaw), s = std::sin(p.pose.yaw);
+        const Eigen::Vector2d ny(-s, c);  // world y seen from the vehicle frame
+        var = ny.dot(ob.R * ny) + s2p;
+      } else {
+        d = skidpad_distance(zw, skidpad_);
+      }
+      if (d > o_.prior_outlier_distance_m) {
+        lw += log_w_nc;
+        continue;
+      }
+      lw += log_gauss1(d, std::sqrt(var));
+      ++matched;
+    }
+    matched_[i] = matched;
+    used_[i] = obs_.size();
+    return lw;
+  }
+
+  void finish_update(SlamUpdateResult& r) noexcept {
+    const std::size_t n = particles_.size();
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < n; ++i)
+      if (log_w_[i] > log_w_[best]) best = i;
+    const NormalizedWeights nw = normalize_log_weights(log_w_, w_);
+    r.weights_reset = nw.reset;
+    r.n_eff = nw.n_eff;
+    last_n_eff_ = nw.n_eff;
+    if (nw.reset) {
+      std::fill(log_w_.begin(), log_w_.end(), 0.0);
+      best = best_ < n ? best_ : 0;
+    } else {
+      // Keep the log weights bounded (only differences matter).
+      const double top = log_w_[best];
+      for (double& lw : log_w_) lw -= top;
+    }
+    best_ = best;
+    std::copy_n(assoc_.begin() + static_cast<long>(best * kMaxObservations), kMaxObservations, best_assoc_.begin());
+    r.matched = matched_[best];
+    r.new_cones = mode_ == SlamMode::mapping ? used_[best] - matched_[best] : 0;
+    r.match_fraction = used_[best] ? static_cast<double>(matched_[best]) / static_cast<double>(used_[best]) : 1.0;
+
+    if (mode_ == SlamMode::localisation && o_.detect_kidnap) {
+      const bool bad = used_[best] >= static_cast<std::size_t>(o_.kidnap_min_observations) &&
+                       r.match_fraction < o_.kidnap_match_fraction;
+      bad_updates_ = bad ? bad_updates_ + 1 : 0;
+      if (bad_updates_ >= o_.kidnap_updates) {
+        r.kidnap_alarm = true;
+        bad_updates_ = 0;
+        r.relocalised = relocalise();
+        if (r.relocalised) return;
+      }
+    }
+    if (nw.n_eff < o_.resample_threshold * static_cast<double>(n)) {
+      resample();
+      r.resampled = true;
+    }
+  }
+
+  void resample() noexcept {
+    const std::size_t n = particles_.size();
+    low_variance_resample(w_, rng_.uniform(), parents_);
+    std::size_t new_best = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const Particle& src = particles_[parents_[k]];
+      next_[k].pose = src.pose;
+      next_[k].lane_width_m = src.lane_width_m;
+      next_[k].map = map_.share(src.map);
+      if (parents_[k] == best_) new_best = k;
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      map_.release(particles_[k].map);
+      particles_[k] = next_[k];
+      next_[k].map = Map::kNull;
+    }
+    // Keep the best particle untouched, and re-spread ~exploration_fraction of the others.
+    for (std::size_t k = 0; k < n; ++k) {
+      if (k == new_best || !(rng_.uniform() < o_.exploration_fraction)) continue;
+      Pose2d& q = particles_[k].pose;
+      q.x += rng_.normal(o_.exploration_position_sigma_m);
+      q.y += rng_.normal(o_.exploration_position_sigma_m);
+      q.yaw = wrap_angle(q.yaw + rng_.normal(o_.exploration_yaw_sigma_rad));
+      if (mode_ == SlamMode::acceleration_prior)
+        particles_[k].lane_width_m = std::max(0.5, particles_[k].lane_width_m + rng_.normal(o_.exploration_position_sigma_m));
+    }
+    best_ = new_best;
+    std::fill(log_w_.begin(), log_w_.end(), 0.0);
+    std::fill(w_.begin(), w_.end(), 1.0 / static_cast<double>(n));
+  }
+
+  /// Global pose search around the current estimate against the frozen map:
+  /// for yaw on a 2 deg grid, every (anchor observation, map cone) pair
+  /// proposes a translation; the hypothesis explaining most observations
+  /// (then the least squared distance) wins and the particles are re-seeded
+  /// around it. Runs only on a kidnap alarm.
+  bool relocalise() noexcept {
+    const Handle map = particles_[best_].map;
+    if (obs_.size() < 3 || map_.size(map) < 3) return false;
+    const PoseEstimate est = mean_pose();
+    const Eigen::Vector2d centre(est.pose.x, est.pose.y);
+    const double R = o_.relocalise_radius_m;
+    // Observations sorted by range (nearest are the most accurate): anchors and scorers.
+    std::array<std::size_t, 16> idx{};
+    const std::size_t m = std::min<std::size_t>(obs_.size(), idx.size());
+    std::array<std::size_t, kMaxObservations> all{};
+    for (std::size_t k = 0; k < obs_.size(); ++k) all[k] = k;
+    std::partial_sort(all.begin(), all.begin() + static_cast<long>(m), all.begin() + static_cast<long>(obs_.size()),
+                      [&](std::size_t a, std::size_t b) { return obs_[a].range < obs_[b].range; });
+    for (std::size_t k = 0; k < m; ++k) idx[k] = all[k];
+    double max_range = 0.0;
+    for (std::size_t k = 0; k < m; ++k) max_range = std::max(max_range, obs_[idx[k]].range);
+    reloc_cones_.clear();
+    const Eigen::Vector2d box = Eigen::Vector2d::Constant(R + max_range);
+    map_.for_each_in_box(map, centre - box, centre + box, [&](LandmarkId, const Landmark& l) {
+      if (reloc_cones_.size() < reloc_cones_.capacity()) reloc_cones_.push_back(l.mean);
+    });
+    const double inlier = 0.5;
+    const Eigen::Vector2d ib = Eigen::Vector2d::Constant(inlier);
+    int best_count = -1;
+    double best_sse = std::numeric_limits<double>::infinity();
+    Pose2d best_pose = est.pose;
+    const std::size_t anchors = std::min<std::size_t>(3, m);
+    constexpr int kYawSteps = 180;
+    std::array<Eigen::Vector2d, 16> q;
+    for (int yi = 0; yi < kYawSteps; ++yi) {
+      const double yaw = -std::numbers::pi + 2.0 * std::numbers::pi * yi / kYawSteps;
+      const double c = std::cos(yaw), s = std::sin(yaw);
+      for (std::size_t k = 0; k < m; ++k) {
+        const Eigen::Vector2d& z = obs_[idx[k]].z;
+        q[k] = Eigen::Vector2d(c * z.x() - s * z.y(), s * z.x() + c * z.y());
+      }
+      for (std::size_t a = 0; a < anchors; ++a) {
+        for (const Eigen::Vector2d& cone : reloc_cones_) {
+          const Eigen::Vector2d t = cone - q[a];
+          if ((t - centre).squaredNorm() > R * R) continue;
+          int count = 0;
+          double sse = 0.0;
+          for (std::size_t k = 0; k < m; ++k) {
+            if (count + static_cast<int>(m - k) < best_count) break;  // cannot win any more
+            const Eigen::Vector2d w = t + q[k];
+            double bd = inlier * inlier;
+            bool hit = false;
+            map_.for_each_in_box(map, w - ib, w + ib, [&](LandmarkId, const Landmark& l) {
+              const double d2 = (l.mean - w).squaredNorm();
+              if (d2 < bd) {
+                bd = d2;
+                hit = true;
+              }
+            });
+            if (hit) {
+              ++count;
+              sse += bd;
+            }
+          }
+          if (count > best_count || (count == best_count && sse < best_sse)) {
+            best_count = count;
+            best_sse = sse;
+            best_pose = Pose2d{t.x(), t.y(), yaw};
+          }
+        }
+      }
+    }
+    if (best_count < 3) return false;
+    for (std::size_t k = 0; k < particles_.size(); ++k) {
+      const bool centre_particle = k == 0;
+      particles_[k].pose = Pose2d{best_pose.x + (centre_particle ? 0.0 : rng_.normal(0.15)),
+                                  best_pose.y + (centre_particle ? 0.0 : rng_.normal(0.15)),
+                                  wrap_angle(best_pose.yaw + (centre_particle ? 0.0 : rng_.normal(0.02)))};
+    }
+    best_ = 0;
+    std::fill(log_w_.begin(), log_w_.end(), 0.0);
+    std::fill(w_.begin(), w_.end(), 1.0 / static_cast<double>(particles_.size()));
+    return true;
+  }
+
+  FastSlamOptions o_;
+  Status status_;
+  Map map_;
+  SlamRandom rng_;
+  SlamMode mode_ = SlamMode::mapping;
+  SkidpadGeometry skidpad_{};
+  std::vector<Particle> particles_, next_;
+  std::vector<double> log_w_, w_;
+  std::vector<std::size_t> parents_, matched_, used_;
+  std::vector<Obs> obs_;
+  std::vector<std::uint32_t> assoc_;
+  std::array<std::uint32_t, kMaxObservations> best_assoc_{};
+  std::vector<Eigen::Vector2d> reloc_cones_;
+  std::size_t best_ = 0;
+  std::uint32_t stamp_ = 0;
+  int bad_updates_ = 0;
+  double last_n_eff_ = 0.0;
+};
+
+/// FastSLAM on the shared copy-on-write map (the one to use).
+using FastSlam = BasicFastSlam<SharedConeMap>;
+/// The naive baseline (per-particle vectors, copied on resampling).
+using NaiveFastSlam = BasicFastSlam<NaiveConeMap>;
+
+}  // namespace fsd::slam

@@ -1,0 +1,1 @@
+fsd_add_module(slam HEADER_ONLY DEPS fsd::core)
