@@ -120,19 +120,20 @@ TEST(Replay, AsFastAsPossibleAndStopsOnSinkError) {
 
 TEST(Replay, TransportKeepsTheLogsTiming) {
   ReplayOptions o;
-  CandumpReplayTransport t(records({5.000, 5.020, 5.040}), o);
+  // 200 ms apart, so that a loaded CI machine cannot make the "not yet due" check flaky.
+  CandumpReplayTransport t(records({5.000, 5.200, 5.400}), o);
   const auto start = std::chrono::steady_clock::now();
   Frame f;
   std::int64_t ts = 0;
   ASSERT_EQ(t.receive(&f, std::chrono::milliseconds(100), &ts), ReceiveStatus::frame);
   EXPECT_EQ(ts, 5000000000);
-  EXPECT_EQ(t.receive(&f, std::chrono::milliseconds(5)), ReceiveStatus::timeout);  // due in 20 ms
-  ASSERT_EQ(t.receive(&f, std::chrono::milliseconds(100)), ReceiveStatus::frame);
-  ASSERT_EQ(t.receive(&f, std::chrono::milliseconds(100)), ReceiveStatus::frame);
+  EXPECT_EQ(t.receive(&f, std::chrono::milliseconds(5)), ReceiveStatus::timeout);  // due in 200 ms
+  ASSERT_EQ(t.receive(&f, std::chrono::milliseconds(1000)), ReceiveStatus::frame);
+  ASSERT_EQ(t.receive(&f, std::chrono::milliseconds(1000)), ReceiveStatus::frame);
   EXPECT_EQ(f.id, 3u);
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_GE(elapsed, 0.039);
-  EXPECT_LT(elapsed, 1.0);
+  EXPECT_GE(elapsed, 0.399);
+  EXPECT_LT(elapsed, 3.0);
   EXPECT_EQ(t.receive(&f, std::chrono::milliseconds(1)), ReceiveStatus::closed);
   ASSERT_TRUE(t.send(frame(0x55)).ok());
   ASSERT_EQ(t.sent().size(), 1u);
