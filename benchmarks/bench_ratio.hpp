@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <unistd.h>
 #include <map>
+#include <set>
 #include <ostream>
 #include <string>
 #include <utility>
@@ -30,10 +31,19 @@ class RatioReporter : public benchmark::ConsoleReporter {
   // Colour only on a terminal, so CI logs and docs stay readable.
   RatioReporter() : ConsoleReporter(isatty(fileno(stdout)) ? OO_Defaults : OO_None) {}
 
+  // Keyed by "function/args", so FSD_COMPARE names stay valid with ->Iterations(n)
+  // (which adds "/iterations:n") and with --benchmark_repetitions (the median is used).
   void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs)
-      if (r.run_type == Run::RT_Iteration) cpu_ns_[r.benchmark_name()] = r.GetAdjustedCPUTime() *
-                                                                      to_ns(r.time_unit);
+    for (const Run& r : runs) {
+      std::string key = r.run_name.function_name;
+      if (!r.run_name.args.empty()) key += "/" + r.run_name.args;
+      const double ns = r.GetAdjustedCPUTime() * to_ns(r.time_unit);
+      if (r.run_type == Run::RT_Iteration && !median_.count(key)) cpu_ns_[key] = ns;
+      if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "median") {
+        cpu_ns_[key] = ns;
+        median_.insert(key);
+      }
+    }
     ConsoleReporter::ReportRuns(runs);
   }
   void Finalize() override {
@@ -64,6 +74,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
     return 1.0;
   }
   std::map<std::string, double> cpu_ns_;
+  std::set<std::string> median_;  // keys whose median aggregate has been seen
 };
 
 inline int run_with_ratios(int argc, char** argv) {

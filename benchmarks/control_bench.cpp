@@ -90,7 +90,9 @@ void BM_Linearise(benchmark::State& st) {
 
 BENCHMARK(BM_Linearise)->Arg(20)->Arg(40)->Arg(80)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RtiSqp)->Arg(20)->Arg(40)->Arg(80)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Nlopt)->Arg(20)->Arg(40)->Arg(80)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_Nlopt)->Arg(20)->Arg(40)->Unit(benchmark::kMillisecond)->Iterations(5);
+// One solve at H = 80 takes ~30 s on this machine: a single iteration keeps CI short.
+BENCHMARK(BM_Nlopt)->Arg(80)->Unit(benchmark::kMillisecond)->Iterations(1);
 FSD_COMPARE("BM_RtiSqp/20", "BM_Nlopt/20");
 FSD_COMPARE("BM_RtiSqp/40", "BM_Nlopt/40");
 FSD_COMPARE("BM_RtiSqp/80", "BM_Nlopt/80");
