@@ -14,6 +14,24 @@ namespace fsd::control {
 
 using MpcQpStage = QpStage<kNx, kNu, kNc>;
 
+/// The contour residual at (X, Y, p) and its Jacobian with respect to (X, Y, p), for the
+/// Gauss-Newton cost of a stage and of the terminal state.
+struct ContourLinearisation {
+  Eigen::Vector2d r0;
+  Eigen::Matrix<double, 2, 3> J;
+};
+inline ContourLinearisation linearise_contour(const Ocp& ocp, const ceres::Jet<double, 3>& X,
+                                              const ceres::Jet<double, 3>& Y,
+                                              const ceres::Jet<double, 3>& P) noexcept {
+  const Eigen::Matrix<ceres::Jet<double, 3>, 2, 1> rc = ocp.contour_residual(X, Y, P);
+  ContourLinearisation c;
+  for (int i = 0; i < 2; ++i) {
+    c.r0[i] = rc[i].a;
+    c.J.row(i) = rc[i].v.transpose();
+  }
+  return c;
+}
+
 /// Fills the QP data of stage k from (x_bar_k, u_bar_k) and x_bar_{k+1}.
 inline void linearise_stage(const Ocp& ocp, const OcpX<double>& x, const OcpU<double>& u,
                             const OcpX<double>& x_next, bool first_stage, MpcQpStage& st) noexcept {
@@ -47,13 +65,9 @@ inline void linearise_stage(const Ocp& ocp, const OcpX<double>& x, const OcpU<do
 
   // Cost: Gauss-Newton on the contour residual, exact elsewhere (quadratic or linear).
   const J3 X(x[sX], 0), Y(x[sY], 1), P(x[sP], 2);
-  const Eigen::Matrix<J3, 2, 1> rc = ocp.contour_residual(X, Y, P);
-  Eigen::Matrix<double, 2, 3> Jc;
-  Eigen::Vector2d r0;
-  for (int i = 0; i < 2; ++i) {
-    r0[i] = rc[i].a;
-    Jc.row(i) = rc[i].v.transpose();
-  }
+  const ContourLinearisation contour = linearise_contour(ocp, X, Y, P);
+  const Eigen::Vector2d& r0 = contour.r0;
+  const Eigen::Matrix<double, 2, 3>& Jc = contour.J;
   const int idx[3] = {sX, sY, sP};
   st.Q.setZero();
   st.q.setZero();
@@ -111,13 +125,9 @@ inline void linearise_terminal(const Ocp& ocp, const OcpX<double>& x, Eigen::Mat
                                Eigen::Matrix<double, kNx, 1>& q) noexcept {
   using J3 = ceres::Jet<double, 3>;
   const MpcOptions& o = ocp.options();
-  const Eigen::Matrix<J3, 2, 1> rc = ocp.contour_residual(J3(x[sX], 0), J3(x[sY], 1), J3(x[sP], 2));
-  Eigen::Matrix<double, 2, 3> Jc;
-  Eigen::Vector2d r0;
-  for (int i = 0; i < 2; ++i) {
-    r0[i] = rc[i].a;
-    Jc.row(i) = rc[i].v.transpose();
-  }
+  const ContourLinearisation contour = linearise_contour(ocp, J3(x[sX], 0), J3(x[sY], 1), J3(x[sP], 2));
+  const Eigen::Vector2d& r0 = contour.r0;
+  const Eigen::Matrix<double, 2, 3>& Jc = contour.J;
   const int idx[3] = {sX, sY, sP};
   Q.setZero();
   q.setZero();

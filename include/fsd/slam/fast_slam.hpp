@@ -504,16 +504,26 @@ class BasicFastSlam {
     return best;
   }
 
+  // A particle's pose with its trigonometry done once, for the per-observation loops:
+  // Pose2d::transform for points and the rotation of a covariance into the world frame.
+  struct ParticleFrame {
+    double c, s, x, y;
+    explicit ParticleFrame(const Pose2d& pose) noexcept
+        : c(std::cos(pose.yaw)), s(std::sin(pose.yaw)), x(pose.x), y(pose.y) {}
+    Eigen::Vector2d to_world(const Eigen::Vector2d& z) const noexcept {
+      return {c * z.x() - s * z.y() + x, s * z.x() + c * z.y() + y};
+    }
+    Eigen::Matrix2d to_world(const Eigen::Matrix2d& R) const noexcept {
+      Eigen::Matrix2d rot;
+      rot << c, -s, s, c;
+      return rot * R * rot.transpose();
+    }
+  };
+
   double update_mapping(Particle& p, std::size_t i) noexcept {
     double lw = 0.0;
     std::size_t matched = 0;
-    const double c = std::cos(p.pose.yaw), s = std::sin(p.pose.yaw);
-    Eigen::Matrix2d rot;
-    rot << c, -s, s, c;
-    // Pose2d::transform with the trigonometry done once per particle.
-    const auto to_world = [c, s, &p](const Eigen::Vector2d& z) {
-      return Eigen::Vector2d(c * z.x() - s * z.y() + p.pose.x, s * z.x() + c * z.y() + p.pose.y);
-    };
+    const ParticleFrame frame(p.pose);
     const double log_w_nc = std::log(o_.w_nc), log_w_or = std::log(o_.w_or), log_w_no = std::log(o_.w_no);
     const double floor2 = o_.landmark_min_sigma_m * o_.landmark_min_sigma_m;
     const SensorRegion region = sensor_region(p.pose);
@@ -521,8 +531,8 @@ class BasicFastSlam {
     std::uint32_t* assoc = assoc_.data() + i * kMaxObservations;
     std::fill(assoc, assoc + kMaxObservations, kNoAssociation);
     for (const Obs& ob : obs_) {
-      const Eigen::Vector2d zw = to_world(ob.z);
-      const Eigen::Matrix2d Rw = rot * ob.R * rot.transpose();
+      const Eigen::Vector2d zw = frame.to_world(ob.z);
+      const Eigen::Matrix2d Rw = frame.to_world(ob.R);
       const std::size_t nc = gather(p, zw, Rw, cand);
       if (nc == 0) {
         Landmark l;
@@ -601,21 +611,15 @@ class BasicFastSlam {
   double update_localisation(Particle& p, std::size_t i) noexcept {
     double lw = 0.0;
     std::size_t matched = 0;
-    const double c = std::cos(p.pose.yaw), s = std::sin(p.pose.yaw);
-    Eigen::Matrix2d rot;
-    rot << c, -s, s, c;
-    // Pose2d::transform with the trigonometry done once per particle.
-    const auto to_world = [c, s, &p](const Eigen::Vector2d& z) {
-      return Eigen::Vector2d(c * z.x() - s * z.y() + p.pose.x, s * z.x() + c * z.y() + p.pose.y);
-    };
+    const ParticleFrame frame(p.pose);
     const double log_w_nc = std::log(o_.w_nc), log_w_or = std::log(o_.w_or), log_w_no = std::log(o_.w_no);
     const SensorRegion region = sensor_region(p.pose);
     std::array<Candidate, kMaxCandidates> cand;
     std::uint32_t* assoc = assoc_.data() + i * kMaxObservations;
     std::fill(assoc, assoc + kMaxObservations, kNoAssociation);
     for (const Obs& ob : obs_) {
-      const Eigen::Vector2d zw = to_world(ob.z);
-      const std::size_t nc = gather(p, zw, rot * ob.R * rot.transpose(), cand);
+      const Eigen::Vector2d zw = frame.to_world(ob.z);
+      const std::size_t nc = gather(p, zw, frame.to_world(ob.R), cand);
       if (nc == 0) {
         lw += log_w_nc;  // unexplained by the frozen map: an outlier
         continue;
