@@ -119,6 +119,10 @@ class BasicFastSlam {
     obs_.reserve(kMaxObservations);
     reloc_cones_.reserve(2048);
     reserve_map(512);
+    // The paper's constant weights, in log space once (not per particle and update).
+    log_w_nc_ = std::log(o_.w_nc);
+    log_w_or_ = std::log(o_.w_or);
+    log_w_no_ = std::log(o_.w_no);
   }
   ~BasicFastSlam() {
     for (auto& p : particles_) map_.release(p.map);
@@ -524,7 +528,6 @@ class BasicFastSlam {
     double lw = 0.0;
     std::size_t matched = 0;
     const ParticleFrame frame(p.pose);
-    const double log_w_nc = std::log(o_.w_nc), log_w_or = std::log(o_.w_or), log_w_no = std::log(o_.w_no);
     const double floor2 = o_.landmark_min_sigma_m * o_.landmark_min_sigma_m;
     const SensorRegion region = sensor_region(p.pose);
     std::array<Candidate, kMaxCandidates> cand;
@@ -544,7 +547,7 @@ class BasicFastSlam {
         assoc[ob.input] = l.tag;
         if (ob.color != ConeColor::unknown) l.belief.add(ob.color);
         (void)map_.insert(p.map, l);  // a full cell drops the cone (still weighted as new)
-        lw += log_w_nc;
+        lw += log_w_nc_;
         continue;
       }
       const Candidate& k = cand[choose(cand, nc, o_.association == AssociationMode::maximum_likelihood)];
@@ -553,7 +556,7 @@ class BasicFastSlam {
       Landmark* l = map_.mutate(p.map, k.id);
       if (!l) continue;
       assoc[ob.input] = l->tag;
-      if (!region.contains(l->mean)) lw += log_w_or;
+      if (!region.contains(l->mean)) lw += log_w_or_;
       // Landmark EKF with H = I in the world frame: K = P S^-1.
       const Eigen::Matrix2d K = l->covariance * k.S_inv;
       l->mean += K * k.nu;
@@ -587,7 +590,7 @@ class BasicFastSlam {
         [&](const Landmark& l) { return l.last_seen_update != stamp && region.contains(l.mean); },
         [&](Landmark& l) {
           if (l.n_missed < 0xFFFF) ++l.n_missed;
-          lw += log_w_no;
+          lw += log_w_no_;
           return !(del && l.quality() < minq);
         });
     matched_[i] = matched;
@@ -612,7 +615,6 @@ class BasicFastSlam {
     double lw = 0.0;
     std::size_t matched = 0;
     const ParticleFrame frame(p.pose);
-    const double log_w_nc = std::log(o_.w_nc), log_w_or = std::log(o_.w_or), log_w_no = std::log(o_.w_no);
     const SensorRegion region = sensor_region(p.pose);
     std::array<Candidate, kMaxCandidates> cand;
     std::uint32_t* assoc = assoc_.data() + i * kMaxObservations;
@@ -621,7 +623,7 @@ class BasicFastSlam {
       const Eigen::Vector2d zw = frame.to_world(ob.z);
       const std::size_t nc = gather(p, zw, frame.to_world(ob.R), cand);
       if (nc == 0) {
-        lw += log_w_nc;  // unexplained by the frozen map: an outlier
+        lw += log_w_nc_;  // unexplained by the frozen map: an outlier
         continue;
       }
       const Candidate& k = cand[choose(cand, nc, true)];
@@ -629,7 +631,7 @@ class BasicFastSlam {
       ++matched;
       if (const Landmark* l = map_.find(p.map, k.id)) {
         assoc[ob.input] = l->tag;
-        if (!region.contains(l->mean)) lw += log_w_or;
+        if (!region.contains(l->mean)) lw += log_w_or_;
       }
     }
     // Cones in range the map predicts but nobody saw (read-only count; with
@@ -639,7 +641,7 @@ class BasicFastSlam {
       map_.for_each_in_box(p.map, region.lo, region.hi, [&](LandmarkId, const Landmark& l) {
         if (region.contains(l.mean)) ++predicted;
       });
-      if (predicted > matched) lw += log_w_no * static_cast<double>(predicted - matched);
+      if (predicted > matched) lw += log_w_no_ * static_cast<double>(predicted - matched);
     }
     matched_[i] = matched;
     used_[i] = obs_.size();
@@ -649,7 +651,6 @@ class BasicFastSlam {
   double update_prior(Particle& p, std::size_t i) noexcept {
     double lw = 0.0;
     std::size_t matched = 0;
-    const double log_w_nc = std::log(o_.w_nc);
     const double s2p = o_.prior_cone_sigma_m * o_.prior_cone_sigma_m;
     for (const Obs& ob : obs_) {
       const Eigen::Vector2d zw = p.pose.transform(ob.z);
@@ -657,7 +658,7 @@ class BasicFastSlam {
       double var = 0.5 * ob.R.trace() + s2p;
       if (mode_ == SlamMode::acceleration_prior) {
         if (zw.x() < -5.0) {
-          lw += log_w_nc;
+          lw += log_w_nc_;
           continue;
         }
         d = acceleration_line_distance(zw, p.lane_width_m);
@@ -669,7 +670,7 @@ class BasicFastSlam {
         d = skidpad_distance(zw, skidpad_);
       }
       if (d > o_.prior_outlier_distance_m) {
-        lw += log_w_nc;
+        lw += log_w_nc_;
         continue;
       }
       lw += log_gauss1(d, std::sqrt(var));
@@ -837,6 +838,7 @@ class BasicFastSlam {
   }
 
   FastSlamOptions o_;
+  double log_w_nc_ = 0.0, log_w_or_ = 0.0, log_w_no_ = 0.0;  ///< log of o_.w_nc, w_or, w_no
   Status status_;
   Map map_;
   SlamRandom rng_;
