@@ -1,8 +1,8 @@
 add_executable(fsd-sim main.cpp report.cpp)
-target_link_libraries(fsd-sim PRIVATE fsd::sim fsd::estimation fsd::io fsd_app_common)
-if(TARGET fsd::slam)
-  target_link_libraries(fsd-sim PRIVATE fsd::slam)
-endif()
+# The simulator wires every module of the stack: the EKF, FastSLAM, the MPC (--driver mpc)
+# and camera perception on rendered images (--perception camera).
+target_link_libraries(fsd-sim PRIVATE fsd::sim fsd::estimation fsd::slam fsd::control fsd::vision fsd::io
+                                      fsd_app_common)
 fsd_warnings(fsd-sim PRIVATE)
 # The end-to-end tests (tests/apps) run several closed-loop simulations with the EKF and
 # FastSLAM; the simulation loop is compiled optimised even in Debug builds to keep them fast.

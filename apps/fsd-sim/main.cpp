@@ -10,7 +10,9 @@
 
 #include "fsd/io/track_io.hpp"
 #include "fsd/sim.hpp"
+#include "control_summary.hpp"
 #include "report.hpp"
+#include "sim_camera_perception.hpp"
 #include "sim_estimation.hpp"
 #include "sim_slam.hpp"
 
@@ -21,7 +23,8 @@ constexpr int kExitOk = 0, kExitDnf = 1, kExitBadInput = 2, kExitUsage = 64;
 const char* kUsage =
     "usage: fsd-sim [--mission acceleration|skidpad|autocross|trackdrive]\n"
     "               [--track FILE|builtin:NAME|handbook|random]\n"
-    "               [--laps N] [--seed N] [--driver oracle] [--estimator on|off] [--slam on|off] [--out DIR] [--quiet]\n"
+    "               [--laps N] [--seed N] [--driver oracle|mpc] [--estimator on|off] [--slam on|off]\n"
+    "               [--perception sim|camera] [--out DIR] [--quiet]\n"
     "Defaults: trackdrive, 10 laps, builtin:FSG19, seed 1, oracle driver, --out out.\n"
     "Acceleration and skidpad default to the handbook layouts ('handbook'); 'random'\n"
     "generates a rules-compliant closed track from --seed.\n"
@@ -29,6 +32,10 @@ const char* kUsage =
     "oracle steers on its estimate; off: the oracle steers on the truth.\n"
     "--slam on (default for trackdrive/autocross, needs the estimator): FastSLAM maps the\n"
     "simulated cone detections with the EKF's velocities (map frozen after lap 1).\n"
+    "--driver mpc: the MPC (fsd::control) drives on the true state and the true centerline\n"
+    "(the reference for the full stack; implies --estimator off --slam off).\n"
+    "--perception camera (needs --slam on): SLAM's cones come from rendered camera images\n"
+    "(colour detector + ConeFitter) instead of the statistical detector; slower.\n"
     "Writes DIR/report.png, DIR/timeseries.csv, DIR/summary.json.\n"
     "Exit codes: 0 finished, 1 DNF, 2 bad input (nothing written), 64 usage error.\n";
 
@@ -57,7 +64,8 @@ bool write_file(const std::filesystem::path& p, const std::string& content) {
 int main(int argc, char** argv) {
   std::string mission = "trackdrive", track_arg, driver = "oracle", out_dir = "out";
   long laps = 10, seed = 1;
-  bool quiet = false, laps_given = false, estimator = true, slam = true, slam_given = false;
+  bool quiet = false, laps_given = false, estimator = true, estimator_given = false, slam = true, slam_given = false;
+  bool camera = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* name) -> const char* {
@@ -76,6 +84,12 @@ int main(int argc, char** argv) {
       const std::string v = value("--estimator");
       if (v != "on" && v != "off") return bad_input("--estimator must be on or off");
       estimator = v == "on";
+      estimator_given = true;
+    }
+    else if (a == "--perception") {
+      const std::string v = value("--perception");
+      if (v != "sim" && v != "camera") return bad_input("--perception must be sim or camera");
+      camera = v == "camera";
     }
     else if (a == "--slam") {
       const std::string v = value("--slam");
@@ -98,7 +112,11 @@ int main(int argc, char** argv) {
   }
   const auto discipline = fsd::sim::parse_discipline(mission);
   if (!discipline) return bad_input("unknown mission '" + mission + "' (acceleration, skidpad, autocross, trackdrive)");
-  if (driver != "oracle") return bad_input("unknown driver '" + driver + "' (available: oracle)");
+  if (driver != "oracle" && driver != "mpc") return bad_input("unknown driver '" + driver + "' (available: oracle, mpc)");
+  const bool mpc = driver == "mpc";
+  if (mpc && ((estimator_given && estimator) || (slam_given && slam) || camera))
+    return bad_input("--driver mpc drives on the true state: --estimator on, --slam on and --perception camera do not apply");
+  if (mpc) estimator = slam = false;
   if (laps_given && *discipline != fsd::sim::Discipline::trackdrive)
     return bad_input("--laps only applies to trackdrive");
 
@@ -130,6 +148,28 @@ int main(int argc, char** argv) {
   if (!scenario) return bad_input(scenario.error().message());
 
   fsd::sim::OracleDriver oracle(*scenario->path, scenario->profile, opt.vehicle);
+  // FastSLAM maps trackdrive/autocross (the acceleration/skidpad priors are not wired here yet).
+  const bool mapping_event = !handbook_event;
+  if (slam && slam_given && (!estimator || !mapping_event))
+    return bad_input("--slam on needs --estimator on and a trackdrive/autocross mission");
+  slam = slam && estimator && mapping_event;
+  if (camera && !slam) return bad_input("--perception camera feeds FastSLAM: it needs --slam on (trackdrive/autocross)");
+  fsd::app::EstimatingDriver<fsd::sim::OracleDriver> estimating(oracle, opt.sensors);
+  fsd::app::SimSlamOptions slam_options;
+  slam_options.filter.particles = 60;  // as the closed-loop tests (docs/slam.md)
+  if (*discipline == fsd::sim::Discipline::trackdrive) slam_options.freeze_after_m = scenario->path->length_m() + 5.0;
+  fsd::app::SlamDriver<fsd::sim::OracleDriver> slamming(oracle, scenario->track, opt.sensors, slam_options);
+  fsd::app::CameraPerceptionOptions camera_options;
+  camera_options.seed = static_cast<std::uint32_t>(seed);
+  fsd::app::CameraPerceptionDriver<decltype(slamming)> seeing(slamming, scenario->track, camera_options);
+  if (camera && !seeing.status().ok()) return bad_input("camera perception: " + seeing.status().to_string());
+  // The MPC follows the true centerline, resampled into the spline fsd::planning provides.
+  auto centerline = fsd::app::spline_of(*scenario->path);
+  if (mpc && !centerline) return bad_input("centerline spline: " + centerline.error().message());
+  auto mpc_driver = mpc ? fsd::app::MpcDriver::create(*centerline, opt.vehicle)
+                        : fsd::Expected<fsd::app::MpcDriver>(fsd::Status(fsd::StatusCode::internal, "not used"));
+  if (mpc && !mpc_driver) return bad_input("mpc: " + mpc_driver.error().message());
+
   const bool tty = isatty(fileno(stderr));
   int last_laps = -1;
   auto progress = [&](const fsd::sim::Progress& p) {
@@ -146,28 +186,29 @@ int main(int argc, char** argv) {
     last_laps = p.laps_done;
   };
 
+  const std::string driver_text = mpc         ? "mpc on the true state"
+                                  : estimator ? driver + " on the EKF estimate"
+                                              : driver;
   if (!quiet)
-    std::fprintf(stderr, "fsd-sim: %s on %s (%.0f m centerline, QSS bound %.2f s/lap), oracle driver\n",
-                 mission.c_str(), track->name.c_str(), scenario->path->length_m(), scenario->profile.flying_lap_s);
+    std::fprintf(stderr, "fsd-sim: %s on %s (%.0f m centerline, QSS bound %.2f s/lap), %s driver%s\n",
+                 mission.c_str(), track->name.c_str(), scenario->path->length_m(), scenario->profile.flying_lap_s,
+                 driver_text.c_str(), camera ? ", camera perception" : "");
   const auto t0 = std::chrono::steady_clock::now();
-  fsd::app::EstimatingDriver<fsd::sim::OracleDriver> estimating(oracle, opt.sensors);
-  // FastSLAM maps trackdrive/autocross (the acceleration/skidpad priors are not wired here yet).
-  const bool mapping_event = !handbook_event;
-  if (slam && slam_given && (!estimator || !mapping_event))
-    return bad_input("--slam on needs --estimator on and a trackdrive/autocross mission");
-  slam = slam && estimator && mapping_event;
-  fsd::app::SimSlamOptions slam_options;
-  slam_options.filter.particles = 60;  // as the closed-loop tests (docs/slam.md)
-  if (*discipline == fsd::sim::Discipline::trackdrive) slam_options.freeze_after_m = scenario->path->length_m() + 5.0;
-  fsd::app::SlamDriver<fsd::sim::OracleDriver> slamming(oracle, scenario->track, opt.sensors, slam_options);
-  const fsd::sim::RunResult result = slam        ? fsd::sim::run(*scenario, slamming, opt, progress)
+  const fsd::sim::RunResult result = camera      ? fsd::sim::run(*scenario, seeing, opt, progress)
+                                     : slam      ? fsd::sim::run(*scenario, slamming, opt, progress)
                                      : estimator ? fsd::sim::run(*scenario, estimating, opt, progress)
+                                     : mpc       ? fsd::sim::run(*scenario, *mpc_driver, opt, progress)
                                                  : fsd::sim::run(*scenario, oracle, opt, progress);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!quiet && tty) std::fprintf(stderr, "\n");
 
-  fsd::app::RunInfo info{mission, track->name, estimator ? driver + " on the EKF estimate" : driver, static_cast<unsigned long>(seed),
-                         result.sim_time_s / std::max(wall, 1e-9), wall, {}, {}, {}};
+  fsd::app::RunInfo info;
+  info.mission = mission;
+  info.track = track->name;
+  info.driver = driver_text;
+  info.seed = static_cast<unsigned long>(seed);
+  info.realtime_factor = result.sim_time_s / std::max(wall, 1e-9);
+  info.wall_s = wall;
   if (estimator) info.estimation = slam ? fsd::app::estimation_summary(slamming.estimator())
                                         : fsd::app::estimation_summary(estimating);
   if (slam) {
@@ -176,6 +217,8 @@ int main(int argc, char** argv) {
       if (l.n_seen >= 2) info.slam_map.push_back(l.mean);
     });
   }
+  if (mpc) info.control = fsd::app::control_summary(mpc_driver->stats());
+  if (camera) info.perception = fsd::app::camera_perception_summary(seeing.stats());
   std::cout << fsd::app::results_table(result, info);
   if (slam) {
     const auto& s = slamming.errors();
@@ -184,6 +227,20 @@ int main(int argc, char** argv) {
                 slamming.slam().size(), s.frozen ? "yes" : "no", s.map_at_freeze.rmse_m,
                 fsd::app::SlamErrors::percentile(s.all_pose_errors(), 0.95), s.map_at_freeze.mapped,
                 s.map_at_freeze.duplicates, s.map_at_freeze.missed, s.map_at_freeze.false_cones);
+  }
+  if (mpc) {
+    const auto& c = mpc_driver->stats();
+    std::printf("control (MPC, RTI-SQP + Riccati interior point, H=40): solve median %.2f ms, max %.2f ms, "
+                "%d failures, %d of %zu QPs stopped at the iteration limit\n",
+                c.median_ms(), c.max_ms(), c.failures, c.max_iteration_solves, c.solve_ms.size());
+  }
+  if (camera) {
+    const auto& c = seeing.stats();
+    std::printf("perception (2 rendered cameras, colour detector + ConeFitter): %ld frames, recall %.1f %%, "
+                "position error median %.2f m p95 %.2f m, %ld false, %ld colour errors, frame median %.1f ms\n",
+                c.frames, 100.0 * c.recall(), fsd::app::CameraPerceptionStats::percentile(c.position_error_m, 0.5),
+                fsd::app::CameraPerceptionStats::percentile(c.position_error_m, 0.95), c.false_cones, c.colour_errors,
+                fsd::app::CameraPerceptionStats::percentile(c.frame_ms, 0.5));
   }
   if (estimator) {
     const auto& e = slam ? slamming.estimator().errors() : estimating.errors();

@@ -44,6 +44,8 @@ std::string summary_json(const sim::Scenario& sc, const sim::RunResult& r, const
   o.add("sim_time_s", r.sim_time_s).add("realtime_factor", info.realtime_factor);
   if (!info.estimation.empty()) o.raw("estimation", info.estimation);
   if (!info.slam.empty()) o.raw("slam", info.slam);
+  if (!info.control.empty()) o.raw("control", info.control);
+  if (!info.perception.empty()) o.raw("perception", info.perception);
   if (sc.discipline == sim::Discipline::skidpad) {
     JsonObject s;
     s.add("sequence_ok", r.skidpad.sequence_ok).add("error", r.skidpad.error)

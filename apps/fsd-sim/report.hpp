@@ -18,6 +18,8 @@ struct RunInfo {
   double wall_s = 0.0;
   std::string estimation;  ///< JSON object with the EKF figures, empty without estimator
   std::string slam;        ///< JSON object with the FastSLAM figures, empty without --slam
+  std::string control;     ///< JSON object with the MPC's solve times, empty unless --driver mpc
+  std::string perception;  ///< JSON object with the camera perception figures, empty unless --perception camera
   std::vector<Eigen::Vector2d> slam_map;  ///< FastSLAM's final map (best particle), drawn over the true cones
 };
 
