@@ -137,7 +137,7 @@ TEST(DetectorView, SimulatedDetectorOnPublicAndGeneratedTracks) {
 TEST(DetectorView, EufsComp2021IsReportedWithAFloor) {
   // Hairpins with ~1 m inner radius and 5 m gaps: see docs/planning.md.
   const Score s = score_track(load("eufs_sim/comp_2021.csv"), 3);
-  EXPECT_GE(static_cast<double>(s.passed) / s.frames, 0.78);  // measured 79.9 %
+  EXPECT_GE(static_cast<double>(s.passed) / s.frames, 0.82);  // measured 82.22 % (was 79.9 %)
 }
 
 }  // namespace

@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "alloc_counter.hpp"
@@ -76,6 +78,34 @@ TEST(GateTree, StraightLaneFollowsTheMiddle) {
   // The square gates (perpendicular passage, nominal width), not the diagonal ones.
   for (std::size_t i = 1; i < r.path.size(); ++i)
     EXPECT_NEAR(std::fmod(r.path[i].position.x(), 5.0), 0.0, 1e-9);
+}
+
+// The end of a colour-blind local view (generated track seed 1, pose 2): three cross
+// pairs 4.89 m apart, nothing beyond. The old rule "a full-depth path always beats a dead
+// end" made the search detour over a same-side gate (3-4) and a diagonal one to reach
+// depth 3, a zig-zag across the boundary; the dead end that reaches the edge of the view
+// now competes with it and wins.
+TEST(GateTree, EndOfViewDoesNotZigZagToReachFullDepth) {
+  std::vector<Coned> v;
+  for (double x : {5.76, 10.65, 15.54}) {
+    v.push_back(cone(x, 1.82, ConeColor::unknown));
+    v.push_back(cone(x, -1.82, ConeColor::unknown));
+  }
+  auto check = [&](const GateTreeOptions& o) {
+    auto planner = make(o);
+    const auto r = planner.search(v, Pose2d{});
+    EXPECT_TRUE(r.ok()) << r.message;
+    double worst = 0.0;
+    for (const auto& p : r.path) worst = std::max(worst, std::abs(p.position.y()));
+    return std::make_pair(r.gate_count(), worst);
+  };
+  const auto now = check(GateTreeOptions{});
+  EXPECT_EQ(now.first, 3u);
+  EXPECT_LT(now.second, 1e-9);  // every gate a cross pair, on the centreline
+  GateTreeOptions old;
+  old.dead_end_level_cost = old.view_end_level_cost = 1e6;  // the old selection rule
+  const auto before = check(old);
+  EXPECT_GT(before.second, 1.0);  // the detour leaves the centreline by > 1 m
 }
 
 TEST(GateTree, ClosedRingClosesTheLoopWithAndWithoutColours) {

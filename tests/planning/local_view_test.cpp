@@ -31,7 +31,23 @@ struct Noise {
 struct Eval {
   int poses = 0, passed = 0, shorter = 0;  // shorter: passed with a path < 10 m
   std::vector<int> failures;
+  // Per failure: where the path first leaves the lane (m along it; -1 when the search
+  // gave no path) and how much of the true centerline ahead is in view (m, continuous).
+  std::vector<double> exit_m, visible_m;
 };
+
+// Distance along `path` at which it first leaves the lane (0.25 m steps), or -1.
+double first_exit_m(const std::vector<Eigen::Vector2d>& path, const Lane& lane) {
+  double s = 0;
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    const Eigen::Vector2d a = path[i - 1], b = path[i];
+    const double seg = (b - a).norm();
+    for (double u = 0; u < seg; u += 0.25)
+      if (!lane.contains(a + (b - a) * (u / seg))) return s + u;
+    s += seg;
+  }
+  return -1;
+}
 
 // Poses every `step_m` along a closed centerline, heading along it.
 std::vector<Pose2d> poses_along(const std::vector<Eigen::Vector2d>& center, double step_m) {
@@ -58,7 +74,20 @@ Eval evaluate(const fsd::Track& t, const std::vector<Eigen::Vector2d>& center, b
   std::vector<Coned> seen;
   Eval e;
   int i = 0;
-  for (const Pose2d& pose : poses_along(center, 2.0)) {
+  const std::vector<Pose2d> poses = poses_along(center, 2.0);
+  // Length of the true centerline ahead of pose i that stays in view without a break.
+  auto visible_lane_m = [&](std::size_t i0) {
+    const Pose2d& p0 = poses[i0];
+    double len = 0;
+    for (std::size_t k = 1; k < poses.size(); ++k) {
+      const Eigen::Vector2d q = p0.inverse_transform(
+          Eigen::Vector2d(poses[(i0 + k) % poses.size()].x, poses[(i0 + k) % poses.size()].y));
+      if (q.norm() > view.range_m || std::abs(std::atan2(q.y(), q.x())) > 0.5 * view.fov_rad) break;
+      len += 2.0;
+    }
+    return len;
+  };
+  for (const Pose2d& pose : poses) {
     select_local_view(all, pose, view, &seen);
     // Emulated detector.
     std::vector<Coned> det;
@@ -93,6 +122,8 @@ Eval evaluate(const fsd::Track& t, const std::vector<Eigen::Vector2d>& center, b
     } else {
       if (e.failures.size() < 6) draw_view_failure(t, pose, det, path, i);
       e.failures.push_back(i);
+      e.exit_m.push_back(r.ok() ? first_exit_m(path, lane) : -1.0);
+      e.visible_m.push_back(visible_lane_m(static_cast<std::size_t>(i)));
     }
     ++i;
   }
@@ -105,6 +136,22 @@ void report(const char* name, const Eval& e) {
   if (!e.failures.empty()) {
     std::printf("  failures at pose:");
     for (std::size_t k = 0; k < e.failures.size() && k < 12; ++k) std::printf(" %d", e.failures[k]);
+    // Does the path leave the lane within the part of the lane that is in view? Then the
+    // failure is the planner's, not an artefact of a view that ends before 10 m.
+    // (A looser score that checks only the visible part of the lane would pass the
+    // others; it is printed for comparison, not asserted: those paths still cross a row of
+    // cones the car can see.)
+    int within = 0, beyond = 0;
+    for (std::size_t k = 0; k < e.failures.size(); ++k) {
+      within += e.exit_m[k] >= 0 && e.exit_m[k] <= e.visible_m[k];
+      beyond += e.exit_m[k] > e.visible_m[k];
+    }
+    std::printf("\n    %zu failures: %d leave the lane within the visible lane, %d beyond it "
+                "(scoring only the visible lane: %.2f %%; exit m / visible m:",
+                e.failures.size(), within, beyond, 100.0 * (e.passed + beyond) / e.poses);
+    for (std::size_t k = 0; k < e.failures.size() && k < 12; ++k)
+      std::printf(" %.1f/%.0f", e.exit_m[k], e.visible_m[k]);
+    std::printf(")");
   }
   std::printf("\n");
 }
@@ -149,11 +196,10 @@ TEST(LocalView, TrackFilesParseAsExpected) {
   }
 }
 
-// EPFL and FSG19 carry the thresholds, and so do the generated tracks with true
-// colours. Colour-blind, the generated tracks (staggered left/right cones: two cones of one
-// side make as good a gate as a cross pair) and EUFS comp_2021 (hairpins with a ~1 m inner
-// radius, 5 m gaps in 1.7 m cone spacing, the continuation often outside the 125 deg view)
-// are below them and carry regression floors: see docs/planning.md.
+// EPFL, FSG19 and the generated tracks carry the thresholds, with true colours and
+// colour-blind. EUFS comp_2021 (hairpins with a ~1 m inner radius, parallel lanes 2 m
+// apart, the continuation often outside the 125 deg view) is below them and carries
+// regression floors: see docs/planning.md.
 struct Totals {
   int passed = 0, poses = 0, eufs_passed = 0, eufs_poses = 0, gen_passed = 0, gen_poses = 0;
   double main() const { return static_cast<double>(passed) / poses; }
@@ -170,6 +216,8 @@ Totals run_all(bool blind, const Noise& n, const char* what) {
       generated.passed += e.passed;
       generated.shorter += e.shorter;
       for (int f : e.failures) generated.failures.push_back(f);
+      generated.exit_m.insert(generated.exit_m.end(), e.exit_m.begin(), e.exit_m.end());
+      generated.visible_m.insert(generated.visible_m.end(), e.visible_m.begin(), e.visible_m.end());
     } else {
       report((std::string(c.name) + " " + what).c_str(), e);
     }
@@ -186,14 +234,16 @@ TEST(LocalView, PerfectConesTrueColours) {
   const Totals t = run_all(false, {}, "colours");
   EXPECT_EQ(t.passed, t.poses);
   EXPECT_EQ(t.gen_passed, t.gen_poses);
-  EXPECT_GE(t.eufs(), 0.90);
+  EXPECT_GE(t.eufs(), 0.92);  // measured 92.37 %
 }
 
 TEST(LocalView, PerfectConesColourBlind) {
   const Totals t = run_all(true, {}, "colour-blind");
   EXPECT_GE(t.main(), 0.996);
-  EXPECT_GE(t.generated(), 0.96);  // measured 96.47 %: below the 99.6 % (open)
-  EXPECT_GE(t.eufs(), 0.84);
+  // Measured 100 % (1417/1417; 96.47 % before dead ends at the edge of the view were
+  // allowed to compete with full-depth paths, see GateTreeOptions::view_end_level_cost).
+  EXPECT_GE(t.generated(), 0.996);
+  EXPECT_GE(t.eufs(), 0.89);  // measured 89.31 % (was 86.26 %)
 }
 
 TEST(LocalView, EmulatedDetectorNoise) {
@@ -202,8 +252,8 @@ TEST(LocalView, EmulatedDetectorNoise) {
   // issue's >= 98 % is asserted with the simulator's detector in detector_view_test.cpp.
   const Totals t = run_all(false, Noise{0.10, 0.05, 0.05, 1, 0.05}, "emulated detector");
   EXPECT_GE(t.main(), 0.97);
-  EXPECT_GE(t.generated(), 0.98);  // measured 99.15 %
-  EXPECT_GE(t.eufs(), 0.88);
+  EXPECT_GE(t.generated(), 0.99);  // measured 99.29 %
+  EXPECT_GE(t.eufs(), 0.90);        // measured 90.84 %
 }
 
 }  // namespace

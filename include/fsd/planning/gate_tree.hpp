@@ -12,6 +12,7 @@
 // a cost depends on the previous two gates only):
 //   w_d |v| + w_w (width - nominal)^2 + w_h dheading^2 + w_p passage^2 + colour(L, R)
 //   + w_c (cones inside the lane piece between n's gate and g)
+//   + w_s (cones within step_clearance_m of the step n -> g, other than the gates' own)
 // with v = g.mid - n.pos, dheading = angle(v) - n.heading, passage = angle between the
 // gate normal and angle(v) + dheading / 2 (the arrival tangent of a smooth arc: zero on
 // straights and circles), and colour the expected cost over the left/right cone colour
@@ -20,8 +21,11 @@
 // change, passage angle, max_gate_cost; a cone may not change sides between consecutive
 // gates and the two boundary edges between them may not cross.
 //
-// Selection: the cheapest sum over full-depth paths (a loop-closing node counts as full);
-// only when none exists (end of a local view), the dead end with the lowest mean cost.
+// Selection: the lowest score over the tree's leaves: a full-depth path (a loop-closing
+// node counts as full) scores its sum of gate costs; a dead end at level l inside the view
+// its sum plus (depth - l) * dead_end_level_cost; the dead ends at the edge of the view (no
+// cone ahead) are ranked by their sum alone and the best one competes with its sum plus
+// (depth - l) * view_end_level_cost (see LeafPick).
 //
 // All buffers are sized by create(); search() is noexcept and allocates nothing.
 #include <Eigen/Core>
@@ -63,7 +67,18 @@ struct GateTreeOptions {
   double color_same_cost = 8.0;        ///< both cones the same colour, or one on the wrong side
   double color_inverted_cost = 30.0;   ///< yellow left and blue right
   double weight_cone_in_lane = 3.0;    ///< cost per cone inside the lane piece between two gates
+  double weight_cone_near_step = 3.0;  ///< cost per cone within step_clearance_m of a step
+  double step_clearance_m = 0.5;       ///< a step this close to a cone would touch it
   double max_gate_cost = 20.0;         ///< costlier gates are rejected (ends the path)
+  /// A dead end (a branch with no feasible gate before depth D) competes with the full
+  /// paths as if each level it could not fill cost this much: `dead_end_level_cost` when
+  /// cones lie ahead of it (it stopped inside the view, e.g. at a false positive),
+  /// `view_end_level_cost` when none do (it reached the edge of the view). A huge value
+  /// gives the old rule "a full path always wins", which made the search add a same-side
+  /// or diagonal gate at the end of a view just to reach depth D (the zig-zags of the
+  /// colour-blind local views). Tuned on the local-view and detector figures.
+  double dead_end_level_cost = 17.0;
+  double view_end_level_cost = 15.0;
   double close_radius_m = 2.0;         ///< a gate this close to the start closes the loop
   double min_loop_length_m = 40.0;     ///< the loop may close only after this path length
   std::size_t closing_gates = 3;       ///< reaching one of the first N gates also closes it
@@ -91,7 +106,9 @@ struct GateTreeOptions {
       return fail("max_passage_angle_rad must be in (0, pi/2]");
     for (double w : {weight_distance, weight_width, weight_heading, weight_passage,
                      color_correct_cost, color_orange_cost, color_uncertain_cost,
-                     color_same_cost, color_inverted_cost, weight_cone_in_lane, max_gate_cost})
+                     color_same_cost, color_inverted_cost, weight_cone_in_lane, max_gate_cost,
+                     dead_end_level_cost, view_end_level_cost, weight_cone_near_step,
+                     step_clearance_m})
       if (!nonneg(w)) return fail("weights and colour costs must be finite and >= 0");
     if (!nonneg(close_radius_m)) return fail("close_radius_m must be >= 0");
     if (!nonneg(min_loop_length_m)) return fail("min_loop_length_m must be >= 0");
@@ -471,7 +488,37 @@ class GateTreePlanner {
     if (out->cost > cost_bound || out->cost > opt_.max_gate_cost) return false;
     if (from.left >= 0 && opt_.weight_cone_in_lane > 0.0)
       out->cost += opt_.weight_cone_in_lane * cones_inside(fl, L, R, fr);
+    // A step that passes within step_clearance_m of a cone (other than the two gates'
+    // own) would run the car over it: typically a jump across a row of cones into a lane
+    // beside this one, which the lane-piece test misses when the row bends.
+    if (opt_.weight_cone_near_step > 0.0 && opt_.step_clearance_m > 0.0 &&
+        out->cost <= opt_.max_gate_cost)
+      out->cost += opt_.weight_cone_near_step * cones_near_step(from, mx, my, L, R);
     return out->cost <= opt_.max_gate_cost;
+  }
+
+  // Number of cones within step_clearance_m of the segment from -> (mx, my), other than
+  // the cones of the two gates.
+  double cones_near_step(const Node& from, double mx, double my, std::uint32_t L,
+                         std::uint32_t R) const noexcept {
+    const double clr = opt_.step_clearance_m;
+    const double ax = from.x, ay = from.y, dx = mx - ax, dy = my - ay;
+    const double len2 = dx * dx + dy * dy;
+    const double lox = std::min(ax, mx) - clr, hix = std::max(ax, mx) + clr;
+    const double loy = std::min(ay, my) - clr, hiy = std::max(ay, my) + clr;
+    const std::size_t nc = xy_.size() / 2;
+    int n = 0;
+    for (std::size_t i = 0; i < nc; ++i) {
+      const double px = xy_[2 * i], py = xy_[2 * i + 1];
+      if (px < lox || px > hix || py < loy || py > hiy) continue;
+      const auto si = static_cast<std::int32_t>(i);
+      if (i == L || i == R || si == from.left || si == from.right) continue;
+      double u = ((px - ax) * dx + (py - ay) * dy) / len2;
+      u = u < 0.0 ? 0.0 : u > 1.0 ? 1.0 : u;
+      const double ex = ax + u * dx - px, ey = ay + u * dy - py;
+      n += ex * ex + ey * ey < clr * clr;
+    }
+    return static_cast<double>(n);
   }
 
   // Do the segments cone a -> cone b and cone c -> cone d cross (properly)?
@@ -565,14 +612,66 @@ class GateTreePlanner {
       for (std::size_t k = 0; k < pow_b(l); ++k) expand(l, k);
   }
 
-  // Picks the cheapest full path (depth D, or ending in a loop-closing node) by its sum of
-  // gate costs; only when there is none (end of a local view) the dead end with the lowest
-  // mean gate cost. Returns its first node.
+  // Leaf selection, shared by the tree and the exhaustive search. A full path (depth D,
+  // or ending in a loop-closing node) scores its sum of gate costs. A dead end (a leaf at
+  // level l < D with no feasible gate) is one of two kinds:
+  //  * inside the view (cones ahead of it): it scores its sum plus (D - l) *
+  //    dead_end_level_cost, so it loses to any full path that is not much worse (e.g. one
+  //    that runs on past a false positive);
+  //  * at the edge of the view (no cone ahead): such dead ends all reach the end of what
+  //    is seen, so among them the lowest sum wins, whatever their number of gates (a detour
+  //    over a diagonal or same-side gate only adds a level). The winner then competes with
+  //    the full paths with (D - l) * view_end_level_cost added.
+  template <typename Payload>
+  struct LeafPick {
+    double best = std::numeric_limits<double>::infinity();
+    double end_sum = std::numeric_limits<double>::infinity();
+    std::size_t end_level = 0;
+    Payload best_payload{}, end_payload{};
+    bool have_best = false, have_end = false;
+  };
+  template <typename Payload>
+  void offer_leaf(LeafPick<Payload>* pick, const Node& leaf, std::size_t level, bool full,
+                  double sum, const Payload& payload) const noexcept {
+    const std::size_t D = opt_.depth;
+    double score = sum;
+    if (!full && !leaf.closing) {
+      if (!cones_ahead(leaf)) {
+        if (sum < pick->end_sum) {
+          pick->end_sum = sum;
+          pick->end_level = level;
+          pick->end_payload = payload;
+          pick->have_end = true;
+        }
+        return;
+      }
+      score += static_cast<double>(D - level) * opt_.dead_end_level_cost;
+    }
+    if (score < pick->best) {
+      pick->best = score;
+      pick->best_payload = payload;
+      pick->have_best = true;
+    }
+  }
+  template <typename Payload>
+  bool finish_pick(const LeafPick<Payload>& pick, Payload* out) const noexcept {
+    if (pick.have_end) {
+      const double score =
+          pick.end_sum + static_cast<double>(opt_.depth - pick.end_level) * opt_.view_end_level_cost;
+      if (!pick.have_best || score < pick.best) {
+        *out = pick.end_payload;
+        return true;
+      }
+    }
+    if (!pick.have_best) return false;
+    *out = pick.best_payload;
+    return true;
+  }
+
+  // The cheapest leaf of the tree (see LeafPick); returns its first node.
   bool select_tree(Node* next, std::size_t* first) const noexcept {
     const std::size_t B = opt_.branching, D = opt_.depth;
-    double best_full = std::numeric_limits<double>::infinity();
-    double best_mean = std::numeric_limits<double>::infinity();
-    std::size_t first_full = kNone, first_mean = kNone;
+    LeafPick<std::size_t> pick;
     for (std::size_t l = 1; l <= D; ++l) {
       for (std::size_t k = 0; k < pow_b(l); ++k) {
         const Node& n = at(l, k);
@@ -582,20 +681,24 @@ class GateTreePlanner {
         double sum = 0.0;
         std::size_t idx = k;
         for (std::size_t q = l; q >= 1; --q, idx /= B) sum += at(q, idx).cost;
-        const std::size_t f = k / pow_b(l - 1);
-        if (full && sum < best_full) {
-          best_full = sum;
-          first_full = f;
-        } else if (!full && sum / static_cast<double>(l) < best_mean) {
-          best_mean = sum / static_cast<double>(l);
-          first_mean = f;
-        }
+        offer_leaf(&pick, n, l, full, sum, k / pow_b(l - 1));
       }
     }
-    *first = first_full != kNone ? first_full : first_mean;
-    if (*first == kNone) return false;
+    if (!finish_pick(pick, first)) return false;
     *next = at(1, *first);
     return true;
+  }
+  // Is there a cone ahead of the leaf: beyond its gate (> 1 m along its heading) and
+  // within search_radius_m? A path whose leaf has none has reached the edge of the view.
+  bool cones_ahead(const Node& n) const noexcept {
+    const double cx = std::cos(n.heading), cy = std::sin(n.heading);
+    const double r2 = opt_.search_radius_m * opt_.search_radius_m;
+    const std::size_t nc = xy_.size() / 2;
+    for (std::size_t i = 0; i < nc; ++i) {
+      const double dx = xy_[2 * i] - n.x, dy = xy_[2 * i + 1] - n.y;
+      if (dx * cx + dy * cy > 1.0 && dx * dx + dy * dy <= r2) return true;
+    }
+    return false;
   }
 
   // The committed first-level node is the new root: its subtree moves up one level and
@@ -616,13 +719,10 @@ class GateTreePlanner {
   // Exhaustive depth-D search from root_: every feasible gate at every level, the same
   // selection rule as select_tree().
   bool step_exhaustive(Node* next) noexcept {
-    best_full_ = best_mean_ = std::numeric_limits<double>::infinity();
-    have_full_ = have_mean_ = false;
+    pick_ = LeafPick<Node>{};
     std::array<std::int32_t, 4> anc{};
     dfs(root_, 0, 0.0, anc, Node{});
-    if (!have_full_ && !have_mean_) return false;
-    *next = have_full_ ? first_full_ : first_mean_;
-    return true;
+    return finish_pick(pick_, next);
   }
   void dfs(const Node& from, std::size_t level, double cost, std::array<std::int32_t, 4>& anc,
            const Node& first) noexcept {
@@ -639,17 +739,7 @@ class GateTreePlanner {
           [] { return std::numeric_limits<double>::infinity(); });
     }
     if (level == 0 || any) return;
-    if (full) {
-      if (cost < best_full_) {
-        best_full_ = cost;
-        first_full_ = first;
-        have_full_ = true;
-      }
-    } else if (cost / static_cast<double>(level) < best_mean_) {
-      best_mean_ = cost / static_cast<double>(level);
-      first_mean_ = first;
-      have_mean_ = true;
-    }
+    offer_leaf(&pick_, from, level, full, cost, first);
   }
 
   GateTreeOptions opt_{};
@@ -669,9 +759,7 @@ class GateTreePlanner {
   std::array<std::size_t, 6> level_offset_{};
   Node root_{};
   double length_m_ = 0.0;
-  double best_full_ = 0.0, best_mean_ = 0.0;
-  bool have_full_ = false, have_mean_ = false;
-  Node first_full_{}, first_mean_{};
+  LeafPick<Node> pick_{};
 };
 
 }  // namespace fsd::planning
