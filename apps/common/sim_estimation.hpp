@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <span>
 #include <string>
 
 #include "fsd/estimation/vehicle_ekf.hpp"
@@ -40,14 +41,19 @@ class SensorBridge {
   explicit SensorBridge(const sim::SensorSuiteOptions& s) : s_(s) {}
 
   void feed(estimation::VehicleEkf& ekf, const sim::SensorFrame& f, double t_s, double steer_rad) noexcept {
-    using namespace fsd::estimation;
-    n_ = 0;
     // The car waits at rest on the start line (AS Ready) before it drives:
     // initialise from the first GNSS fix with zero speed, as the car does.
     if (!ekf.estimate().initialized && !f.gnss.empty()) {
       const auto& g = f.gnss.front();
       (void)ekf.initialize(Pose2d{g.position_m.x(), g.position_m.y(), g.yaw_rad}, g.t_s, 0.0);
     }
+    for (const auto& s : convert(f, t_s, steer_rad)) (void)ekf.process(s);
+  }
+
+  /// The readings of one delivery as EKF samples in time order (valid until the next call).
+  std::span<const estimation::SensorSample> convert(const sim::SensorFrame& f, double t_s, double steer_rad) noexcept {
+    using namespace fsd::estimation;
+    n_ = 0;
     for (const auto& g : f.gnss) {
       const bool rtk = g.fix == sim::GnssFix::rtk;
       const double sp = rtk ? s_.gnss.position_sigma_m : s_.gnss.degraded_position_sigma_m;
@@ -74,7 +80,7 @@ class SensorBridge {
     push(SteeringSample{t_s, steer_rad});
     std::sort(buf_.begin(), buf_.begin() + static_cast<long>(n_),
               [](const auto& a, const auto& b) { return sample_time(a) < sample_time(b); });
-    for (std::size_t i = 0; i < n_; ++i) (void)ekf.process(buf_[i]);
+    return {buf_.data(), n_};
   }
 
  private:

@@ -15,6 +15,7 @@
 #include "sim_camera_perception.hpp"
 #include "sim_estimation.hpp"
 #include "sim_slam.hpp"
+#include "sim_stack.hpp"
 
 namespace {
 
@@ -23,7 +24,7 @@ constexpr int kExitOk = 0, kExitDnf = 1, kExitBadInput = 2, kExitUsage = 64;
 const char* kUsage =
     "usage: fsd-sim [--mission acceleration|skidpad|autocross|trackdrive]\n"
     "               [--track FILE|builtin:NAME|handbook|random]\n"
-    "               [--laps N] [--seed N] [--driver oracle|mpc] [--estimator on|off] [--slam on|off]\n"
+    "               [--laps N] [--seed N] [--driver oracle|mpc|stack] [--estimator on|off] [--slam on|off]\n"
     "               [--perception sim|camera] [--out DIR] [--quiet]\n"
     "Defaults: trackdrive, 10 laps, builtin:FSG19, seed 1, oracle driver, --out out.\n"
     "Acceleration and skidpad default to the handbook layouts ('handbook'); 'random'\n"
@@ -32,6 +33,8 @@ const char* kUsage =
     "oracle steers on its estimate; off: the oracle steers on the truth.\n"
     "--slam on (default for trackdrive/autocross, needs the estimator): FastSLAM maps the\n"
     "simulated cone detections with the EKF's velocities (map frozen after lap 1).\n"
+    "--driver stack: the full stack (fsd::mission::AutonomousSystem: EKF, FastSLAM, gate tree,\n"
+    "MPC from lap 2) on the simulated sensors; trackdrive and autocross.\n"
     "--driver mpc: the MPC (fsd::control) drives on the true state and the true centerline\n"
     "(the reference for the full stack; implies --estimator off --slam off).\n"
     "--perception camera (needs --slam on): SLAM's cones come from rendered camera images\n"
@@ -112,11 +115,14 @@ int main(int argc, char** argv) {
   }
   const auto discipline = fsd::sim::parse_discipline(mission);
   if (!discipline) return bad_input("unknown mission '" + mission + "' (acceleration, skidpad, autocross, trackdrive)");
-  if (driver != "oracle" && driver != "mpc") return bad_input("unknown driver '" + driver + "' (available: oracle, mpc)");
-  const bool mpc = driver == "mpc";
+  if (driver != "oracle" && driver != "mpc" && driver != "stack")
+    return bad_input("unknown driver '" + driver + "' (available: oracle, mpc, stack)");
+  const bool mpc = driver == "mpc", stack = driver == "stack";
   if (mpc && ((estimator_given && estimator) || (slam_given && slam) || camera))
     return bad_input("--driver mpc drives on the true state: --estimator on, --slam on and --perception camera do not apply");
   if (mpc) estimator = slam = false;
+  if (stack && camera) return bad_input("--perception camera with --driver stack: not yet");
+  if (stack) estimator = slam = false;  // the stack runs its own EKF and FastSLAM
   if (laps_given && *discipline != fsd::sim::Discipline::trackdrive)
     return bad_input("--laps only applies to trackdrive");
 
@@ -169,6 +175,17 @@ int main(int argc, char** argv) {
   auto mpc_driver = mpc ? fsd::app::MpcDriver::create(*centerline, opt.vehicle)
                         : fsd::Expected<fsd::app::MpcDriver>(fsd::Status(fsd::StatusCode::internal, "not used"));
   if (mpc && !mpc_driver) return bad_input("mpc: " + mpc_driver.error().message());
+  // The full stack: fsd::mission::AutonomousSystem on the simulated sensors.
+  fsd::mission::AutonomousSystemOptions stack_options;
+  stack_options.mission = fsd::mission::mission_spec(*discipline == fsd::sim::Discipline::autocross
+                                                         ? fsd::mission::MissionKind::autocross
+                                                         : fsd::mission::MissionKind::trackdrive);
+  if (*discipline == fsd::sim::Discipline::trackdrive) stack_options.mission.laps = static_cast<int>(laps);
+  stack_options.vehicle = opt.vehicle;
+  if (stack && handbook_event) return bad_input("--driver stack drives trackdrive and autocross (not yet " + mission + ")");
+  auto stack_driver = stack ? fsd::app::StackDriver::create(stack_options, opt.sensors)
+                            : fsd::Expected<fsd::app::StackDriver>(fsd::Status(fsd::StatusCode::internal, "not used"));
+  if (stack && !stack_driver) return bad_input("stack: " + stack_driver.error().message());
 
   const bool tty = isatty(fileno(stderr));
   int last_laps = -1;
@@ -186,7 +203,8 @@ int main(int argc, char** argv) {
     last_laps = p.laps_done;
   };
 
-  const std::string driver_text = mpc         ? "mpc on the true state"
+  const std::string driver_text = stack       ? "stack (EKF, FastSLAM, gate tree, MPC)"
+                                  : mpc       ? "mpc on the true state"
                                   : estimator ? driver + " on the EKF estimate"
                                               : driver;
   if (!quiet)
@@ -194,7 +212,8 @@ int main(int argc, char** argv) {
                  mission.c_str(), track->name.c_str(), scenario->path->length_m(), scenario->profile.flying_lap_s,
                  driver_text.c_str(), camera ? ", camera perception" : "");
   const auto t0 = std::chrono::steady_clock::now();
-  const fsd::sim::RunResult result = camera      ? fsd::sim::run(*scenario, seeing, opt, progress)
+  const fsd::sim::RunResult result = stack       ? fsd::sim::run(*scenario, *stack_driver, opt, progress)
+                                     : camera    ? fsd::sim::run(*scenario, seeing, opt, progress)
                                      : slam      ? fsd::sim::run(*scenario, slamming, opt, progress)
                                      : estimator ? fsd::sim::run(*scenario, estimating, opt, progress)
                                      : mpc       ? fsd::sim::run(*scenario, *mpc_driver, opt, progress)
@@ -227,6 +246,12 @@ int main(int argc, char** argv) {
                 slamming.slam().size(), s.frozen ? "yes" : "no", s.map_at_freeze.rmse_m,
                 fsd::app::SlamErrors::percentile(s.all_pose_errors(), 0.95), s.map_at_freeze.mapped,
                 s.map_at_freeze.duplicates, s.map_at_freeze.missed, s.map_at_freeze.false_cones);
+  }
+  if (stack) {
+    const auto& st = *stack_driver;
+    std::printf("stack: phase %d, fault %s (%s), %d laps counted, centerline %zu points, MPC failures %d\n",
+                static_cast<int>(st.last().phase), std::string(fsd::mission::to_string(st.last().fault)).c_str(),
+                st.last().reason, st.last().laps, st.stack().centerline().size(), st.stack().mpc_failures());
   }
   if (mpc) {
     const auto& c = mpc_driver->stats();

@@ -32,7 +32,7 @@ struct NloptMpcSolver::Impl {
   std::vector<int> rows_of_stage;      // first constraint row of stage k
 
   int n() const { return kNu * ocp.options().horizon; }
-  int m() const { return 4 + 8 * (ocp.options().horizon - 1); }
+  int m() const { return (kNc - 11) + (kNc - 7) * (ocp.options().horizon - 1); }
 
   void evaluate(const double* U) {
     const int H = ocp.options().horizon, N = n();

@@ -1,6 +1,7 @@
-find_package(OpenCV REQUIRED COMPONENTS core imgproc calib3d dnn)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d dnn)
 fsd_add_module(vision
   SOURCES synthetic_camera.cpp colour_detector.cpp centernet_detector.cpp pnp_baseline.cpp
+          frame_source.cpp
   DEPS fsd::perception ${OpenCV_LIBS}
-  FIND_DEPENDENCIES "OpenCV COMPONENTS core imgproc calib3d dnn")
+  FIND_DEPENDENCIES "OpenCV COMPONENTS core imgproc imgcodecs videoio calib3d dnn")
 target_include_directories(fsd_vision SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})

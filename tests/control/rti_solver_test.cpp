@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "alloc_counter.hpp"
+#include "fsd/core/angle.hpp"
 #include "test_problems.hpp"
 
 namespace fsd::control {
@@ -55,7 +56,7 @@ TEST(RtiSolver, NanStateHoldsTheLastSafeCommand) {
   EXPECT_TRUE(s->solve(test::state_on(sp, 5.8, 0.0, 0.0, 8.0)).usable());
 }
 
-// Off the lane (1.5 m, beyond the 0.7 m soft bound) and over the speed limit: the slack
+// Off the lane (1.5 m, beyond the 0.5 m soft bound) and over the speed limit: the slack
 // absorbs the violation, the QP converges and the plan stays bounded and brakes/steers back.
 TEST(RtiSolver, InfeasibleStartIsAbsorbedBySlack) {
   const auto sp = test::oval();
@@ -68,7 +69,7 @@ TEST(RtiSolver, InfeasibleStartIsAbsorbedBySlack) {
   ASSERT_TRUE(sol.usable());
   EXPECT_LT(sol.kkt_residual, o.qp_tolerance);
   const Trajectory& t = s->trajectory();
-  EXPECT_GT(t.u[0][uSlack], 0.5);  // the slack takes the 0.8 m lane violation at stage 0
+  EXPECT_GT(t.u[0][uSlack], 0.5);  // the slack takes the 1.0 m lane violation at stage 0
   for (int k = 0; k <= o.horizon; ++k) {
     ASSERT_TRUE(t.x[k].allFinite());
     EXPECT_LT(std::abs(t.x[k][sX]), 100.0);
@@ -78,6 +79,91 @@ TEST(RtiSolver, InfeasibleStartIsAbsorbedBySlack) {
   EXPECT_LT(sol.force_cmd_N, 0.0);     // brakes towards the limit
   EXPECT_LT(sol.steer_cmd_rad, 0.0);   // steers right, back towards the centerline
   EXPECT_LT(t.x[o.horizon][sVx], 10.5);  // and is at the limit by the end of the horizon
+}
+
+// The measured yaw is wrapped to (-pi, pi], the plan's yaw is continuous. Driving along
+// heading pi, where the wrapped yaw jumps by 2 pi between solves, must give exactly the
+// commands of the same drive with the yaw unwrapped (before the fix, the jump entered the
+// QP as a full-turn error, the QP stalled at its cap and its plan was garbage).
+TEST(RtiSolver, YawWrapAtHeadingPiDoesNotChangeTheCommand) {
+  const auto sp = test::oval();
+  auto a = RtiMpcSolver::create(VehicleParams{}, MpcOptions{}, sp);
+  auto b = RtiMpcSolver::create(VehicleParams{}, MpcOptions{}, sp);
+  ASSERT_TRUE(a.has_value() && b.has_value());
+  const double s_top = 130.0;  // on the top straight, driven at heading pi
+  ASSERT_NEAR(std::abs(sp.heading(s_top)), std::acos(-1.0), 1e-3);
+  for (int i = 0; i < 6; ++i) {
+    MpcMeasurement m = test::state_on(sp, s_top + 0.5 * i, 0.1, (i % 2 ? 0.03 : -0.03), 10.0);
+    m.state[kYaw] = std::acos(-1.0) + (i % 2 ? 0.03 : -0.03);  // continuous
+    MpcMeasurement w = m;
+    w.state[kYaw] = wrap_angle(m.state[kYaw]);  // jumps between +pi - 0.03 and -pi + 0.03
+    const MpcSolution sa = a->solve(m), sb = b->solve(w);
+    ASSERT_TRUE(sa.usable() && sb.usable());
+    EXPECT_NEAR(sa.steer_cmd_rad, sb.steer_cmd_rad, 1e-9) << "solve " << i;
+    EXPECT_NEAR(sa.force_cmd_N, sb.force_cmd_N, 1e-6) << "solve " << i;
+    EXPECT_LT(sb.kkt_residual, 10.0 * MpcOptions{}.qp_tolerance) << "solve " << i;
+  }
+}
+
+/// The oval's fitting points with the first `shift` moved to the end: the same closed
+/// curve with its arc-length origin moved.
+std::vector<Eigen::Vector2d> rotated(const std::vector<Eigen::Vector2d>& pts, std::size_t shift) {
+  std::vector<Eigen::Vector2d> r(pts.begin() + static_cast<std::ptrdiff_t>(shift), pts.end());
+  r.insert(r.end(), pts.begin(), pts.begin() + static_cast<std::ptrdiff_t>(shift));
+  return r;
+}
+
+// Swapping to the identical curve with another arc-length origin mid-drive: the warm
+// start's progress is re-projected, so the commands equal those of never swapping.
+TEST(RtiSolver, SetCenterlineWithShiftedOriginGivesTheSameCommand) {
+  const auto sp = test::oval();
+  const auto shifted = planning::CenterlineSpline::fit(rotated(sp.points(), 11), true).value();
+  const double offset = sp.knots()[11];  // progress on sp of shifted's origin
+  ASSERT_NEAR((shifted.position(0.0) - sp.position(offset)).norm(), 0.0, 1e-9);
+  ASSERT_NEAR(shifted.length_m(), sp.length_m(), 1e-6);
+  auto on_loop = [&](double d) { return std::remainder(d, sp.length_m()); };
+  auto a = RtiMpcSolver::create(VehicleParams{}, MpcOptions{}, sp);
+  auto b = RtiMpcSolver::create(VehicleParams{}, MpcOptions{}, sp);
+  ASSERT_TRUE(a.has_value() && b.has_value());
+  for (int i = 0; i < 8; ++i) {
+    if (i == 3) {
+      ASSERT_TRUE(b->set_centerline(shifted).ok());
+      for (int k : {0, 1, 20, 40}) {  // same foot points, progress moved by the offset (mod L)
+        EXPECT_NEAR(on_loop(b->trajectory().x[k][sP] - a->trajectory().x[k][sP] + offset), 0.0, 1e-6) << k;
+      }
+    }
+    const MpcMeasurement m = test::state_on(sp, 40.0 + 0.5 * i, 0.2, 0.02, 10.0);
+    const MpcSolution sa = a->solve(m), sb = b->solve(m);
+    ASSERT_TRUE(sa.usable() && sb.usable());
+    EXPECT_NEAR(sa.steer_cmd_rad, sb.steer_cmd_rad, 1e-6) << "solve " << i;
+    EXPECT_NEAR(sa.force_cmd_N, sb.force_cmd_N, 1e-3) << "solve " << i;
+    if (i >= 3) {
+      EXPECT_NEAR(on_loop(sb.progress_m - sa.progress_m + offset), 0.0, 1e-6) << "solve " << i;
+    }
+  }
+}
+
+TEST(RtiSolver, SetCenterlineAllocatesNothingWithinTheReservedCapacity) {
+  const auto sp = test::oval();
+  const auto shifted = planning::CenterlineSpline::fit(rotated(sp.points(), 5), true).value();
+  const auto denser = test::oval(60.0, 15.0, 2.0);  // about twice the points of sp
+  ASSERT_GT(denser.points().size(), sp.points().size());
+  auto s = RtiMpcSolver::create(VehicleParams{}, MpcOptions{}, sp);
+  ASSERT_TRUE(s.has_value());
+  ASSERT_TRUE(s->reserve_centerline(denser.points().size()).ok());
+  EXPECT_EQ(s->centerline().points().size(), sp.points().size());  // still drives sp
+  (void)s->solve(test::state_on(sp, 5.0, 0.0, 0.0, 8.0));
+  testing::AllocationCounter counter;
+  ASSERT_TRUE(s->set_centerline(shifted).ok());
+  (void)s->solve(test::state_on(sp, 5.4, 0.0, 0.0, 8.0));
+  ASSERT_TRUE(s->set_centerline(denser).ok());
+  const MpcSolution sol = s->solve(test::state_on(sp, 5.8, 0.0, 0.0, 8.0));
+  EXPECT_EQ(counter.count(), 0u);
+  EXPECT_TRUE(sol.usable());
+  EXPECT_EQ(s->centerline().points().size(), denser.points().size());
+  // An empty spline is refused and the current one kept.
+  EXPECT_FALSE(s->set_centerline(planning::CenterlineSpline{}).ok());
+  EXPECT_EQ(s->centerline().points().size(), denser.points().size());
 }
 
 TEST(RtiSolver, SolveDoesNotAllocate) {

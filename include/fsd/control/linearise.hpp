@@ -107,7 +107,7 @@ inline void linearise_stage(const Ocp& ocp, const OcpX<double>& x, const OcpU<do
     st.Gx(9, sForce) = 1.0;
     st.Gx(10, sForce) = -1.0;
   }
-  const J3 e = ocp.lateral_offset(X, Y, P);
+  const J3 e = ocp.lane_offset(X, Y, P);
   for (int i = 0; i < 3; ++i) {
     st.Gx(11, idx[i]) = e.v[i];
     st.Gx(12, idx[i]) = -e.v[i];
@@ -117,7 +117,8 @@ inline void linearise_stage(const Ocp& ocp, const OcpX<double>& x, const OcpU<do
   st.Gx(13, sR) = fr.v[1];
   st.Gx(13, sForce) = fr.v[2];
   st.Gx(14, sVx) = 1.0;
-  for (int row = 11; row < 15; ++row) st.Gu(row, uSlack) = -1.0;
+  st.Gx(15, sVx) = -1.0;
+  for (int row = 11; row < kNc; ++row) st.Gu(row, uSlack) = -1.0;
 }
 
 /// Terminal cost (Gauss-Newton) around x_bar_H.

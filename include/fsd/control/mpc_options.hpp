@@ -25,7 +25,12 @@ struct MpcOptions {
   double q_yaw_rate = 0.05;      ///< small damping on r (per (rad/s)^2), keeps the GN Hessian definite
 
   // Constraints.
-  double lane_half_width_m = 0.7;     ///< |lateral offset| <= this + S  (paper: d <= 0.7^2 + S)
+  /// |lateral offset| <= this + S (paper: d <= 0.7^2 + S). 0.5 m from the car and the cones:
+  /// a 3 m lane (cone centres 1.5 m out) minus the small cone base radius 0.114 m minus half
+  /// the overall width 0.725 m leaves 0.66 m for the car centre when parallel to the lane;
+  /// the front corner sweeps 0.1-0.15 m further out at the heading errors of a corner.
+  /// With the paper's 0.7 m the car knocked cones on 2 of 8 generated tracks in 2 laps.
+  double lane_half_width_m = 0.5;
   double grip_margin = 0.92;          ///< G: friction ellipse radius as a fraction of the grip
   double max_speed_mps = 30.0;
   double max_progress_step_m = 2.0;   ///< upper bound of dp per stage (40 m/s)

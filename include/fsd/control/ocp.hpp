@@ -25,7 +25,7 @@ namespace fsd::control {
 inline constexpr int kNx = 9;
 inline constexpr int kNu = 4;
 /// Inequality rows per stage (see Ocp::constraints).
-inline constexpr int kNc = 15;
+inline constexpr int kNc = 16;
 enum OcpState : int { sX = 0, sY, sYaw, sVx, sVy, sR, sSteer, sForce, sP };
 enum OcpInput : int { uSteerRate = 0, uForceRate, uProgress, uSlack };
 
@@ -64,6 +64,11 @@ class Ocp {
   const OcpBounds& bounds() const noexcept { return b_; }
   const planning::CenterlineSpline& spline() const noexcept { return *spline_; }
   void set_origin(const Eigen::Vector2d& o) noexcept { origin_ = o; }
+  /// Points the OCP at another centerline (the caller keeps it alive).
+  void set_spline(const planning::CenterlineSpline* s) noexcept { spline_ = s; }
+  /// Changes the soft speed limit vx <= v + S (the end-of-run braking lowers it step by
+  /// step, see MpcDriver::request_stop).
+  void set_max_speed(double v_mps) noexcept { opt_.max_speed_mps = v_mps; }
   const Eigen::Vector2d& origin() const noexcept { return origin_; }
 
   /// Vehicle part of the discrete dynamics: RK4 of the blended model over dt with the
@@ -105,6 +110,45 @@ class Ocp {
     const Eigen::Matrix<T, 2, 1> q(X + T(origin_.x()), Y + T(origin_.y()));
     return spline_->lateral_offset(q, p);
   }
+  /// Signed lateral offset from the centerline at the point nearest to (X, Y), searched
+  /// within kLaneWindow of the plan's progress p (left positive). The lane row uses this
+  /// and not the offset at p itself: at the nearest point the gradient is the unit normal
+  /// whatever the lag, so the linearised lane is a pair of half-planes in (X, Y). The
+  /// offset measured at p instead depends on p through the curvature times the lag; at a
+  /// 4.5 m hairpin a plan whose p runs 1-2 m ahead of the car sees a lane that slides
+  /// sideways with p, and the QP traded lane violation against progress (the car was
+  /// planned off the lane and stopped there). p is only the hint, so the search follows
+  /// the plan on self-crossing paths (skidpad) and never jumps to the other hairpin leg.
+  template <typename T>
+  T lane_offset(const T& X, const T& Y, const T& p) const {
+    const Eigen::Matrix<T, 2, 1> q(X + T(origin_.x()), Y + T(origin_.y()));
+    const Eigen::Vector2d qd(planning::detail::scalar_part(q.x()), planning::detail::scalar_part(q.y()));
+    // The nearest point is held fixed: its derivative only moves the foot point along the
+    // tangent, which does not change the offset to first order (the envelope property).
+    return spline_->lateral_offset(q, T(nearest_progress(qd, planning::detail::scalar_part(p))));
+  }
+  /// Progress of the centerline point nearest to q within kLaneWindow_m of `hint`:
+  /// safeguarded Newton on (P(s) - q) . P'(s) = 0 from the hint. The safeguards matter: at
+  /// the centre of curvature of a hairpin the Newton derivative vanishes, and the spline's
+  /// own unclamped refinement jumped there by hundreds of metres (the lane row of the last
+  /// stages then showed violations of ~200 m and the QP stalled at its iteration cap).
+  double nearest_progress(const Eigen::Vector2d& q, double hint) const noexcept {
+    double s = hint;
+    for (int it = 0; it < 6; ++it) {
+      const Eigen::Vector2d r = spline_->position(s) - q;
+      const Eigen::Vector2d d1 = spline_->derivative(s);
+      const double f = r.dot(d1);
+      const double g = d1.squaredNorm();
+      const double fp = std::max(g + r.dot(spline_->curvature(s) * g * Eigen::Vector2d(-d1.y(), d1.x()) /
+                                               std::sqrt(g)), 0.3 * g);
+      const double step = std::clamp(f / fp, -1.0, 1.0);
+      s = std::clamp(s - step, hint - kLaneWindow_m, hint + kLaneWindow_m);
+      if (std::abs(step) < 1e-6) break;
+    }
+    return s;
+  }
+  static constexpr double kLaneWindow_m = 3.0;
+
   /// Friction ellipse use ((D/m)^2 + (vx r)^2) / grip(vx)^2, grip = mu (g + downforce/m).
   template <typename T>
   T friction_use(const T& vx, const T& r, const T& force_kN) const {
@@ -134,8 +178,9 @@ class Ocp {
   }
 
   /// Stage inequalities c(x, u) <= 0. Rows 0-6 bound u, 7-10 bound the input states
-  /// (dropped at stage 0, where x is the measured state), 11-14 are soft: lane, friction
-  /// ellipse and speed, each relaxed by the slack S so an infeasible start stays solvable.
+  /// (dropped at stage 0, where x is the measured state), 11-15 are soft: lane, friction
+  /// ellipse, speed and no reversing, each relaxed by the slack S so an infeasible start
+  /// stays solvable.
   template <typename T>
   OcpC<T> constraints(const OcpX<T>& x, const OcpU<T>& u, bool first_stage) const {
     OcpC<T> c;
@@ -155,12 +200,16 @@ class Ocp {
       c[9] = x[sForce] - T(b_.force_max_kN);
       c[10] = -x[sForce] + T(b_.force_min_kN);
     }
-    const T e = lateral_offset(x[sX], x[sY], x[sP]);
+    const T e = lane_offset(x[sX], x[sY], x[sP]);
     const T w(opt_.lane_half_width_m);
     c[11] = e - w - u[uSlack];
     c[12] = -e - w - u[uSlack];
     c[13] = friction_use(x[sVx], x[sR], x[sForce]) - T(opt_.grip_margin * opt_.grip_margin) - u[uSlack];
     c[14] = x[sVx] - T(opt_.max_speed_mps) - u[uSlack];
+    // vx >= 0: the model would reverse under a brake force at standstill, the car cannot
+    // (brakes only stop it). Without this row, plans near a standstill backed up to reach
+    // the lane and the real car, braking, stayed where it was ("stopped on track").
+    c[15] = -x[sVx] - u[uSlack];
     return c;
   }
 

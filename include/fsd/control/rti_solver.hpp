@@ -6,7 +6,9 @@
 // with the NLopt reference). No allocation after construction; solve() is noexcept.
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "fsd/control/linearise.hpp"
 #include "fsd/control/mpc_solution.hpp"
@@ -21,7 +23,7 @@ class RtiMpcSolver {
  public:
   using Qp = RiccatiIpQp<kNx, kNu, kNc>;
 
-  /// The spline must outlive the solver.
+  /// The solver keeps its own copy of the spline (see set_centerline).
   static Expected<RtiMpcSolver> create(const VehicleParams& params, const MpcOptions& options,
                                        const planning::CenterlineSpline& spline) {
     std::string why;
@@ -47,9 +49,16 @@ class RtiMpcSolver {
       if (!skip_shift_) shift(ocp_, traj_);
       skip_shift_ = false;
       const Eigen::Vector2d d = ocp_.origin() - pos;
+      // The measured yaw is wrapped to (-pi, pi], the plan's is continuous: move the plan
+      // by whole turns next to the measurement. Without this, dx0 had a 2 pi yaw error
+      // each time the car crossed heading pi, the QP start rolled out a trajectory rotated
+      // by a full turn (lane rows violated by ~200 m), the QP stopped at its iteration cap
+      // far from a solution and its garbage plan was driven.
+      const double turns = std::round((traj_.x[0][sYaw] - m.state[kYaw]) / (2.0 * M_PI));
       for (auto& x : traj_.x) {
         x[sX] += d.x();
         x[sY] += d.y();
+        x[sYaw] -= turns * 2.0 * M_PI;
       }
     }
     ocp_.set_origin(pos);
@@ -112,6 +121,69 @@ class RtiMpcSolver {
     linearise_terminal(ocp_, traj_.x[H], qp_.terminal_Q(), qp_.terminal_q());
   }
 
+  /// Swaps the centerline while driving (local planner every ~100 ms during mapping, the
+  /// closed full-map spline after lap 1). The warm start is kept: the progress of every
+  /// stage is re-projected onto the new spline (the foot point P_old(p_k) of the plan is
+  /// projected, the first one globally, the next ones from the previous stage's progress
+  /// plus the old progress step), so the plan's lag and lateral structure survive and an
+  /// identical spline with another arc-length origin gives the same command.
+  /// Allocation rule: the solver holds its own copy of the spline; copying into it does
+  /// not allocate when the new spline has no more points than the largest one the solver
+  /// has held (the one given to create() or to reserve_centerline()). Otherwise the copy
+  /// grows once (so this is not noexcept). An empty spline is rejected and the current one
+  /// kept.
+  Status set_centerline(const planning::CenterlineSpline& s) {
+    if (s.empty()) return Status(StatusCode::invalid_argument, "set_centerline: the spline is empty");
+    const int H = ocp_.options().horizon;
+    if (initialised_) {
+      // Foot points on the old spline in the world frame (the plan is origin-relative).
+      for (int k = 0; k <= H; ++k) foot_[k] = spline_->position(traj_.x[k][sP]);
+    }
+    *spline_ = s;  // vector copy-assignment: reuses the capacity when it suffices
+    ocp_.set_spline(spline_.get());
+    if (initialised_) {
+      double prev_old = traj_.x[0][sP];
+      double p = spline_->project<double>(foot_[0]);
+      for (int k = 0; k <= H; ++k) {
+        if (k > 0) {
+          const double hint = p + (traj_.x[k][sP] - prev_old);
+          prev_old = traj_.x[k][sP];
+          p = ocp_.nearest_progress(foot_[k], hint);
+          // Keep the progress monotone (the plan's progress steps are >= 0).
+          p = std::max(p, traj_.x[k - 1][sP]);
+        }
+        traj_.x[k][sP] = p;
+      }
+      for (int k = 0; k < H; ++k) traj_.u[k][uProgress] = traj_.x[k + 1][sP] - traj_.x[k][sP];
+    }
+    return Status();
+  }
+  /// Grows the spline copy to hold `points` points so later set_centerline() calls with up
+  /// to that many points do not allocate (set-up only: this allocates).
+  Status reserve_centerline(std::size_t points) {
+    if (points <= spline_->points().size()) return Status();
+    std::vector<Eigen::Vector2d> ring(points);
+    for (std::size_t i = 0; i < points; ++i) {
+      const double a = 2.0 * M_PI * static_cast<double>(i) / static_cast<double>(points);
+      ring[i] = Eigen::Vector2d(std::cos(a), std::sin(a)) * static_cast<double>(points);
+    }
+    auto big = planning::CenterlineSpline::fit(ring, true, 0);
+    if (!big) return big.error();
+    const planning::CenterlineSpline current = *spline_;
+    *spline_ = *big;    // capacity: `points`
+    *spline_ = current; // back to the driven spline, capacity kept
+    ocp_.set_spline(spline_.get());
+    return Status();
+  }
+  const planning::CenterlineSpline& centerline() const noexcept { return *spline_; }
+  /// Soft speed limit of the plan (m/s, finite, >= 0).
+  Status set_speed_limit(double v_mps) noexcept {
+    if (!(std::isfinite(v_mps) && v_mps >= 0.0))
+      return Status(StatusCode::invalid_argument, "set_speed_limit: must be finite and >= 0");
+    ocp_.set_max_speed(v_mps);
+    return Status();
+  }
+
   void reset() noexcept { initialised_ = false; }
   /// Starts the next solve from this trajectory (tests: same start as the reference).
   void set_guess(const Trajectory& t, const Eigen::Vector2d& origin) {
@@ -130,15 +202,19 @@ class RtiMpcSolver {
 
  private:
   RtiMpcSolver(const VehicleParams& p, const MpcOptions& o, const planning::CenterlineSpline& s)
-      : ocp_(p, o, &s), qp_(o.horizon) {
+      : spline_(std::make_unique<planning::CenterlineSpline>(s)), ocp_(p, o, spline_.get()), qp_(o.horizon) {
     traj_.resize(o.horizon);
+    foot_.resize(static_cast<std::size_t>(o.horizon) + 1);
   }
   static double elapsed_ms(std::chrono::steady_clock::time_point t0) noexcept {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
 
+  // On the heap so the Ocp's pointer survives moves of the solver.
+  std::unique_ptr<planning::CenterlineSpline> spline_;
   Ocp ocp_;
   Qp qp_;
+  std::vector<Eigen::Vector2d> foot_;  // set_centerline scratch, H + 1
   Trajectory traj_;
   bool initialised_ = false;
   bool skip_shift_ = false;

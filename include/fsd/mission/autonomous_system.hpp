@@ -1,0 +1,540 @@
+#pragma once
+// AutonomousSystem: the one class that wires the stack for a lap mission (trackdrive,
+// autocross): vehicle EKF -> FastSLAM -> gate-tree planning -> control, under the AS
+// state machine and a supervisor. No I/O, deterministic; the caller hands in the sensor
+// samples and cone frames that arrived since the previous step (time-ordered) and sends
+// the returned command.
+//
+// Data flow per step:
+//   samples -> VehicleEkf (velocities, yaw rate; the pose from GNSS)
+//   cone frames -> FastSLAM, propagated to each frame's capture time with the EKF's
+//                  velocities (piecewise constant between control steps) and weighted by
+//                  the GNSS pose when it arrives (paper: w_p)
+//   mapping lap: every planning_period_s the gate tree runs on the SLAM map around the
+//                car; a pure-pursuit tracker follows that local path at a curvature-
+//                limited speed (the paper runs the MPC on the local path; see
+//                docs/missions.md for why this first version does not)
+//   lap 1 done:  the map is frozen, the gate tree plans the closed centerline of the
+//                whole map, its spline goes to the MPC (created once, at that moment),
+//                and FastSLAM localises on the frozen map for the remaining laps
+//
+// Supervisor (fault -> safe stop: steering held, constant deceleration to standstill,
+// then the EBS is triggered (AS Emergency); the fault and its reason are reported):
+// estimator not initialised 1 s after the car may move, or non-finite; SLAM divergence (kidnap alarm in
+// localisation or a non-finite pose); no local path for 2 s; MPC failing twice in a row;
+// the full-map centerline not closing at the end of lap 1.
+#include <algorithm>
+#include <array>
+#include <memory>
+#include <cmath>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "fsd/control/rti_solver.hpp"
+#include "fsd/core/angle.hpp"
+#include "fsd/core/pose2.hpp"
+#include "fsd/estimation/vehicle_ekf.hpp"
+#include "fsd/mission/as_state_machine.hpp"
+#include "fsd/mission/mission.hpp"
+#include "fsd/models/resistance.hpp"
+#include "fsd/planning/centerline_spline.hpp"
+#include "fsd/planning/gate_tree.hpp"
+#include "fsd/slam/fast_slam.hpp"
+
+namespace fsd::mission {
+
+enum class StackFault : std::uint8_t {
+  none,
+  estimator_invalid,   ///< the EKF is not initialised after Go or its state is not finite
+  slam_diverged,       ///< kidnap alarm in localisation or a non-finite SLAM pose
+  no_path,             ///< the local planner found no path for path_timeout_s
+  map_not_closed,      ///< after lap 1 the full-map centerline did not close
+  mpc_failed,          ///< the MPC failed twice in a row
+};
+
+constexpr std::string_view to_string(StackFault f) noexcept {
+  switch (f) {
+    case StackFault::none: return "none";
+    case StackFault::estimator_invalid: return "estimator_invalid";
+    case StackFault::slam_diverged: return "slam_diverged";
+    case StackFault::no_path: return "no_path";
+    case StackFault::map_not_closed: return "map_not_closed";
+    case StackFault::mpc_failed: return "mpc_failed";
+  }
+  return "invalid";
+}
+
+enum class StackPhase : std::uint8_t { waiting, mapping, racing, stopping, stopped };
+
+struct AutonomousSystemOptions {
+  MissionSpec mission = mission_spec(MissionKind::trackdrive);
+  VehicleParams vehicle{};
+  estimation::VehicleEkfOptions ekf{};
+  slam::FastSlamOptions slam = [] {
+    slam::FastSlamOptions o;
+    o.particles = 60;  // as the closed-loop SLAM tests (docs/slam.md)
+    // The kidnap search re-seeded the particles at a wrong pose near the start/finish
+    // area in closed loop (generated track 1, lap 3: a 5.7 m jump, then a 180° flip)
+    // and the car left the track; off in the stack until that is understood.
+    o.detect_kidnap = false;
+    return o;
+  }();
+  planning::GateTreeOptions planner{};
+  control::MpcOptions mpc{};
+  AsStateMachineOptions as{};
+  double planning_period_s = 0.1;
+  double local_view_m = 25.0;        ///< mapped cones within this of the car go to the local planner
+  double mapping_max_speed_mps = 11.0;
+  double mapping_lateral_accel_mps2 = 7.0;  ///< curvature speed limit on the local path
+  double stop_decel_mps2 = 6.0;
+  double path_timeout_s = 2.0;
+  double lap_min_distance_m = 50.0;  ///< a start-line crossing counts after this much driving
+  std::size_t max_cones = 1024;      ///< map capacity (cones per particle map)
+
+  bool valid(std::string* why) const {
+    auto fail = [&](const char* m) {
+      if (why) *why = m;
+      return false;
+    };
+    if (!validate(mission).ok()) return fail("mission spec invalid");
+    if (mission.kind != MissionKind::trackdrive && mission.kind != MissionKind::autocross)
+      return fail("AutonomousSystem drives trackdrive and autocross (other missions: not yet)");
+    if (!vehicle.valid(why) || !ekf.valid(why) || !slam.valid(why) || !planner.valid(why) || !mpc.valid(why))
+      return false;
+    auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
+    if (!pos(planning_period_s) || !pos(local_view_m) || !pos(mapping_max_speed_mps) ||
+        !pos(mapping_lateral_accel_mps2) || !pos(stop_decel_mps2) || !pos(path_timeout_s) ||
+        !pos(lap_min_distance_m))
+      return fail("periods, speeds, accelerations and distances must be finite and > 0");
+    if (max_cones < 16 || max_cones > 100000) return fail("max_cones must be in [16, 100000]");
+    return true;
+  }
+};
+
+/// One cone frame: the cones seen at capture time t_s, in the vehicle frame.
+struct ConeFrame {
+  double t_s = 0.0;
+  std::span<const slam::ConeObservation> cones;
+};
+
+struct StackInput {
+  double t_s = 0.0;
+  AsInputs as{};                                   ///< ASMS, EBS armed, Go, emergency (t_s is set here)
+  std::span<const estimation::SensorSample> samples;  ///< arrived since the last step, time order
+  std::span<const ConeFrame> cone_frames;         ///< arrived since the last step, capture-time order
+  double steer_rad = 0.0;                          ///< measured steering angle
+};
+
+struct StackOutput {
+  double steer_rad = 0.0;
+  double force_N = 0.0;
+  AsOutputs as{};
+  StackPhase phase = StackPhase::waiting;
+  StackFault fault = StackFault::none;
+  const char* reason = "";   ///< why the phase/fault is what it is (static text)
+  Pose2d pose{};             ///< the stack's pose (SLAM best particle)
+  int laps = 0;              ///< start-line crossings counted by the stack
+};
+
+class AutonomousSystem {
+ public:
+  static Expected<AutonomousSystem> create(const AutonomousSystemOptions& o) {
+    std::string why;
+    if (!o.valid(&why)) return Status(StatusCode::invalid_argument, "AutonomousSystem: " + why);
+    planning::GateTreeCapacity cap;
+    cap.max_cones = o.max_cones;
+    auto planner = planning::GateTreePlanner::create(o.planner, cap);
+    if (!planner) return planner.error();
+    return AutonomousSystem(o, std::move(*planner));
+  }
+
+  StackOutput step(const StackInput& in) noexcept {
+    StackOutput out;
+    if (!ekf_.initialized()) initialise_ekf(in.samples);
+    for (const auto& s : in.samples) (void)ekf_.process(s);
+    estimation::VehicleEstimate e;
+    const bool have_estimate = ekf_.extrapolate(in.t_s, e) && e.initialized;
+    if (have_estimate && !e.x.allFinite()) fault(StackFault::estimator_invalid, "the EKF state is not finite");
+
+    AsInputs as = in.as;
+    as.t_s = in.t_s;
+    as.standstill = have_estimate && std::abs(e.vx_mps()) < 0.05;
+    as.mission_finished = phase_ == StackPhase::stopped && fault_ == StackFault::none;
+    // A fault ends in the EBS once the car is stopped (or when the stack cannot tell).
+    as.emergency = as.emergency || (fault_ != StackFault::none && phase_ == StackPhase::stopped &&
+                                    (as.standstill || !have_estimate));
+    out.as = as_.step(as);
+
+    if (out.as.may_move && phase_ == StackPhase::waiting) {
+      if (t_go_ < 0.0) t_go_ = in.t_s;
+      if (have_estimate) start(e, in.t_s);
+      else if (in.t_s - t_go_ > 1.0) fault(StackFault::estimator_invalid, "the EKF is not initialised 1 s after the car may move");
+    }
+    if (have_estimate && phase_ != StackPhase::waiting) {
+      record_velocity(in.t_s, e);
+      for (const auto& s : in.samples) remember_gnss(s);
+      for (const auto& f : in.cone_frames) slam_update(f);
+      pose_ = current_pose(e);
+      if (!std::isfinite(pose_.x) || !std::isfinite(pose_.y) || !std::isfinite(pose_.yaw))
+        fault(StackFault::slam_diverged, "the SLAM pose is not finite");
+      count_laps(e);
+    }
+
+    double steer = in.steer_rad, force = 0.0;
+    if (out.as.may_move && have_estimate) {
+      switch (phase_) {
+        case StackPhase::mapping: drive_mapping(in.t_s, e, steer, force); break;
+        case StackPhase::racing: drive_racing(in, e, steer, force); break;
+        case StackPhase::stopping:
+          // Keep steering with the phase's controller. The MPC brakes itself under a
+          // speed limit just below the measured speed (a braking force forced on top of
+          // a racing plan knocks cones); the mapping tracker gets the braking force.
+          if (mpc_) {
+            drive_racing(in, e, steer, force);
+            if (e.vx_mps() < 0.5) brake(e, steer, force);
+          } else {
+            drive_mapping(in.t_s, e, steer, force);
+            brake(e, steer, force);
+          }
+          break;
+        case StackPhase::stopped: brake(e, steer, force); break;
+        case StackPhase::waiting: break;
+      }
+    } else if (phase_ != StackPhase::waiting) {
+      force = -vehicle().max_brake_force_N;
+    }
+    out.steer_rad = steer;
+    out.force_N = force;
+    out.phase = phase_;
+    out.fault = fault_;
+    out.reason = reason_;
+    out.pose = pose_;
+    out.laps = laps_;
+    return out;
+  }
+
+  const estimation::VehicleEkf& ekf() const noexcept { return ekf_; }
+  const slam::FastSlam& slam() const noexcept { return *slam_; }
+  StackPhase phase() const noexcept { return phase_; }
+  StackFault fault() const noexcept { return fault_; }
+  /// The full-map centerline (after lap 1), else empty.
+  const std::vector<Eigen::Vector2d>& centerline() const noexcept { return centerline_; }
+  const std::optional<control::RtiMpcSolver>& mpc() const noexcept { return mpc_; }
+  int mpc_failures() const noexcept { return mpc_failures_total_; }
+
+ private:
+  struct Velocity {
+    double t, vx, vy, r;
+    Pose2d ekf_pose;
+  };
+  struct GnssPose {
+    double t, x, y, yaw, sigma_xy, sigma_yaw;
+  };
+  static constexpr std::size_t kVelocities = 256, kGnss = 32;
+
+  AutonomousSystem(const AutonomousSystemOptions& o, planning::GateTreePlanner planner)
+      : o_(o), ekf_(o.ekf), slam_(std::make_unique<slam::FastSlam>(o.slam)), planner_(std::move(planner)), as_(o.as) {
+    slam_->reserve_map(o.max_cones);
+    map_.reserve(o.max_cones);
+    local_.reserve(o.max_cones);
+    path_.reserve(o.planner.max_path_gates + 2);
+    centerline_.reserve(o.max_cones);
+  }
+
+  const VehicleParams& vehicle() const noexcept { return o_.vehicle; }
+
+  /// The car waits at rest on the start line: the EKF starts from the first GNSS pose
+  /// (a position and a heading with the same time stamp) with zero speed.
+  void initialise_ekf(std::span<const estimation::SensorSample> samples) noexcept {
+    const estimation::GnssPositionSample* p = nullptr;
+    for (const auto& s : samples) {
+      if (const auto* q = std::get_if<estimation::GnssPositionSample>(&s)) p = q;
+      const auto* h = std::get_if<estimation::GnssHeadingSample>(&s);
+      if (p && h && std::abs(p->t_s - h->t_s) < 1e-6) {
+        (void)ekf_.initialize(Pose2d{p->position_m.x(), p->position_m.y(), h->yaw_rad}, h->t_s, 0.0);
+        return;
+      }
+    }
+  }
+
+  void fault(StackFault f, const char* why) noexcept {
+    if (fault_ != StackFault::none) return;  // the first fault is the cause
+    fault_ = f;
+    reason_ = why;
+    if (phase_ == StackPhase::waiting) phase_ = StackPhase::stopped;  // never moved
+    else if (phase_ != StackPhase::stopped) phase_ = StackPhase::stopping;
+  }
+
+  void start(const estimation::VehicleEstimate& e, double t) noexcept {
+    (void)slam_->reset(e.pose());
+    t_slam_ = t;
+    start_pose_ = e.pose();
+    last_pos_ = {start_pose_.x, start_pose_.y};
+    phase_ = StackPhase::mapping;
+    reason_ = "mapping lap";
+    last_path_t_ = t;
+  }
+
+  // --- SLAM timing: the filter is propagated to each cone frame's capture time. ---
+  void record_velocity(double t, const estimation::VehicleEstimate& e) noexcept {
+    vel_[vel_head_ % kVelocities] = {t, e.vx_mps(), e.vy_mps(), e.yaw_rate_radps(), e.pose()};
+    ++vel_head_;
+  }
+  /// The velocity in effect at time t: the first recorded sample at or after t.
+  Velocity velocity_at(double t) const noexcept {
+    const std::size_t n = std::min<std::size_t>(vel_head_, kVelocities);
+    const Velocity* best = &vel_[(vel_head_ - 1) % kVelocities];
+    for (std::size_t k = 0; k < n; ++k) {
+      const Velocity& v = vel_[(vel_head_ - 1 - k) % kVelocities];
+      if (v.t + 1e-9 < t) break;
+      best = &v;
+    }
+    return *best;
+  }
+  /// SLAM's pose is that of the last cone frame's capture time (perception latency);
+  /// the EKF's motion since then brings it to now.
+  Pose2d current_pose(const estimation::VehicleEstimate& e) const noexcept {
+    const Pose2d at = slam_->best_pose();
+    const Pose2d then = velocity_at(t_slam_).ekf_pose, now = e.pose();
+    const double c0 = std::cos(then.yaw), s0 = std::sin(then.yaw);
+    const double dx = now.x - then.x, dy = now.y - then.y;
+    const double fx = c0 * dx + s0 * dy, fy = -s0 * dx + c0 * dy;  // in the frame of `then`
+    const double c1 = std::cos(at.yaw), s1 = std::sin(at.yaw);
+    return Pose2d{at.x + c1 * fx - s1 * fy, at.y + s1 * fx + c1 * fy, wrap_angle(at.yaw + angle_diff(now.yaw, then.yaw))};
+  }
+  void remember_gnss(const estimation::SensorSample& s) noexcept {
+    // A GNSS pose = a position and a heading with the same time stamp.
+    if (const auto* p = std::get_if<estimation::GnssPositionSample>(&s)) {
+      pending_pos_ = *p;
+      have_pos_ = true;
+    } else if (const auto* h = std::get_if<estimation::GnssHeadingSample>(&s)) {
+      if (have_pos_ && std::abs(pending_pos_.t_s - h->t_s) < 1e-6 && gnss_n_ < kGnss) {
+        gnss_[gnss_n_++] = {h->t_s, pending_pos_.position_m.x(), pending_pos_.position_m.y(), h->yaw_rad,
+                            std::sqrt(0.5 * pending_pos_.cov_m2.trace()), std::sqrt(h->var_rad2)};
+        have_pos_ = false;
+      }
+    }
+  }
+  void advance_slam(double t_target) noexcept {
+    std::size_t g = 0;
+    while (t_slam_ < t_target - 1e-9) {
+      double t_next = t_target;
+      while (g < gnss_n_ && gnss_[g].t <= t_slam_ + 1e-9) ++g;  // older than the filter: skipped
+      if (g < gnss_n_ && gnss_[g].t < t_next) t_next = gnss_[g].t;
+      const Velocity v = velocity_at(t_slam_ + 1e-9);
+      if (v.t > t_slam_ + 1e-9 && v.t < t_next) t_next = v.t;
+      (void)slam_->predict(t_next - t_slam_, v.vx, v.vy, v.r);
+      t_slam_ = t_next;
+      if (g < gnss_n_ && std::abs(gnss_[g].t - t_slam_) < 1e-6 && gnss_[g].sigma_xy > 0.0 && gnss_[g].sigma_yaw > 0.0) {
+        (void)slam_->update_gnss(Pose2d{gnss_[g].x, gnss_[g].y, gnss_[g].yaw}, gnss_[g].sigma_xy, gnss_[g].sigma_yaw);
+        ++g;
+      }
+    }
+    // Keep the GNSS poses not yet reached.
+    std::size_t k = 0;
+    for (std::size_t i = g; i < gnss_n_; ++i) gnss_[k++] = gnss_[i];
+    gnss_n_ = k;
+  }
+  void slam_update(const ConeFrame& f) noexcept {
+    if (!std::isfinite(f.t_s) || f.t_s < t_slam_) return;  // out of order: the filter does not go back
+    advance_slam(f.t_s);
+    const auto r = slam_->update(f.cones);
+    if (r.kidnap_alarm && !r.relocalised) fault(StackFault::slam_diverged, "kidnap alarm: the map does not match");
+  }
+
+  // --- Laps: crossings of the line through the start pose, perpendicular to its heading. ---
+  void count_laps(const estimation::VehicleEstimate& e) noexcept {
+    const Eigen::Vector2d p(pose_.x, pose_.y);
+    distance_since_lap_ += (p - last_pos_).norm();
+    const Eigen::Vector2d h(std::cos(start_pose_.yaw), std::sin(start_pose_.yaw));
+    const Eigen::Vector2d s(start_pose_.x, start_pose_.y);
+    const double before = (last_pos_ - s).dot(h), after = (p - s).dot(h);
+    last_pos_ = p;
+    (void)e;
+    if (before < 0.0 && after >= 0.0 && (p - s).norm() < 10.0 && distance_since_lap_ > o_.lap_min_distance_m) {
+      ++laps_;
+      distance_since_lap_ = 0.0;
+      on_lap();
+    }
+  }
+  void on_lap() noexcept {
+    if (laps_ >= o_.mission.laps) {
+      if (phase_ == StackPhase::mapping || phase_ == StackPhase::racing) {
+        phase_ = StackPhase::stopping;
+        reason_ = "mission laps done: braking to a standstill";
+      }
+      return;
+    }
+    if (laps_ == 1 && phase_ == StackPhase::mapping && o_.mission.slam == SlamMode::mapping_then_localisation)
+      start_racing();
+  }
+  void start_racing() noexcept {
+    // One-time set-up (allocates): freeze, plan the closed centerline, build the MPC.
+    slam_->freeze_map();
+    slam_->copy_best_map(map_);
+    const auto r = planner_.search(map_, start_pose_);
+    if (!r.closed()) {
+      fault(StackFault::map_not_closed, "the full-map centerline does not close");
+      return;
+    }
+    closed_loop_points(r.path, centerline_);
+    auto spline = planning::CenterlineSpline::fit(centerline_, true);
+    if (!spline) {
+      fault(StackFault::map_not_closed, "the full-map centerline has no spline");
+      return;
+    }
+    spline_.emplace(std::move(*spline));
+    auto mpc = control::RtiMpcSolver::create(o_.vehicle, o_.mpc, *spline_);
+    if (!mpc) {
+      fault(StackFault::mpc_failed, "the MPC could not be created on the map's centerline");
+      return;
+    }
+    mpc_.emplace(std::move(*mpc));
+    phase_ = StackPhase::racing;
+    reason_ = "racing on the frozen map";
+  }
+
+  /// The loop of a closed search: it may close at the start or at one of the first
+  /// `closing_gates` gates; in the latter case the points before that gate (the start
+  /// pose behind the line, say) are not part of the loop, and the closing point repeats
+  /// the gate. Either way the loop is returned without the repeated point (a doubled or
+  /// backward seam makes the periodic spline overshoot right where the MPC looks ahead).
+  void closed_loop_points(std::span<const planning::PathPoint> path, std::vector<Eigen::Vector2d>& out) const {
+    out.clear();
+    const std::size_t n = path.size();
+    std::size_t first = 0;
+    for (std::size_t q = 1; q <= o_.planner.closing_gates && q + 2 < n; ++q)
+      if (path[n - 1].gate >= 0 && path[q].gate == path[n - 1].gate) first = q;
+    for (std::size_t i = first; i < n; ++i) out.push_back(path[i].position);
+    if (out.size() > 3 && (out.back() - out.front()).norm() < o_.planner.close_radius_m) out.pop_back();
+  }
+
+  // --- Mapping lap: gate tree on the local map, pure pursuit on its path. ---
+  void plan_local(double t) noexcept {
+    slam_->copy_best_map(map_);
+    local_.clear();
+    const Eigen::Vector2d p(pose_.x, pose_.y);
+    for (const auto& c : map_)
+      if ((c.position - p).norm() < o_.local_view_m && local_.size() < local_.capacity()) local_.push_back(c);
+    const auto r = planner_.search(local_, pose_);
+    if (r.ok() && r.path.size() >= 3) {
+      path_.clear();
+      for (const auto& pp : r.path) path_.push_back(pp.position);
+      last_path_t_ = t;
+    }
+  }
+  void drive_mapping(double t, const estimation::VehicleEstimate& e, double& steer, double& force) noexcept {
+    if (t >= next_plan_t_) {
+      plan_local(t);
+      next_plan_t_ = t + o_.planning_period_s;
+    }
+    if (t - last_path_t_ > o_.path_timeout_s) {
+      fault(StackFault::no_path, "no local path for path_timeout_s");
+      return;  // the caller brakes (phase stopping)
+    }
+    const double v = std::max(0.0, e.vx_mps());
+    if (path_.size() < 2) {
+      steer = 0.0;
+      force = speed_force(std::min(2.0, o_.mapping_max_speed_mps), v);
+      return;
+    }
+    // Pure pursuit from the rear axle; lookahead grows with speed.
+    const double c = std::cos(pose_.yaw), s = std::sin(pose_.yaw);
+    const Eigen::Vector2d rear(pose_.x - c * vehicle().lr_m, pose_.y - s * vehicle().lr_m);
+    const double look = std::clamp(0.3 * v, 2.5, 8.0);
+    Eigen::Vector2d target = path_.back();
+    double kappa_max = 0.0;
+    for (std::size_t i = 1; i < path_.size(); ++i) {
+      if ((path_[i] - rear).norm() >= look && target == path_.back()) target = path_[i];
+      if (i + 1 < path_.size()) kappa_max = std::max(kappa_max, menger_curvature(path_[i - 1], path_[i], path_[i + 1]));
+    }
+    const Eigen::Vector2d d = target - rear;
+    const double alpha = angle_diff(std::atan2(d.y(), d.x()), pose_.yaw);
+    steer = std::clamp(std::atan(2.0 * vehicle().wheelbase_m() * std::sin(alpha) / std::max(d.norm(), 1e-3)),
+                       -vehicle().max_steer_rad, vehicle().max_steer_rad);
+    // Speed: curvature limit over the visible path, and a stop within the path's length.
+    const double v_curve = kappa_max > 1e-6 ? std::sqrt(o_.mapping_lateral_accel_mps2 / kappa_max) : 1e9;
+    double path_len = 0.0;
+    for (std::size_t i = 1; i < path_.size(); ++i) path_len += (path_[i] - path_[i - 1]).norm();
+    // The path ends where the mapped cones end; the car must be able to stop there.
+    const double v_stop = std::sqrt(2.0 * o_.stop_decel_mps2 * std::max(0.0, path_len - 1.0));
+    force = speed_force(std::min({o_.mapping_max_speed_mps, v_curve, std::max(v_stop, 2.0)}), v);
+  }
+  static double menger_curvature(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+    const double ab = (b - a).norm(), bc = (c - b).norm(), ca = (a - c).norm();
+    const double cross = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+    const double den = ab * bc * ca;
+    return den > 1e-9 ? 2.0 * std::abs(cross) / den : 0.0;
+  }
+  double speed_force(double v_target, double v) const noexcept {
+    const double f = vehicle().mass_kg * 2.0 * (v_target - v) + resistance_force(vehicle(), v);
+    return std::clamp(f, -vehicle().max_brake_force_N, vehicle().max_drive_force_N);
+  }
+
+  // --- Racing: the MPC on the frozen map's centerline, with the SLAM pose. ---
+  void drive_racing(const StackInput& in, const estimation::VehicleEstimate& e, double& steer,
+                    double& force) noexcept {
+    if (in.t_s + 1e-9 >= next_mpc_t_) {
+      next_mpc_t_ = (next_mpc_t_ < 0.0 ? in.t_s : next_mpc_t_) + o_.mpc.dt_s;
+      control::MpcMeasurement m;
+      m.state << pose_.x, pose_.y, pose_.yaw, std::max(e.vx_mps(), 0.0), e.vy_mps(), e.yaw_rate_radps();
+      if (phase_ == StackPhase::stopping) (void)mpc_->set_speed_limit(std::max(0.0, e.vx_mps() - 1.0));
+      m.steer_rad = in.steer_rad;
+      m.force_N = force_cmd_;
+      const control::MpcSolution sol = mpc_->solve(m);
+      if (!sol.usable()) {
+        ++mpc_failures_total_;
+        if (++mpc_failures_in_row_ >= 2) fault(StackFault::mpc_failed, "the MPC failed twice in a row");
+      } else {
+        mpc_failures_in_row_ = 0;
+        steer_cmd_ = sol.steer_cmd_rad;
+        force_cmd_ = sol.force_cmd_N;
+      }
+    }
+    steer = steer_cmd_;
+    force = force_cmd_;
+  }
+
+  void brake(const estimation::VehicleEstimate& e, double& steer, double& force) noexcept {
+    const double v = std::max(0.0, e.vx_mps());
+    if (phase_ == StackPhase::stopping && v < 0.05) {
+      phase_ = StackPhase::stopped;
+      if (fault_ == StackFault::none) reason_ = "mission finished: at standstill";
+    }
+    (void)steer;  // steering stays with the controller
+    force = v < 0.05 ? -vehicle().max_brake_force_N
+                     : std::max(-vehicle().max_brake_force_N, -vehicle().mass_kg * o_.stop_decel_mps2 +
+                                                                   resistance_force(vehicle(), v));
+  }
+
+  AutonomousSystemOptions o_;
+  estimation::VehicleEkf ekf_;
+  std::unique_ptr<slam::FastSlam> slam_;  // FastSLAM is not movable; the system is
+  planning::GateTreePlanner planner_;
+  AsStateMachine as_;
+  std::optional<planning::CenterlineSpline> spline_;
+  std::optional<control::RtiMpcSolver> mpc_;
+
+  StackPhase phase_ = StackPhase::waiting;
+  StackFault fault_ = StackFault::none;
+  const char* reason_ = "waiting for Go";
+  double t_go_ = -1.0, t_slam_ = 0.0, next_plan_t_ = 0.0, last_path_t_ = 0.0, next_mpc_t_ = -1.0;
+  Pose2d pose_{}, start_pose_{};
+  Eigen::Vector2d last_pos_ = Eigen::Vector2d::Zero();
+  double distance_since_lap_ = 0.0;
+  int laps_ = 0;
+  std::array<Velocity, kVelocities> vel_{};
+  std::size_t vel_head_ = 0;
+  std::array<GnssPose, kGnss> gnss_{};
+  std::size_t gnss_n_ = 0;
+  estimation::GnssPositionSample pending_pos_{};
+  bool have_pos_ = false;
+  std::vector<Coned> map_, local_;
+  std::vector<Eigen::Vector2d> path_, centerline_;
+  double steer_cmd_ = 0.0, force_cmd_ = 0.0;
+  int mpc_failures_in_row_ = 0, mpc_failures_total_ = 0;
+};
+
+}  // namespace fsd::mission
