@@ -16,6 +16,7 @@
 #include "fsd/perception/cone_fitter.hpp"
 #include "fsd/perception/dedup.hpp"
 #include "fsd/perception/depth_cluster.hpp"
+#include "fsd/perception/reference_cameras.hpp"
 #include "fsd/sim/cone_contact.hpp"
 #include "fsd/sim/driver.hpp"
 #include "fsd/sim/sensor_suite.hpp"
@@ -56,21 +57,6 @@ struct CameraPerceptionStats {
   double recall() const { return cones_in_view ? double(cones_matched) / double(cones_in_view) : 0.0; }
 };
 
-/// The two near cameras, as in the perception tests (1371 px focal length at 1920×1200).
-inline perception::PinholeCamera sim_near_camera(double yaw_rad, double scale) {
-  perception::PinholeCamera c;
-  c.intrinsics.width = static_cast<int>(1920 * scale);
-  c.intrinsics.height = static_cast<int>(1200 * scale);
-  c.intrinsics.fx = c.intrinsics.fy = 1371.0 * scale;
-  c.intrinsics.cx = 0.5 * c.intrinsics.width;
-  c.intrinsics.cy = 0.5 * c.intrinsics.height;
-  c.intrinsics.k1 = -0.05;
-  c.intrinsics.k2 = 0.01;
-  c.R_vehicle_camera = perception::camera_to_vehicle_rotation(yaw_rad, 0.02);
-  c.t_vehicle_camera = Eigen::Vector3d(0.5, 0.0, 1.0);
-  return c;
-}
-
 /// Wraps a driver (normally the SLAM driver): cone frames are re-made from rendered images.
 template <typename Inner>
 class CameraPerceptionDriver {
@@ -80,7 +66,7 @@ class CameraPerceptionDriver {
     for (int c = 0; c < 2; ++c) {
       vision::SyntheticCameraOptions so;
       so.seed = o.seed * 2u + static_cast<std::uint32_t>(c);
-      const auto cam = sim_near_camera(c == 0 ? o.yaw_rad : -o.yaw_rad, o.image_scale);
+      const auto cam = perception::paper_near_camera(c == 0 ? o.yaw_rad : -o.yaw_rad, o.image_scale);
       cameras_.emplace_back(cam, so);
       fitters_.emplace_back(cam);
     }
@@ -134,10 +120,10 @@ class CameraPerceptionDriver {
       scene_truth_.push_back(i);
     }
     measurements_.clear();
-    std::vector<bool> in_view(scene_.size(), false);
+    in_view_.assign(scene_.size(), 0);
     for (std::size_t k = 0; k < cameras_.size(); ++k) {
       if (!cameras_[k].render(scene_, image_).ok()) continue;
-      for (std::size_t j : image_.truth_cone) in_view[j] = true;
+      for (std::size_t j : image_.truth_cone) in_view_[j] = 1;
       detections_.clear();
       if (!detector_.detect(image_.image, detections_).ok()) continue;
       for (const auto& det : detections_) {
@@ -155,7 +141,7 @@ class CameraPerceptionDriver {
     (void)dedup_.deduplicate(measurements_, unique_);  // bad fits are dropped and counted there
     d.cones.clear();
     ++stats_.frames;
-    for (bool v : in_view) stats_.cones_in_view += v ? 1 : 0;
+    for (char v : in_view_) stats_.cones_in_view += v;
     for (const auto& m : unique_) {
       sim::DetectedCone out;
       out.position_m = m.position;
@@ -197,6 +183,7 @@ class CameraPerceptionDriver {
   sim::SensorFrame frame_;
   std::vector<vision::SceneCone> scene_;
   std::vector<std::size_t> scene_truth_;
+  std::vector<char> in_view_;  ///< per scene cone: rendered by at least one camera
   vision::SyntheticFrame image_;
   std::vector<perception::Detection> detections_;
   std::vector<perception::ConeMeasurement> measurements_, unique_;

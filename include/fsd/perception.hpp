@@ -10,3 +10,4 @@
 #include "fsd/perception/detection.hpp"
 #include "fsd/perception/ground_plane.hpp"
 #include "fsd/perception/keypoint_noise.hpp"
+#include "fsd/perception/reference_cameras.hpp"
