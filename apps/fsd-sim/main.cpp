@@ -249,8 +249,9 @@ int main(int argc, char** argv) {
   }
   if (stack) {
     const auto& st = *stack_driver;
-    std::printf("stack: phase %d, fault %s (%s), %d laps counted, centerline %zu points, MPC failures %d\n",
-                static_cast<int>(st.last().phase), std::string(fsd::mission::to_string(st.last().fault)).c_str(),
+    std::printf("stack: phase %s, fault %s (%s), %d laps counted, centerline %zu points, MPC failures %d\n",
+                std::string(fsd::mission::to_string(st.last().phase)).c_str(),
+                std::string(fsd::mission::to_string(st.last().fault)).c_str(),
                 st.last().reason, st.last().laps, st.stack().centerline().size(), st.stack().mpc_failures());
   }
   if (mpc) {

@@ -106,7 +106,7 @@ endforeach()
 # --driver stack: fsd::mission::AutonomousSystem on the simulated sensors (autocross: the
 # mapping lap with the gate tree on the SLAM map).
 run(0 o e --driver stack --mission autocross --out ${WORK}/stack --quiet)
-expect_contains("${o}" "stack: phase 4, fault none (mission finished: at standstill), 1 laps counted")
+expect_contains("${o}" "stack: phase stopped, fault none (mission finished: at standstill), 1 laps counted")
 run(2 o e --driver stack --mission skidpad --out ${WORK}/bad12)
 expect_contains("${e}" "--driver stack drives trackdrive and autocross")
 if(EXISTS ${WORK}/bad12)

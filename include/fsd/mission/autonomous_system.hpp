@@ -68,6 +68,17 @@ constexpr std::string_view to_string(StackFault f) noexcept {
 
 enum class StackPhase : std::uint8_t { waiting, mapping, racing, stopping, stopped };
 
+constexpr std::string_view to_string(StackPhase p) noexcept {
+  switch (p) {
+    case StackPhase::waiting: return "waiting";
+    case StackPhase::mapping: return "mapping";
+    case StackPhase::racing: return "racing";
+    case StackPhase::stopping: return "stopping";
+    case StackPhase::stopped: return "stopped";
+  }
+  return "invalid";
+}
+
 struct AutonomousSystemOptions {
   MissionSpec mission = mission_spec(MissionKind::trackdrive);
   VehicleParams vehicle{};
@@ -188,14 +199,16 @@ class AutonomousSystem {
         case StackPhase::mapping: drive_mapping(in.t_s, e, steer, force); break;
         case StackPhase::racing: drive_racing(in, e, steer, force); break;
         case StackPhase::stopping:
-          // Keep steering with the phase's controller. The MPC brakes itself under a
-          // speed limit just below the measured speed (a braking force forced on top of
-          // a racing plan knocks cones); the mapping tracker gets the braking force.
-          if (mpc_) {
+          // End of the mission: the MPC brakes itself under a speed limit just below the
+          // measured speed (a braking force forced on top of a racing plan knocks cones).
+          // A fault, or the mapping lap: steer as before (the failed MPC's last command,
+          // or the tracker) and brake at stop_decel_mps2.
+          if (mpc_ && fault_ == StackFault::none) {
             drive_racing(in, e, steer, force);
             if (e.vx_mps() < 0.5) brake(e, steer, force);
           } else {
-            drive_mapping(in.t_s, e, steer, force);
+            if (mpc_) steer = steer_cmd_;
+            else drive_mapping(in.t_s, e, steer, force);
             brake(e, steer, force);
           }
           break;
