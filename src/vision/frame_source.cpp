@@ -148,7 +148,13 @@ Expected<std::unique_ptr<VideoFileSource>> VideoFileSource::open(const fs::path&
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) return Status(StatusCode::not_found, path.string() + ": no such video file");
   auto impl = std::make_unique<Impl>();
-  if (!impl->capture.open(path.string(), cv::CAP_ANY) || !impl->capture.isOpened())
+  // FFmpeg reads the common containers; OpenCV's own MJPEG reader is the fallback. Not
+  // CAP_ANY: it would also try GStreamer, whose plugin scan on an undecodable file leaks
+  // inside libusb (LeakSanitizer fails the ASan run) and floods stderr.
+  bool opened = false;
+  for (int api : {cv::CAP_FFMPEG, cv::CAP_OPENCV_MJPEG})
+    if (!opened) opened = impl->capture.open(path.string(), api) && impl->capture.isOpened();
+  if (!opened)
     return Status(StatusCode::parse_error, path.string() + ": no OpenCV video backend can decode this file");
   double rate = o.frame_rate_hz;
   if (rate <= 0.0) {
