@@ -5,7 +5,8 @@
 // track group so ctest runs them in parallel; every run prints the figures of
 // docs/control.md (laps, lap/QSS ratio mean and worst, DOO, off-course, max |e|, solve
 // median/max). Solve times are wall clock on a shared machine: printed, not asserted (the
-// speed goals are the benchmark's).
+// speed goals are the benchmark's). Under AddressSanitizer the trackdrive runs are 2 laps
+// (sanitizer_build.hpp); the 10-lap figures are the release suite's.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -17,6 +18,7 @@
 #include "fsd/io/track_io.hpp"
 #include "fsd/sim.hpp"
 #include "mpc_driver.hpp"
+#include "sanitizer_build.hpp"
 
 namespace {
 
@@ -104,7 +106,7 @@ void expect_trackdrive_goals(const Outcome& o, int laps, const std::string& name
     EXPECT_LE(o.run.laps[i].ratio, 1.15) << name << " lap " << i + 1;
 }
 
-constexpr int kLaps = 10;
+constexpr int kLaps = fsd::testing::full_or_sanitized(10, 2);
 
 TEST(MpcClosedLoop, Fsg19TenLaps) {
   const Outcome o = drive(*fsd::io::builtin_track("FSG19"), fsd::sim::Discipline::trackdrive, kLaps);
