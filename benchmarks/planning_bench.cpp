@@ -159,6 +159,64 @@ void BM_FullMapExhaustiveFSG19(benchmark::State& state) {
 }
 BENCHMARK(BM_FullMapExhaustiveFSG19)->Unit(benchmark::kMillisecond);
 
+// EUFS comp_2021 (data/tracks/eufs_sim/comp_2021.csv: tag,x,y,...; a car_start row):
+// rows of cones 1.7 m apart, so the boundary-edge test (GateTreeOptions::boundary_edge_m)
+// has edges to check, unlike FSG19's 5 m spacing. The n cones nearest to car_start, in its
+// frame; Arg(1) = 0 runs with the boundary edges off (weight_boundary_crossing = 0), the
+// cost before they were added, in the same run.
+std::vector<Coned> eufs_local_view(std::size_t n) {
+  std::ifstream in(data_dir() / "tracks/eufs_sim/comp_2021.csv");
+  std::vector<Coned> cones;
+  Pose2d start{};
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::string tag, xs, ys, hs;
+    std::getline(ss, tag, ',');
+    std::getline(ss, xs, ',');
+    std::getline(ss, ys, ',');
+    std::getline(ss, hs, ',');
+    if (tag.empty() || xs.empty() || ys.empty()) continue;
+    if (tag == "car_start") {
+      start = {std::stod(xs), std::stod(ys), std::stod(hs)};
+      continue;
+    }
+    Coned k;
+    k.position = {std::stod(xs), std::stod(ys)};
+    k.color = tag == "blue" ? fsd::ConeColor::blue : tag == "yellow" ? fsd::ConeColor::yellow
+                                                                     : fsd::ConeColor::orange_big;
+    cones.push_back(k);
+  }
+  for (Coned& k : cones) k.position = start.inverse_transform(k.position);
+  std::sort(cones.begin(), cones.end(), [](const Coned& a, const Coned& b) {
+    return a.position.squaredNorm() < b.position.squaredNorm();
+  });
+  cones.resize(std::min(n, cones.size()));
+  return cones;
+}
+
+void BM_LocalTreeEufs(benchmark::State& state) {
+  const auto cones = eufs_local_view(static_cast<std::size_t>(state.range(0)));
+  GateTreeCapacity cap;
+  cap.max_cones = std::max<std::size_t>(cones.size(), 2);
+  cap.max_gates = cones.size() * cones.size() / 2 + 1;
+  fsd::planning::GateTreeOptions o;
+  if (state.range(1) == 0) o.weight_boundary_crossing = 0.0;
+  auto p = std::move(*GateTreePlanner::create(o, cap));
+  for (auto _ : state) {
+    auto r = p.search(cones, Pose2d{});
+    benchmark::DoNotOptimize(r);
+  }
+  set_counters(state, p, cones, false, 0);
+}
+BENCHMARK(BM_LocalTreeEufs)
+    ->Args({20, 1})
+    ->Args({20, 0})
+    ->Args({60, 1})
+    ->Args({60, 0})
+    ->Unit(benchmark::kMicrosecond);
+
 // The spline the MPC evaluates: position + heading + curvature, and a windowed projection.
 void BM_SplineEvaluate(benchmark::State& state) {
   std::vector<Eigen::Vector2d> pts;

@@ -269,6 +269,60 @@ TEST(GateTree, CapacityAndOptionsAreChecked) {
   EXPECT_EQ(p->search(straight(), Pose2d{}).outcome, SearchOutcome::capacity_exceeded);
 }
 
+// Lane A (|y| < 1.75) ends at x = 10.2; lane B runs on beside it (1.75 < y < 5.25) to
+// x = 30, behind the row y = 1.75 they share. Cones every 1.7 m, colour-blind, so only
+// geometry can tell that stepping from the end of lane A into lane B crosses that row.
+std::vector<Coned> lane_ending_beside_another() {
+  std::vector<Coned> v;
+  for (int i = 0; 1.7 * i <= 30.0; ++i) {
+    const double x = 1.7 * i;
+    v.push_back(cone(x, 1.75, ConeColor::unknown));
+    v.push_back(cone(x, 5.25, ConeColor::unknown));
+    if (x <= 10.2 + 1e-9) v.push_back(cone(x, -1.75, ConeColor::unknown));
+  }
+  return v;
+}
+double max_path_y(const fsd::planning::SearchResult& r) {
+  double y = -1e9;
+  for (const auto& p : r.path) y = std::max(y, p.position.y());
+  return y;
+}
+
+TEST(GateTree, StepAcrossARowOfConesIsRejected) {
+  const auto cones = lane_ending_beside_another();
+  auto planner = make();
+  const auto r = planner.search(cones, Pose2d{0.5, 0.0, 0.0});
+  ASSERT_TRUE(r.ok()) << r.message;
+  // It never enters lane B. (Its last point may lie on the row itself: a gate of two
+  // cones of that row, 3.4 m apart, is a boundary touch at the end of the view that the
+  // boundary edges do not reject; see docs/planning.md, Limits.)
+  EXPECT_LE(max_path_y(r), 1.75 + 1e-9);
+  EXPECT_GT(r.path.back().position.x(), 8.0);
+  // Without boundary edges the path jumps across the row into lane B (the lane-piece and
+  // near-step terms do not see that step: no cone inside it or within 0.5 m of it).
+  GateTreeOptions o;
+  o.weight_boundary_crossing = 0.0;
+  auto without = make(o);
+  const auto w = without.search(cones, Pose2d{0.5, 0.0, 0.0});
+  ASSERT_TRUE(w.ok()) << w.message;
+  EXPECT_GT(max_path_y(w), 3.0);
+}
+
+TEST(GateTree, BoundaryEdgeOptionsAreChecked) {
+  GateTreeOptions o;
+  o.boundary_edge_m = o.min_gate_width_m;  // an edge must be shorter than any gate
+  EXPECT_FALSE(GateTreePlanner::create(o));
+  o = {};
+  o.weight_boundary_crossing = -1.0;
+  EXPECT_FALSE(GateTreePlanner::create(o));
+  GateTreeCapacity cap;
+  cap.max_edges = 3;
+  auto p = GateTreePlanner::create({}, cap);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p->search(lane_ending_beside_another(), Pose2d{0.5, 0.0, 0.0}).outcome,
+            SearchOutcome::capacity_exceeded);
+}
+
 TEST(GateTree, DepthAndBranchingOptionsWork) {
   for (std::size_t d : {1u, 2u, 3u, 4u})
     for (std::size_t b : {1u, 2u, 3u, 4u}) {
@@ -285,7 +339,9 @@ TEST(GateTree, SearchAllocatesNothingAfterCreate) {
   auto planner = make();
   const auto cones = ring(15.0);
   const auto s = straight();
+  const auto rows = lane_ending_beside_another();
   (void)planner.search(cones, Pose2d{15.0, 0.0, kPi / 2});
+  (void)planner.search(rows, Pose2d{0.5, 0.0, 0.0});
   fsd::testing::AllocationCounter counter;
   for (int i = 0; i < 3; ++i) {
     const auto r = planner.search(cones, Pose2d{15.0, 0.0, kPi / 2});
@@ -293,6 +349,8 @@ TEST(GateTree, SearchAllocatesNothingAfterCreate) {
     const auto q = planner.search(s, Pose2d{-2.0, 0.0, 0.0});
     EXPECT_TRUE(q.ok());
     (void)planner.search_exhaustive(s, Pose2d{-2.0, 0.0, 0.0});
+    // Closely spaced cones: boundary edges are built and tested too.
+    (void)planner.search(rows, Pose2d{0.5, 0.0, 0.0});
   }
   EXPECT_EQ(counter.count(), 0u);
 }

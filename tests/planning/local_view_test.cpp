@@ -120,7 +120,7 @@ Eval evaluate(const fsd::Track& t, const std::vector<Eigen::Vector2d>& center, b
       ++e.passed;
       e.shorter += length < 10.0;
     } else {
-      if (e.failures.size() < 6) draw_view_failure(t, pose, det, path, i);
+      if (e.failures.size() < 12) draw_view_failure(t, pose, det, path, i);
       e.failures.push_back(i);
       e.exit_m.push_back(r.ok() ? first_exit_m(path, lane) : -1.0);
       e.visible_m.push_back(visible_lane_m(static_cast<std::size_t>(i)));
@@ -234,7 +234,8 @@ TEST(LocalView, PerfectConesTrueColours) {
   const Totals t = run_all(false, {}, "colours");
   EXPECT_EQ(t.passed, t.poses);
   EXPECT_EQ(t.gen_passed, t.gen_poses);
-  EXPECT_GE(t.eufs(), 0.92);  // measured 92.37 %
+  // Measured 95.42 % (125/131; 92.37 % before boundary edges, GateTreeOptions::boundary_edge_m).
+  EXPECT_GE(t.eufs(), 0.95);
 }
 
 TEST(LocalView, PerfectConesColourBlind) {
@@ -243,7 +244,7 @@ TEST(LocalView, PerfectConesColourBlind) {
   // Measured 100 % (1417/1417; 96.47 % before dead ends at the edge of the view were
   // allowed to compete with full-depth paths, see GateTreeOptions::view_end_level_cost).
   EXPECT_GE(t.generated(), 0.996);
-  EXPECT_GE(t.eufs(), 0.89);  // measured 89.31 % (was 86.26 %)
+  EXPECT_GE(t.eufs(), 0.92);  // measured 92.37 % (89.31 % before boundary edges)
 }
 
 TEST(LocalView, EmulatedDetectorNoise) {
@@ -252,8 +253,8 @@ TEST(LocalView, EmulatedDetectorNoise) {
   // issue's >= 98 % is asserted with the simulator's detector in detector_view_test.cpp.
   const Totals t = run_all(false, Noise{0.10, 0.05, 0.05, 1, 0.05}, "emulated detector");
   EXPECT_GE(t.main(), 0.97);
-  EXPECT_GE(t.generated(), 0.99);  // measured 99.29 %
-  EXPECT_GE(t.eufs(), 0.90);        // measured 90.84 %
+  EXPECT_GE(t.generated(), 0.99);  // measured 99.08 % (99.29 % before boundary edges)
+  EXPECT_GE(t.eufs(), 0.90);        // measured 90.84 % (unchanged by boundary edges)
 }
 
 }  // namespace

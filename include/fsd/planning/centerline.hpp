@@ -153,6 +153,7 @@ inline Expected<TrackCenterline> compute_track_centerline(const Track& track,
   GateTreeCapacity cap;
   cap.max_cones = std::max<std::size_t>(cones.size(), 2);
   cap.max_gates = std::max<std::size_t>(cones.size() * cones.size() / 2 + 1, 1);
+  cap.max_edges = cap.max_gates;  // boundary edges are cone pairs too
   GateTreeOptions search = options.search;
   auto planner = GateTreePlanner::create(search, cap);
   if (!planner) return planner.error();

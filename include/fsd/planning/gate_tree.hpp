@@ -13,6 +13,7 @@
 //   w_d |v| + w_w (width - nominal)^2 + w_h dheading^2 + w_p passage^2 + colour(L, R)
 //   + w_c (cones inside the lane piece between n's gate and g)
 //   + w_s (cones within step_clearance_m of the step n -> g, other than the gates' own)
+//   + w_b (boundary edges the step crosses, + 1 when g is a narrow same-colour gate)
 // with v = g.mid - n.pos, dheading = angle(v) - n.heading, passage = angle between the
 // gate normal and angle(v) + dheading / 2 (the arrival tangent of a smooth arc: zero on
 // straights and circles), and colour the expected cost over the left/right cone colour
@@ -69,6 +70,17 @@ struct GateTreeOptions {
   double weight_cone_in_lane = 3.0;    ///< cost per cone inside the lane piece between two gates
   double weight_cone_near_step = 3.0;  ///< cost per cone within step_clearance_m of a step
   double step_clearance_m = 0.5;       ///< a step this close to a cone would touch it
+  /// Boundary edges: two cones closer than `boundary_edge_m` (any colours; shorter than
+  /// any gate, so they cannot be the two sides of the lane) are neighbours in one row of
+  /// cones, unless neither cone has another such edge (a lone pair: usually a false
+  /// positive next to a real cone). A step (car -> first gate, or gate -> gate) that
+  /// crosses a boundary edge jumps across a row into another lane, and a gate of two
+  /// probably-same-colour cones (blue or yellow, probability >= 0.5 each) at most
+  /// `same_color_edge_m` wide is two neighbours of one boundary; each costs
+  /// `weight_boundary_crossing` (above max_gate_cost: rejected). 0 disables either.
+  double boundary_edge_m = 1.9;
+  double same_color_edge_m = 2.5;
+  double weight_boundary_crossing = 25.0;
   double max_gate_cost = 20.0;         ///< costlier gates are rejected (ends the path)
   /// A dead end (a branch with no feasible gate before depth D) competes with the full
   /// paths as if each level it could not fill cost this much: `dead_end_level_cost` when
@@ -108,8 +120,11 @@ struct GateTreeOptions {
                      color_correct_cost, color_orange_cost, color_uncertain_cost,
                      color_same_cost, color_inverted_cost, weight_cone_in_lane, max_gate_cost,
                      dead_end_level_cost, view_end_level_cost, weight_cone_near_step,
-                     step_clearance_m})
+                     step_clearance_m, boundary_edge_m, same_color_edge_m,
+                     weight_boundary_crossing})
       if (!nonneg(w)) return fail("weights and colour costs must be finite and >= 0");
+    if (boundary_edge_m >= min_gate_width_m)
+      return fail("boundary_edge_m must be < min_gate_width_m (an edge is never a gate)");
     if (!nonneg(close_radius_m)) return fail("close_radius_m must be >= 0");
     if (!nonneg(min_loop_length_m)) return fail("min_loop_length_m must be >= 0");
     if (max_path_gates < 1) return fail("max_path_gates must be >= 1");
@@ -122,6 +137,7 @@ struct GateTreeCapacity {
   std::size_t max_cones = 512;
   std::size_t max_gates = 16384;
   std::size_t max_cells = 4096;  ///< spatial grid cells (the cell grows when exceeded)
+  std::size_t max_edges = 16384;  ///< boundary edges (short cone pairs, see GateTreeOptions)
 };
 
 enum class SearchOutcome : unsigned char {
@@ -191,6 +207,8 @@ class GateTreePlanner {
     p.xy_.reserve(2 * capacity.max_cones);
     p.mid_.reserve(2 * capacity.max_gates);
     p.gates_.reserve(capacity.max_gates);
+    p.edges_.reserve(capacity.max_edges);
+    p.degree_.reserve(capacity.max_cones);
     p.used_.reserve(capacity.max_gates);
     p.cell_of_.reserve(capacity.max_gates);
     p.cell_gates_.reserve(capacity.max_gates);
@@ -265,6 +283,8 @@ class GateTreePlanner {
     if (cones.size() < 2) return fail(SearchOutcome::no_gate_found, "fewer than two cones");
     cones_ = cones;
     if (!build_gates()) return fail(SearchOutcome::capacity_exceeded, "more gates than GateTreeCapacity::max_gates");
+    if (!build_edges()) return fail(SearchOutcome::capacity_exceeded, "more boundary edges than GateTreeCapacity::max_edges");
+    mark_boundary_gates();
     build_grid(start);
     used_.assign(gates_.size(), 0);
 
@@ -346,6 +366,88 @@ class GateTreePlanner {
       }
     }
     return true;
+  }
+
+  // Both cones probably blue, or both probably yellow (probability >= 0.5 each).
+  bool probably_same_side_colour(std::size_t i, std::size_t j) const noexcept {
+    return (color_[i][0] >= 0.5 && color_[j][0] >= 0.5) || (color_[i][1] >= 0.5 && color_[j][1] >= 0.5);
+  }
+
+  // Boundary edges (see GateTreeOptions::boundary_edge_m), with their bounding boxes.
+  bool build_edges() noexcept {
+    edges_.clear();
+    const bool any = opt_.weight_boundary_crossing > 0.0;
+    const double e2 = opt_.boundary_edge_m * opt_.boundary_edge_m;
+    const std::size_t nc = cones_.size();
+    for (std::size_t i = 0; any && i < nc; ++i) {
+      const double xi = xy_[2 * i], yi = xy_[2 * i + 1];
+      for (std::size_t j = i + 1; j < nc; ++j) {
+        const double dx = xy_[2 * j] - xi, dy = xy_[2 * j + 1] - yi;
+        const double d2 = dx * dx + dy * dy;
+        if (d2 >= e2) continue;
+        if (edges_.size() == cap_.max_edges) return false;
+        Edge e;
+        e.a = static_cast<std::uint32_t>(i);
+        e.b = static_cast<std::uint32_t>(j);
+        e.lox = std::min(xi, xi + dx);
+        e.hix = std::max(xi, xi + dx);
+        e.loy = std::min(yi, yi + dy);
+        e.hiy = std::max(yi, yi + dy);
+        edges_.push_back(e);
+      }
+    }
+    // A lone pair (neither cone has another edge) is no row of cones: typically a false
+    // positive or a swapped colour next to a real cone, which must not block the lane.
+    degree_.assign(nc, 0);
+    for (const Edge& e : edges_) {
+      ++degree_[e.a];
+      ++degree_[e.b];
+    }
+    std::size_t kept = 0;
+    for (const Edge& e : edges_)
+      if (degree_[e.a] > 1 || degree_[e.b] > 1) edges_[kept++] = e;
+    edges_.resize(kept);
+    return true;
+  }
+
+  // Narrow same-colour gates are two neighbours of one boundary: passing through one
+  // crosses that boundary. (Not used as crossing edges: a false positive in the lane can
+  // be within same_color_edge_m of a cone on each side and would close the lane.)
+  void mark_boundary_gates() noexcept {
+    if (opt_.weight_boundary_crossing <= 0.0) return;
+    for (Gate& g : gates_)
+      g.boundary_edge = g.width_m <= opt_.same_color_edge_m && probably_same_side_colour(g.a, g.b);
+  }
+
+  // Number of boundary edges the step (ax, ay) -> (bx, by) crosses, other than the two
+  // gates' own cone pairs (never edges while boundary_edge_m < min_gate_width_m, which
+  // valid() enforces; kept as a guard).
+  double boundary_crossings(double ax, double ay, double bx, double by, std::int32_t fl,
+                            std::int32_t fr, std::uint32_t L, std::uint32_t R) const noexcept {
+    const double lox = std::min(ax, bx), hix = std::max(ax, bx);
+    const double loy = std::min(ay, by), hiy = std::max(ay, by);
+    const double dx = bx - ax, dy = by - ay;
+    const double* p = xy_.data();
+    int n = 0;
+    for (const Edge& e : edges_) {
+      if (e.hix < lox || e.lox > hix || e.hiy < loy || e.loy > hiy) continue;
+      const double px = p[2 * e.a], py = p[2 * e.a + 1], qx = p[2 * e.b], qy = p[2 * e.b + 1];
+      const double d1 = dx * (py - ay) - dy * (px - ax);
+      const double d2 = dx * (qy - ay) - dy * (qx - ax);
+      // Half-open sides (a point on the line counts as the negative side): a step through
+      // a cone crosses exactly one of two edges that meet there on opposite sides, and
+      // slipping exactly through a cone of a row is not a loophole.
+      if ((d1 > 0.0) == (d2 > 0.0)) continue;
+      const double ex = qx - px, ey = qy - py;
+      const double d3 = ex * (ay - py) - ey * (ax - px);
+      const double d4 = ex * (by - py) - ey * (bx - px);
+      if ((d3 > 0.0) == (d4 > 0.0)) continue;
+      const auto a = static_cast<std::int32_t>(e.a), b = static_cast<std::int32_t>(e.b);
+      const bool own = ((e.a == L && e.b == R) || (e.a == R && e.b == L)) ||
+                       ((a == fl && b == fr) || (a == fr && b == fl));
+      n += !own;
+    }
+    return static_cast<double>(n);
   }
 
   // Uniform grid with cells of search_radius_m (bigger if the map needs more cells), so a
@@ -473,6 +575,8 @@ class GateTreePlanner {
       if (pl[i] == 0.0) continue;
       for (std::size_t j = 0; j < kGateColorCount; ++j) colour += pl[i] * pr[j] * color_table(i, j);
     }
+    // A gate of two neighbouring cones of one boundary: passing it crosses that boundary.
+    if (g.boundary_edge) colour += opt_.weight_boundary_crossing;
     const double dw = g.width_m - opt_.nominal_gate_width_m;
     out->gate = static_cast<std::int32_t>(gi);
     out->x = mx;
@@ -494,6 +598,10 @@ class GateTreePlanner {
     if (opt_.weight_cone_near_step > 0.0 && opt_.step_clearance_m > 0.0 &&
         out->cost <= opt_.max_gate_cost)
       out->cost += opt_.weight_cone_near_step * cones_near_step(from, mx, my, L, R);
+    // A step across a boundary edge (two neighbouring cones of one row) leaves the lane.
+    if (!edges_.empty() && out->cost <= opt_.max_gate_cost)
+      out->cost += opt_.weight_boundary_crossing *
+                   boundary_crossings(from.x, from.y, mx, my, from.left, from.right, L, R);
     return out->cost <= opt_.max_gate_cost;
   }
 
@@ -749,6 +857,12 @@ class GateTreePlanner {
   std::vector<double> xy_;   // cone positions, x0 y0 x1 y1 ...
   std::vector<double> mid_;  // gate midpoints, same layout
   std::vector<Gate> gates_;
+  struct Edge {
+    std::uint32_t a = 0, b = 0;
+    double lox = 0.0, hix = 0.0, loy = 0.0, hiy = 0.0;
+  };
+  std::vector<Edge> edges_;
+  std::vector<std::uint32_t> degree_;  // boundary edges per cone
   std::vector<unsigned char> used_;
   std::vector<std::uint32_t> cell_of_, cell_gates_, cell_start_;
   Eigen::Vector2d grid_lo_ = Eigen::Vector2d::Zero();

@@ -46,6 +46,9 @@ struct Gate {
   Eigen::Vector2d mid = Eigen::Vector2d::Zero();       ///< midpoint: the path point
   Eigen::Vector2d normal = Eigen::Vector2d::UnitX();   ///< unit normal of a->b
   double width_m = 0.0;                                ///< distance between the cones
+  /// The two cones are also a boundary edge (both probably the same colour and close,
+  /// see GateTreeOptions::same_color_edge_m): driving through it crosses a boundary.
+  bool boundary_edge = false;
 };
 
 }  // namespace fsd::planning
