@@ -21,3 +21,7 @@ foreach(m IN LISTS FSD_BUILT_MODULES)
     set_property(GLOBAL APPEND PROPERTY FSD_BENCHMARKS fsd_${m}_bench)
   endif()
 endforeach()
+if(TARGET fsd_perception_bench)
+  # The CenterNet benchmark loads the committed model from the source tree.
+  target_compile_definitions(fsd_perception_bench PRIVATE FSD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

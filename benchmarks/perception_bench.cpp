@@ -8,6 +8,7 @@
 
 #include "bench_ratio.hpp"
 #include "fsd/perception.hpp"
+#include "fsd/perception/reference_cameras.hpp"
 #include "fsd/vision.hpp"
 
 namespace {
@@ -122,20 +123,24 @@ void BM_GroundPlaneRansacFullScoring(benchmark::State& state) {
 BENCHMARK(BM_GroundPlaneRansacFullScoring)->Arg(100000)->Unit(benchmark::kMillisecond);
 FSD_COMPARE("BM_GroundPlaneRansac/100000", "BM_GroundPlaneRansacFullScoring/100000");
 
+/// A rendered frame of a straight with 14 cones, seen by `camera`.
+vision::SyntheticFrame render_straight(const PinholeCamera& camera) {
+  vision::SyntheticCamera sc(camera);
+  std::vector<vision::SceneCone> cones;
+  for (double x = 3.5; x < 21.0; x += 3.0) {
+    cones.push_back({ConeColor::blue, {x, 1.6, 0.0}});
+    cones.push_back({ConeColor::yellow, {x, -1.6, 0.0}});
+  }
+  cones.push_back({ConeColor::orange_big, {11.0, 2.8, 0.0}});
+  cones.push_back({ConeColor::orange_big, {11.0, -2.8, 0.0}});
+  vision::SyntheticFrame frame;
+  (void)sc.render(cones, frame);
+  return frame;
+}
+
 /// A 1920x1200 frame with 14 cones.
 struct Frame {
-  vision::SyntheticFrame frame;
-  Frame() {
-    vision::SyntheticCamera sc(near_camera());
-    std::vector<vision::SceneCone> cones;
-    for (double x = 3.5; x < 21.0; x += 3.0) {
-      cones.push_back({ConeColor::blue, {x, 1.6, 0.0}});
-      cones.push_back({ConeColor::yellow, {x, -1.6, 0.0}});
-    }
-    cones.push_back({ConeColor::orange_big, {11.0, 2.8, 0.0}});
-    cones.push_back({ConeColor::orange_big, {11.0, -2.8, 0.0}});
-    (void)sc.render(cones, frame);
-  }
+  vision::SyntheticFrame frame = render_straight(near_camera());
 };
 
 void BM_ColourDetector1920x1200(benchmark::State& state) {
@@ -149,6 +154,45 @@ void BM_ColourDetector1920x1200(benchmark::State& state) {
   state.counters["cones"] = static_cast<double>(out.size());
 }
 BENCHMARK(BM_ColourDetector1920x1200)->Unit(benchmark::kMillisecond);
+
+// fsd-sim's camera frames (960x600, 14 cones): the classical detector and the shipped
+// CenterNet model (data/models/cone_centernet.onnx; resize to 512x320, cv::dnn forward,
+// decode), both on one thread.
+struct HalfFrame {
+  vision::SyntheticFrame frame = render_straight(paper_near_camera(0.0, 0.5));
+};
+
+void BM_ColourDetector960x600(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const HalfFrame f;
+  vision::ColourConeDetector det;
+  std::vector<Detection> out;
+  for (auto _ : state) {
+    (void)det.detect(f.frame.image, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["cones"] = static_cast<double>(out.size());
+}
+BENCHMARK(BM_ColourDetector960x600)->Unit(benchmark::kMillisecond);
+
+void BM_ConeNet960x600(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const HalfFrame f;
+  auto det = vision::CenterNetDetector::load(FSD_SOURCE_DIR "/data/models/cone_centernet.onnx",
+                                             vision::cone_net_options());
+  if (!det) {
+    state.SkipWithError(det.error().to_string().c_str());
+    return;
+  }
+  std::vector<Detection> out;
+  for (auto _ : state) {
+    (void)(*det)->detect(vision::image_view(f.frame.image), out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.counters["cones"] = static_cast<double>(out.size());
+}
+BENCHMARK(BM_ConeNet960x600)->Unit(benchmark::kMillisecond);
+FSD_COMPARE("BM_ConeNet960x600", "BM_ColourDetector960x600");
 
 void BM_DepthCluster(benchmark::State& state) {
   const Frame f;

@@ -507,6 +507,12 @@ planning:
       weight_cone_near_step: 3.0
       # a step this close to a cone would touch it [m]; default 0.5
       step_clearance_m: 0.5
+      # cones closer than this are neighbours in one boundary row; a step crossing them is rejected [m] (0: off); default 1.9
+      boundary_edge_m: 1.9
+      # a gate of two same-colour cones at most this wide is a boundary edge [m] (0: off); default 2.5
+      same_color_edge_m: 2.5
+      # cost per boundary edge crossed (above max_gate_cost: rejected); default 25.0
+      weight_boundary_crossing: 25.0
       # costlier gates are rejected (ends the path); default 20.0
       max_gate_cost: 20.0
       # cost per unfilled tree level of a dead end with cones ahead (stopped inside the view); default 17.0

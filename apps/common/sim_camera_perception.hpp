@@ -3,7 +3,8 @@
 // simulator's statistical cone detector, every detection frame is produced from rendered
 // images. Two near cameras (±27.5° yaw, 125° together, slightly overlapping) render the
 // true cones around the car's true pose at the frame's capture time with stereo depth;
-// the classical colour detector, depth clustering and the ConeFitter locate the cones,
+// the classical colour detector (or the CenterNet model through cv::dnn, `--detector net`),
+// depth clustering and the ConeFitter locate the cones,
 // the deduplicator merges the overlap. The simulator keeps the frame's schedule and
 // latency; only its cone list is replaced. App glue: fsd::sim and fsd::vision never
 // include each other.
@@ -11,6 +12,8 @@
 #include <chrono>
 #include <cmath>
 #include <deque>
+#include <memory>
+#include <string>
 #include <vector>
 
 #include "fsd/perception/cone_fitter.hpp"
@@ -20,6 +23,7 @@
 #include "fsd/sim/cone_contact.hpp"
 #include "fsd/sim/driver.hpp"
 #include "fsd/sim/sensor_suite.hpp"
+#include "fsd/vision/centernet_detector.hpp"
 #include "fsd/vision/colour_detector.hpp"
 #include "fsd/vision/opencv_views.hpp"
 #include "fsd/vision/synthetic_camera.hpp"
@@ -38,6 +42,14 @@ struct CameraPerceptionOptions {
   double yaw_rad = 27.5 * M_PI / 180.0;
   double match_radius_m = 1.0;    ///< a fitted cone within this of a true cone is that cone (stats only)
   std::uint32_t seed = 1;
+  /// Empty: the classical colour detector. Else the CenterNet ONNX model to run through
+  /// cv::dnn (`--detector net`; data/models/cone_centernet.onnx, cone_net_options()).
+  std::string net_model_path;
+  /// Keypoint sigma the ConeFitter assumes for the net's keypoints [px at image_scale]. The
+  /// shipped model's error at 960×600 has a median of ~1.2 px but a long tail (p90 ~4.3 px,
+  /// fsd-dataset evaluate); the fitter's default 2 px made fits over-confident and FastSLAM
+  /// duplicated cones.
+  double net_keypoint_sigma_px = 4.0;
 };
 
 /// What the cameras found, against the true cones in view.
@@ -68,7 +80,18 @@ class CameraPerceptionDriver {
       so.seed = o.seed * 2u + static_cast<std::uint32_t>(c);
       const auto cam = perception::paper_near_camera(c == 0 ? o.yaw_rad : -o.yaw_rad, o.image_scale);
       cameras_.emplace_back(cam, so);
-      fitters_.emplace_back(cam);
+      if (o.net_model_path.empty())
+        fitters_.emplace_back(cam);
+      else
+        fitters_.emplace_back(cam, perception::ConeFitterOptions{}, perception::KeypointNoise(o.net_keypoint_sigma_px),
+                              perception::KeypointNoise(o.net_keypoint_sigma_px));
+    }
+    if (!o.net_model_path.empty()) {
+      auto net = vision::CenterNetDetector::load(o.net_model_path, vision::cone_net_options());
+      if (net)
+        net_ = std::move(*net);
+      else
+        net_status_ = net.error();
     }
   }
 
@@ -76,7 +99,7 @@ class CameraPerceptionDriver {
   Status status() const {
     for (const auto& c : cameras_)
       if (!c.status().ok()) return c.status();
-    return Status{};
+    return net_status_;
   }
 
   sim::VehicleCommand step(const sim::DriverInput& in) {
@@ -125,7 +148,8 @@ class CameraPerceptionDriver {
       if (!cameras_[k].render(scene_, image_).ok()) continue;
       for (std::size_t j : image_.truth_cone) in_view_[j] = 1;
       detections_.clear();
-      if (!detector_.detect(image_.image, detections_).ok()) continue;
+      perception::ConeDetector& detector = net_ ? static_cast<perception::ConeDetector&>(*net_) : detector_;
+      if (!detector.detect(vision::image_view(image_.image), detections_).ok()) continue;
       for (const auto& det : detections_) {
         const auto depth = clusterer_.estimate(vision::depth_view(image_.depth), det.box, &cameras_[k].camera());
         const auto fit = fitters_[k].fit(det, perception::cone_size(det.colour()),
@@ -177,6 +201,8 @@ class CameraPerceptionDriver {
   std::vector<vision::SyntheticCamera> cameras_;
   std::vector<perception::ConeFitter> fitters_;
   vision::ColourConeDetector detector_;
+  std::unique_ptr<vision::CenterNetDetector> net_;  ///< replaces detector_ when set
+  Status net_status_;
   perception::DepthClusterer clusterer_;
   perception::ConeDeduplicator dedup_;
   std::deque<TruthPose> truth_;

@@ -5,10 +5,13 @@
 // start sequence (ASMS on, EBS armed, mission selected; Go after the 5 s in Ready; the
 // 3 s hold) is run at simulated times -8 s ... 0 s, so the car may move at t = 0 like
 // the other drivers.
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "fsd/mission/autonomous_system.hpp"
 #include "fsd/sim/driver.hpp"
+#include "json_writer.hpp"
 #include "sim_estimation.hpp"
 
 namespace fsd::app {
@@ -22,6 +25,12 @@ class StackDriver {
   }
 
   sim::VehicleCommand step(const sim::DriverInput& in) {
+    return step(in, [](mission::AutonomousSystem& s, const mission::StackInput& x) { return s.step(x); });
+  }
+  /// As step(), with `run(stack, input)` making the call of the stack's step() (the
+  /// allocation test wraps it to count the allocations of that call alone).
+  template <typename Run>
+  sim::VehicleCommand step(const sim::DriverInput& in, Run&& run) {
     if (!started_) {
       mission::StackInput pre;
       pre.as = ready_inputs();
@@ -49,7 +58,7 @@ class StackDriver {
       }
     }
     x.cone_frames = frames_;
-    last_ = stack_.step(x);
+    last_ = run(stack_, x);
     sim::VehicleCommand cmd;
     cmd.steer_rad = last_.steer_rad;
     cmd.force_N = stop_requested_ ? std::min(last_.force_N, 0.0) : last_.force_N;
@@ -77,5 +86,31 @@ class StackDriver {
   mission::StackOutput last_{};
   bool started_ = false, stop_requested_ = false;
 };
+
+/// summary.json's "modules" block: per module median / p99 / max run time [ms], calls
+/// and failures (see fsd::mission::StackTimings for what they count).
+inline std::string stack_modules_json(const mission::AutonomousSystem& s) {
+  const mission::StackTimings& t = s.timings();
+  const mission::ModuleTiming* m[4] = {&t.ekf, &t.slam, &t.planning, &t.control};
+  JsonObject o;
+  for (int k = 0; k < 4; ++k) {
+    JsonObject x;
+    x.add("median_ms", 1e3 * m[k]->median_s()).add("p99_ms", 1e3 * m[k]->p99_s()).add("max_ms", 1e3 * m[k]->max_s());
+    x.add("calls", static_cast<unsigned long>(m[k]->count())).add("failures", static_cast<unsigned long>(m[k]->failures()));
+    o.add(mission::kStackModuleNames[k], x);
+  }
+  return o.str();
+}
+
+/// One line per module for fsd-sim's console summary.
+inline void print_stack_modules(const mission::AutonomousSystem& s) {
+  const mission::StackTimings& t = s.timings();
+  const mission::ModuleTiming* m[4] = {&t.ekf, &t.slam, &t.planning, &t.control};
+  for (int k = 0; k < 4; ++k)
+    std::printf("  %-8s median %.3f ms, p99 %.3f ms, max %.3f ms, %llu calls, %llu failures\n",
+                std::string(mission::kStackModuleNames[k]).c_str(), 1e3 * m[k]->median_s(), 1e3 * m[k]->p99_s(),
+                1e3 * m[k]->max_s(), static_cast<unsigned long long>(m[k]->count()),
+                static_cast<unsigned long long>(m[k]->failures()));
+}
 
 }  // namespace fsd::app

@@ -1,5 +1,6 @@
-# fsd-car: the stack on the car. For now its configuration library (YAML -> FsdCarConfig)
-# and `fsd-car --check-config FILE`; the full app follows AutonomousSystem (issue 11).
+# fsd-car: the stack on the car: its configuration library (YAML -> FsdCarConfig),
+# --check-config, --run (CAN bus or log), --replay (a fsd-sim --record directory) and
+# --compare-commands.
 # The configuration covers every module, so it needs them all (a build that skips one
 # skips fsd-car).
 foreach(_m models estimation slam planning control ebs mission can perception vision)
@@ -21,6 +22,6 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 
 add_executable(fsd-car main.cpp)
-target_link_libraries(fsd-car PRIVATE fsd_car_config)
+target_link_libraries(fsd-car PRIVATE fsd_car_config fsd_car_io)
 fsd_warnings(fsd-car PRIVATE)
 install(TARGETS fsd-car RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -543,24 +543,6 @@ void describe(Builder& b, slam::FastSlamOptions& o) {
   FSD_OPT(b, o, cell_size_m, "shared-map grid cell [m] (>= 2 x gate_distance_m)");
 }
 
-/// dead_end_level_cost, view_end_level_cost, weight_cone_near_step and step_clearance_m are
-/// new in GateTreeOptions (planning work in progress while this was written): keyed when the field exists, so this file builds
-/// against the struct with or without them (the key-coverage test counts the members).
-template <typename G>
-void describe_in_progress_before_max_gate_cost(Builder& b, G& o) {
-  if constexpr (requires { o.weight_cone_near_step; })
-    FSD_OPT(b, o, weight_cone_near_step, "cost per cone within step_clearance_m of a step between gates");
-  if constexpr (requires { o.step_clearance_m; })
-    FSD_OPT(b, o, step_clearance_m, "a step this close to a cone would touch it [m]");
-}
-template <typename G>
-void describe_dead_end_cost(Builder& b, G& o) {
-  if constexpr (requires { o.dead_end_level_cost; })
-    FSD_OPT(b, o, dead_end_level_cost, "cost per unfilled tree level of a dead end with cones ahead (stopped inside the view)");
-  if constexpr (requires { o.view_end_level_cost; })
-    FSD_OPT(b, o, view_end_level_cost, "cost per unfilled tree level of a dead end at the edge of the view (no cone ahead)");
-}
-
 void describe(Builder& b, planning::GateTreeOptions& o) {
   FSD_OPT(b, o, search_radius_m, "gates costed around each node [m]");
   FSD_OPT(b, o, branching, "cheapest gates kept per node (1..4)");
@@ -581,9 +563,14 @@ void describe(Builder& b, planning::GateTreeOptions& o) {
   FSD_OPT(b, o, color_same_cost, "colour cost: both cones the same colour, or one on the wrong side");
   FSD_OPT(b, o, color_inverted_cost, "colour cost: yellow left and blue right");
   FSD_OPT(b, o, weight_cone_in_lane, "cost per cone inside the lane piece between two gates");
-  describe_in_progress_before_max_gate_cost(b, o);
+  FSD_OPT(b, o, weight_cone_near_step, "cost per cone within step_clearance_m of a step between gates");
+  FSD_OPT(b, o, step_clearance_m, "a step this close to a cone would touch it [m]");
+  FSD_OPT(b, o, boundary_edge_m, "cones closer than this are neighbours in one boundary row; a step crossing them is rejected [m] (0: off)");
+  FSD_OPT(b, o, same_color_edge_m, "a gate of two same-colour cones at most this wide is a boundary edge [m] (0: off)");
+  FSD_OPT(b, o, weight_boundary_crossing, "cost per boundary edge crossed (above max_gate_cost: rejected)");
   FSD_OPT(b, o, max_gate_cost, "costlier gates are rejected (ends the path)");
-  describe_dead_end_cost(b, o);
+  FSD_OPT(b, o, dead_end_level_cost, "cost per unfilled tree level of a dead end with cones ahead (stopped inside the view)");
+  FSD_OPT(b, o, view_end_level_cost, "cost per unfilled tree level of a dead end at the edge of the view (no cone ahead)");
   FSD_OPT(b, o, close_radius_m, "a gate this close to the start closes the loop [m]");
   FSD_OPT(b, o, min_loop_length_m, "the loop may close only after this path length [m]");
   FSD_OPT(b, o, closing_gates, "reaching one of the first N gates also closes the loop");

@@ -1,17 +1,45 @@
-// fsd-car: runs the stack on the car. Until AutonomousSystem exists it only checks a
-// configuration file and prints the documented defaults.
+// fsd-car: runs the stack on the car (CAN in, AutonomousSystem, commands on CAN), replays
+// a recorded drive (fsd-sim --record) and compares the commands of two runs.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <iostream>
+#include <memory>
 #include <string>
+#include <vector>
 
+#include "car_loop.hpp"
 #include "config.hpp"
+#include "fsd/can/candump.hpp"
+#include "fsd/can/codec.hpp"
 #include "fsd/can/dbc.hpp"
+#include "fsd/can/replay.hpp"
+#include "fsd/can/socketcan.hpp"
 
 namespace {
 
+constexpr int kExitOk = 0, kExitMismatch = 1, kExitBadInput = 2, kExitUsage = 64;
+
 constexpr const char* kUsage =
     "usage: fsd-car --check-config FILE     load FILE (and its DBC), print a summary\n"
-    "       fsd-car --print-default-config  the defaults as a documented YAML file\n";
+    "       fsd-car --print-default-config  the defaults as a documented YAML file\n"
+    "       fsd-car --run FILE [--out DIR] [--duration S]\n"
+    "                                       the stack on the CAN bus (or the candump log) FILE names;\n"
+    "                                       logs DIR/can.log (rx + tx) and DIR/states.csv\n"
+    "       fsd-car --replay DIR [--out OUTDIR]\n"
+    "                                       a recorded drive (fsd-sim --record DIR) as fast as possible,\n"
+    "                                       on the log's clock; writes OUTDIR/can.log, OUTDIR/states.csv\n"
+    "       fsd-car --compare-commands DBC A.log B.log [--tolerance LSB]\n"
+    "                                       the DCU's command frames of two logs, signal by signal;\n"
+    "                                       exit 1 on the first difference above LSB x the signal's factor\n";
+
+int fail(const std::string& why) {
+  std::cerr << "fsd-car: " << why << "\n";
+  return kExitBadInput;
+}
 
 int check_config(const std::string& file) {
   auto config = fsd::car::load_config(file);
@@ -31,6 +59,220 @@ int check_config(const std::string& file) {
   return 0;
 }
 
+void log_line(std::string& log, std::int64_t t_ns, const fsd::can::Frame& f) {
+  fsd::can::LogRecord r;
+  r.has_timestamp = true;
+  r.time_ns = t_ns;
+  (void)r.set_interface("can0");
+  r.frame = f;
+  fsd::can::append_candump_line(r, &log);
+  log += '\n';
+}
+
+bool write_file(const std::filesystem::path& p, const std::string& content) {
+  std::ofstream f(p, std::ios::binary | std::ios::trunc);
+  f << content;
+  return static_cast<bool>(f);
+}
+
+/// A candump log, or the first bad line as "file:line:column: what".
+fsd::Expected<fsd::can::CandumpLog> read_log(const std::filesystem::path& p) {
+  auto text = fsd::car::read_text_file(p);
+  if (!text) return text.error();
+  fsd::can::CandumpLog log = fsd::can::parse_candump(*text);
+  if (!log.errors.empty()) {
+    const auto& e = log.errors.front();
+    return fsd::Status(fsd::StatusCode::parse_error, p.string() + ":" + std::to_string(e.line) + ":" +
+                                                         std::to_string(e.column) + ": " + e.message);
+  }
+  return log;
+}
+
+int replay(const std::filesystem::path& dir, const std::filesystem::path& out) {
+  if (!std::filesystem::is_directory(dir)) return fail("--replay: " + dir.string() + " is not a directory");
+  auto meta_text = fsd::car::read_text_file(dir / "record.yaml");
+  if (!meta_text) return fail(meta_text.error().message() + " (a directory fsd-sim --record wrote has it)");
+  auto meta = fsd::car::parse_record_meta(*meta_text, (dir / "record.yaml").string());
+  if (!meta) return fail(meta.error().message());
+  fsd::can::TextError where;
+  auto db = fsd::can::read_dbc_file((dir / meta->dbc).string(), &where);
+  if (!db) return fail((dir / meta->dbc).string() + ": " + db.error().message());
+  auto log = read_log(dir / "can.log");
+  if (!log) return fail(log.error().message());
+  auto cones_text = fsd::car::read_text_file(dir / "cones.csv");
+  if (!cones_text) return fail(cones_text.error().message());
+  auto cones = fsd::car::parse_cone_csv(*cones_text, (dir / "cones.csv").string());
+  if (!cones) return fail(cones.error().message());
+  auto options = fsd::car::stack_options_for(meta->mission, meta->laps);
+  if (!options) return fail("record.yaml: " + options.error().message());
+  auto io = fsd::car::CarCanIo::create(std::make_shared<const fsd::can::Database>(std::move(*db)), meta->can);
+  if (!io) return fail(io.error().message());
+  auto loop = fsd::car::CarLoop::create(*options, std::move(*io));
+  if (!loop) return fail(loop.error().message());
+
+  std::string out_log, states(fsd::car::CarLoop::state_csv_header());
+  std::vector<fsd::can::Frame> tx;
+  const auto& records = log->records;
+  std::size_t ri = 0, ci = 0, tx_frames = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  // The loop's ticks come from the recording (not the wall clock): each tick gets the
+  // frames and cone frames stamped up to it, as on the car.
+  for (std::int64_t k = 0; k < meta->ticks; ++k) {
+    const std::int64_t t = meta->first_tick_ns + k * meta->control_period_ns;
+    for (; ri < records.size() && (!records[ri].has_timestamp || records[ri].time_ns <= t); ++ri) {
+      const auto& r = records[ri];
+      const std::int64_t stamp = r.has_timestamp ? r.time_ns : t;
+      if (loop->receive(r.frame, stamp) != fsd::car::FrameStatus::own_message) log_line(out_log, stamp, r.frame);
+    }
+    for (; ci < cones->size() && (*cones)[ci].arrival_ns <= t; ++ci) loop->receive_cones(std::move((*cones)[ci]));
+    tx.clear();
+    (void)loop->step(t, tx);
+    for (const auto& f : tx) log_line(out_log, t, f);
+    tx_frames += tx.size();
+    loop->append_state_csv(states);
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec || !write_file(out / "can.log", out_log) || !write_file(out / "states.csv", states))
+    return fail("cannot write to " + out.string());
+  const auto& last = loop->last();
+  std::printf("replay: %lld ticks (%.1f s of driving) in %.2f s wall, %zu command frames\n",
+              static_cast<long long>(meta->ticks),
+              static_cast<double>(meta->ticks * meta->control_period_ns) * 1e-9, wall, tx_frames);
+  std::printf("rx frames: %s; %zu of %zu cone frames\n", loop->counts().summary().c_str(), ci, cones->size());
+  std::printf("stack: phase %s, fault %s (%s), %d laps counted\n", std::string(fsd::mission::to_string(last.phase)).c_str(),
+              std::string(fsd::mission::to_string(last.fault)).c_str(), last.reason, last.laps);
+  if (ri < records.size())
+    std::printf("note: %zu frames stamped after the last tick were not used\n", records.size() - ri);
+  std::printf("wrote %s, %s\n", (out / "can.log").string().c_str(), (out / "states.csv").string().c_str());
+  return kExitOk;
+}
+
+struct TimedCommand {
+  std::int64_t t_ns;
+  fsd::can::Frame frame;
+};
+
+int compare_commands(const std::string& dbc_path, const std::string& a, const std::string& b, double tolerance_lsb) {
+  fsd::can::TextError where;
+  auto db = fsd::can::read_dbc_file(dbc_path, &where);
+  if (!db) return fail(dbc_path + ": " + db.error().message());
+  auto shared = std::make_shared<const fsd::can::Database>(std::move(*db));
+  auto io = fsd::car::CarCanIo::create(shared, {});
+  if (!io) return fail(io.error().message());
+  std::vector<TimedCommand> cmds[2];
+  const std::string files[2] = {a, b};
+  for (int i = 0; i < 2; ++i) {
+    auto log = read_log(files[i]);
+    if (!log) return fail(log.error().message());
+    fsd::car::CommandValues v;
+    for (const auto& r : log->records)
+      if (io->decode_command(r.frame, v)) cmds[i].push_back({r.time_ns, r.frame});
+  }
+  if (cmds[0].empty()) return fail(a + ": no command frames");
+  std::size_t n = std::min(cmds[0].size(), cmds[1].size());
+  double max_diff = 0.0;
+  fsd::car::CommandValues va, vb;
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto& x = cmds[0][k];
+    const auto& y = cmds[1][k];
+    (void)io->decode_command(x.frame, va);
+    (void)io->decode_command(y.frame, vb);
+    if (va.message != vb.message || x.t_ns != y.t_ns) {
+      std::printf("mismatch at command frame %zu: %s at %.6f s vs %s at %.6f s\n", k, std::string(va.message).c_str(),
+                  static_cast<double>(x.t_ns) * 1e-9, std::string(vb.message).c_str(), static_cast<double>(y.t_ns) * 1e-9);
+      return kExitMismatch;
+    }
+    const fsd::can::Message* m = shared->find_message(va.message);
+    for (std::size_t s = 0; s < va.signals.size(); ++s) {
+      const double d = std::abs(va.signals[s].second - vb.signals[s].second);
+      const fsd::can::Signal* sig = m->find_signal(va.signals[s].first);
+      const double tol = tolerance_lsb * std::abs(sig->factor) + 1e-12;
+      if (!(d <= tol)) {
+        std::printf("mismatch at command frame %zu (%.6f s): %s.%s %.6g vs %.6g (tolerance %.3g)\n", k,
+                    static_cast<double>(x.t_ns) * 1e-9, std::string(va.message).c_str(),
+                    std::string(va.signals[s].first).c_str(), va.signals[s].second, vb.signals[s].second, tol);
+        return kExitMismatch;
+      }
+      if (sig->name.find("Counter") == std::string::npos && sig->name.find("Checksum") == std::string::npos)
+        max_diff = std::max(max_diff, d);
+    }
+  }
+  if (cmds[0].size() != cmds[1].size()) {
+    std::printf("mismatch: %zu command frames in %s, %zu in %s (the first %zu match)\n", cmds[0].size(), a.c_str(),
+                cmds[1].size(), b.c_str(), n);
+    return kExitMismatch;
+  }
+  std::printf("commands match: %zu frames, max |difference| %.3g (tolerance %.3g LSB)\n", n, max_diff, tolerance_lsb);
+  return kExitOk;
+}
+
+/// On the bus: frames from the configured transport, the loop ticking on their stamps.
+int run(const std::string& config_file, const std::filesystem::path& out, double duration_s) {
+  auto config = fsd::car::load_config(config_file);
+  if (!config) return fail(config.error().message());
+  fsd::can::TextError where;
+  auto db = fsd::can::read_dbc_file(config->can.dbc, &where);
+  if (!db) return fail(config_file + ": can.dbc: " + db.error().message());
+  fsd::mission::AutonomousSystemOptions o;
+  o.mission = config->mission.spec;
+  o.vehicle = config->vehicle;
+  o.ekf = config->estimation;
+  o.slam = config->slam;
+  o.planner = config->planning.centerline.search;
+  o.mpc = config->control;
+  o.as = config->mission.state_machine;
+  auto io = fsd::car::CarCanIo::create(std::make_shared<const fsd::can::Database>(std::move(*db)), {});
+  if (!io) return fail(io.error().message());
+  auto loop = fsd::car::CarLoop::create(o, std::move(*io));
+  if (!loop) return fail(loop.error().message());
+  std::unique_ptr<fsd::can::Transport> bus;
+  if (!config->can.log.empty()) {
+    auto log = read_log(config->can.log);
+    if (!log) return fail(log.error().message());
+    bus = std::make_unique<fsd::can::CandumpReplayTransport>(std::move(log->records), config->can.replay);
+  } else {
+    auto s = fsd::can::SocketCanTransport::open(config->can.interface, config->can.socketcan);
+    if (!s) return fail("can.interface: " + s.error().message());
+    bus = std::move(*s);
+  }
+  if (!config->cameras.empty())
+    std::cerr << "fsd-car: note: camera perception is not wired into --run yet; the stack gets no cones\n";
+  const std::int64_t period = 10'000'000;  // 100 Hz, as the simulator's control loop
+  std::string log, states(fsd::car::CarLoop::state_csv_header());
+  std::vector<fsd::can::Frame> tx;
+  std::int64_t next_tick = -1, first_tick = 0;
+  fsd::can::Frame f;
+  std::int64_t stamp = 0;
+  while (true) {
+    const auto r = bus->receive(&f, std::chrono::milliseconds(100), &stamp);
+    if (r == fsd::can::ReceiveStatus::closed) break;
+    if (r == fsd::can::ReceiveStatus::error) return fail("can: " + bus->last_error().to_string());
+    if (r == fsd::can::ReceiveStatus::timeout) continue;
+    if (next_tick < 0) next_tick = first_tick = (stamp / period + 1) * period;
+    while (stamp > next_tick) {  // the frames up to a tick are in: step
+      tx.clear();
+      (void)loop->step(next_tick, tx);
+      for (const auto& c : tx) {
+        log_line(log, next_tick, c);
+        if (auto s = bus->send(c); !s.ok()) return fail("can: " + s.to_string());
+      }
+      loop->append_state_csv(states);
+      next_tick += period;
+    }
+    log_line(log, stamp, f);
+    (void)loop->receive(f, stamp);
+    if (duration_s > 0.0 && static_cast<double>(next_tick - first_tick) * 1e-9 >= duration_s) break;
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec || !write_file(out / "can.log", log) || !write_file(out / "states.csv", states))
+    return fail("cannot write to " + out.string());
+  std::printf("rx frames: %s\n", loop->counts().summary().c_str());
+  return kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -40,6 +282,35 @@ int main(int argc, char** argv) {
     std::cout << fsd::car::default_config_yaml();
     return 0;
   }
+  if ((cmd == "--replay" || cmd == "--run") && argc >= 3) {
+    std::filesystem::path out = "out";
+    double duration = 0.0;
+    for (int i = 3; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "--out" && i + 1 < argc) out = argv[++i];
+      else if (a == "--duration" && cmd == "--run" && i + 1 < argc) {
+        char* end = nullptr;
+        duration = std::strtod(argv[++i], &end);
+        if (*end != '\0' || !(duration > 0.0)) return fail("--duration must be a positive number of seconds");
+      } else {
+        std::cerr << "fsd-car: unknown argument '" << a << "'\n" << kUsage;
+        return kExitUsage;
+      }
+    }
+    return cmd == "--replay" ? replay(argv[2], out) : run(argv[2], out, duration);
+  }
+  if (cmd == "--compare-commands" && (argc == 5 || argc == 7)) {
+    double tol = 1.0;
+    if (argc == 7) {
+      char* end = nullptr;
+      tol = std::strtod(argv[6], &end);
+      if (std::string(argv[5]) != "--tolerance" || *end != '\0' || !(tol >= 0.0)) {
+        std::cerr << kUsage;
+        return kExitUsage;
+      }
+    }
+    return compare_commands(argv[2], argv[3], argv[4], tol);
+  }
   std::cerr << kUsage;
-  return 64;
+  return kExitUsage;
 }

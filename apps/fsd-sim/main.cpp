@@ -13,6 +13,7 @@
 #include "control_summary.hpp"
 #include "report.hpp"
 #include "sim_camera_perception.hpp"
+#include "sim_car_record.hpp"
 #include "sim_estimation.hpp"
 #include "sim_slam.hpp"
 #include "sim_stack.hpp"
@@ -25,7 +26,7 @@ const char* kUsage =
     "usage: fsd-sim [--mission acceleration|skidpad|autocross|trackdrive]\n"
     "               [--track FILE|builtin:NAME|handbook|random]\n"
     "               [--laps N] [--seed N] [--driver oracle|mpc|stack] [--estimator on|off] [--slam on|off]\n"
-    "               [--perception sim|camera] [--out DIR] [--quiet]\n"
+    "               [--perception sim|camera] [--out DIR] [--record DIR [--dbc FILE]] [--quiet]\n"
     "Defaults: trackdrive, 10 laps, builtin:FSG19, seed 1, oracle driver, --out out.\n"
     "Acceleration and skidpad default to the handbook layouts ('handbook'); 'random'\n"
     "generates a rules-compliant closed track from --seed.\n"
@@ -39,6 +40,10 @@ const char* kUsage =
     "(the reference for the full stack; implies --estimator off --slam off).\n"
     "--perception camera (needs --slam on): SLAM's cones come from rendered camera images\n"
     "(colour detector + ConeFitter) instead of the statistical detector; slower.\n"
+    "--detector classical|net (with --perception camera): the colour detector (default) or the\n"
+    "CenterNet model through cv::dnn (--model FILE, default data/models/cone_centernet.onnx).\n"
+    "--record DIR (with --driver stack): the stack runs on the car's CAN frames (fsd.dbc) and\n"
+    "cone frames; writes DIR/can.log, cones.csv, states.csv, record.yaml, fsd.dbc for fsd-car --replay.\n"
     "Writes DIR/report.png, DIR/timeseries.csv, DIR/summary.json.\n"
     "Exit codes: 0 finished, 1 DNF, 2 bad input (nothing written), 64 usage error.\n";
 
@@ -66,9 +71,11 @@ bool write_file(const std::filesystem::path& p, const std::string& content) {
 
 int main(int argc, char** argv) {
   std::string mission = "trackdrive", track_arg, driver = "oracle", out_dir = "out";
+  std::string detector = "classical", net_model;  // --perception camera: cone detector
   long laps = 10, seed = 1;
   bool quiet = false, laps_given = false, estimator = true, estimator_given = false, slam = true, slam_given = false;
   bool camera = false;
+  std::string record_dir, record_dbc = fsd::car::default_dbc_path();
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* name) -> const char* {
@@ -83,12 +90,19 @@ int main(int argc, char** argv) {
     else if (a == "--driver") driver = value("--driver");
     else if (a == "--out") out_dir = value("--out");
     else if (a == "--quiet") quiet = true;
+    else if (a == "--record") record_dir = value("--record");
+    else if (a == "--dbc") record_dbc = value("--dbc");
     else if (a == "--estimator") {
       const std::string v = value("--estimator");
       if (v != "on" && v != "off") return bad_input("--estimator must be on or off");
       estimator = v == "on";
       estimator_given = true;
     }
+    else if (a == "--detector") {
+      detector = value("--detector");
+      if (detector != "classical" && detector != "net") return bad_input("--detector must be classical or net");
+    }
+    else if (a == "--model") net_model = value("--model");
     else if (a == "--perception") {
       const std::string v = value("--perception");
       if (v != "sim" && v != "camera") return bad_input("--perception must be sim or camera");
@@ -160,6 +174,8 @@ int main(int argc, char** argv) {
     return bad_input("--slam on needs --estimator on and a trackdrive/autocross mission");
   slam = slam && estimator && mapping_event;
   if (camera && !slam) return bad_input("--perception camera feeds FastSLAM: it needs --slam on (trackdrive/autocross)");
+  if (!camera && (detector != "classical" || !net_model.empty()))
+    return bad_input("--detector and --model apply to --perception camera");
   fsd::app::EstimatingDriver<fsd::sim::OracleDriver> estimating(oracle, opt.sensors);
   fsd::app::SimSlamOptions slam_options;
   slam_options.filter.particles = 60;  // as the closed-loop tests (docs/slam.md)
@@ -167,6 +183,7 @@ int main(int argc, char** argv) {
   fsd::app::SlamDriver<fsd::sim::OracleDriver> slamming(oracle, scenario->track, opt.sensors, slam_options);
   fsd::app::CameraPerceptionOptions camera_options;
   camera_options.seed = static_cast<std::uint32_t>(seed);
+  if (detector == "net") camera_options.net_model_path = net_model.empty() ? FSD_DEFAULT_CONE_MODEL : net_model;
   fsd::app::CameraPerceptionDriver<decltype(slamming)> seeing(slamming, scenario->track, camera_options);
   if (camera && !seeing.status().ok()) return bad_input("camera perception: " + seeing.status().to_string());
   // The MPC follows the true centerline, resampled into the spline fsd::planning provides.
@@ -186,6 +203,18 @@ int main(int argc, char** argv) {
   auto stack_driver = stack ? fsd::app::StackDriver::create(stack_options, opt.sensors)
                             : fsd::Expected<fsd::app::StackDriver>(fsd::Status(fsd::StatusCode::internal, "not used"));
   if (stack && !stack_driver) return bad_input("stack: " + stack_driver.error().message());
+  // --record: the same stack behind the car's CAN mapping (fsd-car --replay DIR repeats it).
+  const bool record = !record_dir.empty();
+  if (record && !stack) return bad_input("--record DIR records the stack's inputs and commands: it needs --driver stack");
+  fsd::car::RecordMeta record_meta;
+  record_meta.mission = mission;
+  record_meta.laps = stack_options.mission.laps;
+  record_meta.track = track->name;
+  record_meta.seed = seed;
+  auto recorder = record ? fsd::app::RecordingStackDriver::create(stack_options, opt.sensors, opt.control_rate_hz,
+                                                                  record_dbc, record_dir, record_meta)
+                         : fsd::Expected<fsd::app::RecordingStackDriver>(fsd::Status(fsd::StatusCode::internal, "not used"));
+  if (record && !recorder) return bad_input("--record: " + recorder.error().message());
 
   const bool tty = isatty(fileno(stderr));
   int last_laps = -1;
@@ -212,7 +241,8 @@ int main(int argc, char** argv) {
                  mission.c_str(), track->name.c_str(), scenario->path->length_m(), scenario->profile.flying_lap_s,
                  driver_text.c_str(), camera ? ", camera perception" : "");
   const auto t0 = std::chrono::steady_clock::now();
-  const fsd::sim::RunResult result = stack       ? fsd::sim::run(*scenario, *stack_driver, opt, progress)
+  const fsd::sim::RunResult result = record      ? fsd::sim::run(*scenario, *recorder, opt, progress)
+                                     : stack     ? fsd::sim::run(*scenario, *stack_driver, opt, progress)
                                      : camera    ? fsd::sim::run(*scenario, seeing, opt, progress)
                                      : slam      ? fsd::sim::run(*scenario, slamming, opt, progress)
                                      : estimator ? fsd::sim::run(*scenario, estimating, opt, progress)
@@ -247,12 +277,24 @@ int main(int argc, char** argv) {
                 fsd::app::SlamErrors::percentile(s.all_pose_errors(), 0.95), s.map_at_freeze.mapped,
                 s.map_at_freeze.duplicates, s.map_at_freeze.missed, s.map_at_freeze.false_cones);
   }
-  if (stack) {
+  if (record) {
+    const auto& l = recorder->loop();
+    std::printf("stack (recorded through CAN): phase %s, fault %s (%s), %d laps counted, centerline %zu points, "
+                "MPC failures %d\n",
+                std::string(fsd::mission::to_string(l.last().phase)).c_str(),
+                std::string(fsd::mission::to_string(l.last().fault)).c_str(), l.last().reason, l.last().laps,
+                l.stack().centerline().size(), l.stack().mpc_failures());
+    if (const auto st = recorder->finish(); !st.ok()) return bad_input("--record: " + st.to_string());
+    std::printf("record: %s (%lld ticks, %zu cone frames; rx %s)\n", record_dir.c_str(),
+                static_cast<long long>(recorder->meta().ticks), recorder->cone_frames(),
+                l.counts().summary().c_str());
+  } else if (stack) {
     const auto& st = *stack_driver;
     std::printf("stack: phase %s, fault %s (%s), %d laps counted, centerline %zu points, MPC failures %d\n",
                 std::string(fsd::mission::to_string(st.last().phase)).c_str(),
                 std::string(fsd::mission::to_string(st.last().fault)).c_str(),
                 st.last().reason, st.last().laps, st.stack().centerline().size(), st.stack().mpc_failures());
+    fsd::app::print_stack_modules(st.stack());
   }
   if (mpc) {
     const auto& c = mpc_driver->stats();
@@ -262,9 +304,9 @@ int main(int argc, char** argv) {
   }
   if (camera) {
     const auto& c = seeing.stats();
-    std::printf("perception (2 rendered cameras, colour detector + ConeFitter): %ld frames, recall %.1f %%, "
+    std::printf("perception (2 rendered cameras, %s + ConeFitter): %ld frames, recall %.1f %%, "
                 "position error median %.2f m p95 %.2f m, %ld false, %ld colour errors, frame median %.1f ms\n",
-                c.frames, 100.0 * c.recall(), fsd::app::CameraPerceptionStats::percentile(c.position_error_m, 0.5),
+                detector == "net" ? "CenterNet (cv::dnn)" : "colour detector", c.frames, 100.0 * c.recall(), fsd::app::CameraPerceptionStats::percentile(c.position_error_m, 0.5),
                 fsd::app::CameraPerceptionStats::percentile(c.position_error_m, 0.95), c.false_cones, c.colour_errors,
                 fsd::app::CameraPerceptionStats::percentile(c.frame_ms, 0.5));
   }
@@ -278,7 +320,10 @@ int main(int argc, char** argv) {
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   const std::filesystem::path out(out_dir);
-  if (ec || !write_file(out / "summary.json", fsd::app::summary_json(*scenario, result, info)) ||
+  std::string summary = fsd::app::summary_json(*scenario, result, info);
+  if (const auto close = summary.rfind('}'); stack && close != std::string::npos)  // per-module timings, failures
+    summary.insert(close, ", \"modules\": " + fsd::app::stack_modules_json(stack_driver->stack()));
+  if (ec || !write_file(out / "summary.json", summary) ||
       !write_file(out / "timeseries.csv", fsd::app::timeseries_csv(result)) ||
       !fsd::app::write_report_png(*scenario, result, info, out / "report.png")) {
     std::cerr << "fsd-sim: cannot write the report to " << out_dir << "\n";

@@ -55,6 +55,9 @@ Status CenterNetDetector::detect(const perception::ImageView& image, std::vector
   for (perception::Detection& d : out) {
     d.box = {d.box.x0 * sx, d.box.y0 * sy, d.box.x1 * sx, d.box.y1 * sy};
     for (auto& k : d.keypoints) k = Eigen::Vector2d(k.x() * sx, k.y() * sy);
+    // The keypoint head has the big cone's 11 channels; a small cone uses the first 7.
+    const std::size_t n = perception::ConeKeypointModel::of(perception::cone_size(d.colour())).count;
+    for (std::size_t k = n; k < d.keypoint_valid.size(); ++k) d.keypoint_valid[k] = false;
   }
   return {};
 }

@@ -32,3 +32,16 @@ if(TARGET fsd-car)
            -DSRC=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_car
            -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_car_cli.cmake)
 endif()
+if(TARGET fsd_car_io)
+  # The car's CAN <-> stack mapping, cones.csv and record.yaml.
+  add_executable(car_can_io_test car_can_io_test.cpp)
+  target_link_libraries(car_can_io_test PRIVATE fsd_car_io GTest::gtest GTest::gtest_main)
+  fsd_warnings(car_can_io_test PRIVATE)
+  gtest_discover_tests(car_can_io_test DISCOVERY_MODE PRE_TEST)
+endif()
+if(TARGET fsd-car AND TARGET fsd-sim)
+  # fsd-sim --driver stack --record, fsd-car --replay: the same commands.
+  add_test(NAME app.fsd_car_replay COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:fsd-sim> -DEXE=$<TARGET_FILE:fsd-car>
+           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_car_replay
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_car_replay.cmake)
+endif()

@@ -8,6 +8,7 @@
 #include "fsd/io/track_io.hpp"
 #include "fsd/mission/autonomous_system.hpp"
 #include "fsd/sim.hpp"
+#include "alloc_counter.hpp"
 #include "sim_stack.hpp"
 
 namespace fsd::mission {
@@ -116,8 +117,7 @@ StackRun drive(const Track& track, sim::Discipline d, int laps) {
 }
 
 // Autocross (mapping lap, gate tree on the SLAM map, pure-pursuit tracker): FSG19 and
-// three generated tracks. The lap-1 goal of the issue (<= 1.6 x the QSS bound) is not
-// met yet: the tracker drives at ~1.9-2.0 x (docs/missions.md).
+// three generated tracks.
 TEST(AutonomousSystemClosedLoop, AutocrossFinishesWithoutHittingCones) {
   std::vector<Track> tracks{*io::builtin_track("FSG19")};
   for (std::uint64_t seed : {1u, 2u, 3u}) {
@@ -134,8 +134,133 @@ TEST(AutonomousSystemClosedLoop, AutocrossFinishesWithoutHittingCones) {
     EXPECT_EQ(r.last.fault, StackFault::none) << t.name << ": " << r.last.reason;
     EXPECT_TRUE(r.last.phase == StackPhase::stopping || r.last.phase == StackPhase::stopped) << t.name;
     ASSERT_EQ(r.run.laps.size(), 1u) << t.name;
-    EXPECT_LE(r.run.laps[0].ratio, 2.1) << t.name;
+    EXPECT_LE(r.run.laps[0].ratio, 1.6) << t.name;  // the issue's mapping-lap bound
   }
+}
+
+Track generated(std::uint64_t seed) {
+  auto t = sim::generate_track(seed);
+  EXPECT_TRUE(t) << seed;
+  Track track = t ? *t : Track{};
+  track.name = "generated-" + std::to_string(seed);
+  return track;
+}
+
+// Trackdrive, 10 laps: lap 1 maps (pure pursuit on the gate tree's local path), laps
+// 2-10 race the MPC on the frozen map's centerline with the SLAM pose. FSG19 and
+// generated tracks 2 and 5 are the ones the stack left in lap 2 before the EKF's
+// process noise was raised (docs/missions.md); the issue's bounds: lap 1 <= 1.6 x and
+// laps 2-10 <= 1.25 x the QSS bound of the true centerline.
+TEST(AutonomousSystemClosedLoop, TrackdriveTenLapsWithinTheIssueBounds) {
+  const std::vector<Track> tracks{*io::builtin_track("FSG19"), generated(2), generated(5)};
+  for (const Track& t : tracks) {
+    const StackRun r = drive(t, sim::Discipline::trackdrive, 10);
+    EXPECT_TRUE(r.run.finished) << t.name << ": " << r.run.dnf_reason;
+    EXPECT_EQ(r.run.doo_total, 0) << t.name;
+    EXPECT_EQ(r.run.off_course_total, 0) << t.name;
+    EXPECT_EQ(r.last.fault, StackFault::none) << t.name << ": " << r.last.reason;
+    EXPECT_EQ(r.last.laps, 10) << t.name;
+    ASSERT_EQ(r.run.laps.size(), 10u) << t.name;
+    EXPECT_LE(r.run.laps[0].ratio, 1.6) << t.name;
+    for (std::size_t k = 1; k < r.run.laps.size(); ++k) EXPECT_LE(r.run.laps[k].ratio, 1.25) << t.name << " lap " << k + 1;
+  }
+}
+
+TEST(ModuleTiming, QuantilesWithinOneBinOfTheExactOnes) {
+  ModuleTiming m;
+  EXPECT_EQ(m.median_s(), 0.0);
+  // 1, 2, ..., 1000 microseconds: the exact median is 500 us, p99 990 us.
+  for (int k = 1; k <= 1000; ++k) m.record(1e-6 * k, k % 100 == 0);
+  m.record(std::nan(""));  // not counted
+  m.record(-1.0);
+  EXPECT_EQ(m.count(), 1000u);
+  EXPECT_EQ(m.failures(), 10u);
+  const double bin = std::exp2(1.0 / ModuleTiming::kBinsPerOctave);  // one bin's width ratio
+  EXPECT_GE(m.median_s(), 500e-6 / bin);
+  EXPECT_LE(m.median_s(), 500e-6 * bin);
+  EXPECT_GE(m.p99_s(), 990e-6 / bin);
+  EXPECT_LE(m.p99_s(), 990e-6 * bin);
+  EXPECT_DOUBLE_EQ(m.max_s(), 1e-3);
+  EXPECT_NEAR(m.mean_s(), 500.5e-6, 1e-12);
+  EXPECT_EQ(ModuleTiming::bin_of(1e-9), 0u);  // below the first bin, and far above the last
+  EXPECT_EQ(ModuleTiming::bin_of(1e6), ModuleTiming::kBins - 1);
+}
+
+// The stack's step() after set-up: no heap allocation on any control step except the
+// one-time racing set-up at the end of lap 1 (map freeze, full-map centerline, spline,
+// MPC). The driver is StackDriver's glue with the count taken around step() only.
+class CountingStackDriver {
+ public:
+  explicit CountingStackDriver(app::StackDriver& d) : driver_(d) {}
+  sim::VehicleCommand step(const sim::DriverInput& in) {
+    return driver_.step(in, [this, &in](AutonomousSystem& s, const StackInput& x) {
+      const StackPhase before = s.phase();
+      std::size_t n = 0;
+      StackOutput out;
+      {
+        testing::AllocationCounter counter;
+        out = s.step(x);
+        n = counter.count();
+      }
+      const bool set_up = before == StackPhase::mapping && out.phase == StackPhase::racing;
+      (set_up ? set_up_allocations : allocations) += n;
+      if (n > 0 && !set_up && first_allocating_t < 0.0) first_allocating_t = in.t_s;
+      ++steps;
+      return out;
+    });
+  }
+  void request_stop() { driver_.request_stop(); }
+
+  std::size_t allocations = 0, set_up_allocations = 0, steps = 0;
+  double first_allocating_t = -1.0;
+
+ private:
+  app::StackDriver& driver_;
+};
+
+TEST(AutonomousSystemClosedLoop, StepDoesNotAllocateAfterSetUpAndReportsModuleTimings) {
+  sim::RunOptions opt;
+  opt.laps = 2;
+  const Track track = generated(1);
+  auto sc = sim::make_scenario(track, sim::Discipline::trackdrive, opt.vehicle);
+  ASSERT_TRUE(sc) << sc.error().message();
+  AutonomousSystemOptions o;
+  o.mission.laps = 2;
+  o.vehicle = opt.vehicle;
+  auto driver = app::StackDriver::create(o, opt.sensors);
+  ASSERT_TRUE(driver) << driver.error().message();
+  CountingStackDriver d(*driver);
+  const sim::RunResult r = sim::run(*sc, d, opt);
+  ASSERT_TRUE(r.finished) << r.dnf_reason;
+  const AutonomousSystem* stack = &driver->stack();
+  // The run ends soon after the last line crossing: the stack is braking or stopped.
+  EXPECT_TRUE(driver->last().phase == StackPhase::stopping || driver->last().phase == StackPhase::stopped);
+  EXPECT_EQ(driver->last().fault, StackFault::none) << driver->last().reason;
+  EXPECT_GT(d.steps, 2000u);
+  EXPECT_EQ(d.allocations, 0u) << "first allocating step at t = " << d.first_allocating_t << " s";
+  EXPECT_GT(d.set_up_allocations, 0u);  // the racing set-up does allocate (once)
+
+  // Every module ran and its figures are consistent; the run had no module failure
+  // except the EKF's steps before its first GNSS fix (none: the fix precedes Go).
+  const StackTimings& tm = stack->timings();
+  for (const ModuleTiming* m : {&tm.ekf, &tm.slam, &tm.planning, &tm.control}) {
+    EXPECT_GT(m->count(), 0u);
+    EXPECT_GT(m->median_s(), 0.0);
+    EXPECT_LE(m->median_s(), m->p99_s() * (1.0 + 1e-12));
+    EXPECT_LE(m->p99_s(), m->max_s() * (1.0 + 1e-12));
+  }
+  EXPECT_GE(tm.ekf.count(), d.steps);  // one per step
+  EXPECT_EQ(tm.control.failures(), static_cast<std::uint64_t>(stack->mpc_failures()));
+  EXPECT_EQ(tm.planning.failures() > 0, true) << "the local planner finds no path at the very start (no cones mapped yet)";
+  std::printf("  timings [us] median/p99/max (calls, failures): ekf %.1f/%.1f/%.1f (%llu, %llu), slam %.1f/%.1f/%.1f "
+              "(%llu, %llu), planning %.1f/%.1f/%.1f (%llu, %llu), control %.1f/%.1f/%.1f (%llu, %llu)\n",
+              1e6 * tm.ekf.median_s(), 1e6 * tm.ekf.p99_s(), 1e6 * tm.ekf.max_s(), (unsigned long long)tm.ekf.count(),
+              (unsigned long long)tm.ekf.failures(), 1e6 * tm.slam.median_s(), 1e6 * tm.slam.p99_s(),
+              1e6 * tm.slam.max_s(), (unsigned long long)tm.slam.count(), (unsigned long long)tm.slam.failures(),
+              1e6 * tm.planning.median_s(), 1e6 * tm.planning.p99_s(), 1e6 * tm.planning.max_s(),
+              (unsigned long long)tm.planning.count(), (unsigned long long)tm.planning.failures(),
+              1e6 * tm.control.median_s(), 1e6 * tm.control.p99_s(), 1e6 * tm.control.max_s(),
+              (unsigned long long)tm.control.count(), (unsigned long long)tm.control.failures());
 }
 
 }  // namespace

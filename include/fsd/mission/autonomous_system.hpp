@@ -25,6 +25,7 @@
 // the full-map centerline not closing at the end of lap 1.
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <memory>
 #include <cmath>
 #include <optional>
@@ -38,6 +39,7 @@
 #include "fsd/estimation/vehicle_ekf.hpp"
 #include "fsd/mission/as_state_machine.hpp"
 #include "fsd/mission/mission.hpp"
+#include "fsd/mission/module_timing.hpp"
 #include "fsd/models/resistance.hpp"
 #include "fsd/planning/centerline_spline.hpp"
 #include "fsd/planning/gate_tree.hpp"
@@ -82,7 +84,18 @@ constexpr std::string_view to_string(StackPhase p) noexcept {
 struct AutonomousSystemOptions {
   MissionSpec mission = mission_spec(MissionKind::trackdrive);
   VehicleParams vehicle{};
-  estimation::VehicleEkfOptions ekf{};
+  estimation::VehicleEkfOptions ekf = [] {
+    estimation::VehicleEkfOptions e;
+    // The stack's controllers change the force by up to 40 kN/s (the MPC's rate
+    // limit; the mapping lap's speed loop steps it) and the steering by up to the
+    // actuator's rate: the default jerk and yaw-acceleration densities (20, 0.2) are
+    // tuned for a human-like driver and made the EKF's gate reject every IMU and GSS
+    // sample after a braking step at 25 m/s, after which it diverged (generated
+    // track 2, lap 2: 5 m off within 0.6 s, the car left the track). docs/missions.md.
+    e.rigid_body_noise.accel_m2ps5 = 2000.0;
+    e.rigid_body_noise.yaw_rate_rad2ps3 = 20.0;
+    return e;
+  }();
   slam::FastSlamOptions slam = [] {
     slam::FastSlamOptions o;
     o.particles = 60;  // as the closed-loop SLAM tests (docs/slam.md)
@@ -97,9 +110,21 @@ struct AutonomousSystemOptions {
   AsStateMachineOptions as{};
   double planning_period_s = 0.1;
   double local_view_m = 25.0;        ///< mapped cones within this of the car go to the local planner
-  double mapping_max_speed_mps = 11.0;
-  double mapping_lateral_accel_mps2 = 7.0;  ///< curvature speed limit on the local path
+  // Mapping lap: lap 1 <= 1.6 x the QSS bound needs these (11 m/s, 7 m/s^2 and 6 m/s^2
+  // gave 1.9-2.0 x; FSG19 and generated 1-5 at 1.48-1.57 x, 0 DOO; docs/missions.md).
+  double mapping_max_speed_mps = 16.0;
+  double mapping_lateral_accel_mps2 = 11.0;  ///< curvature speed limit on the local path
+  double mapping_path_decel_mps2 = 10.0;     ///< the car can stop within the local path at this
   double stop_decel_mps2 = 6.0;
+  // Degraded sensors (no GNSS pose / no GSS sample for these times): the stack slows
+  // down instead of stopping (a straight-line stop from racing speed leaves the track).
+  // Without GNSS weights SLAM localises on the map alone; at racing speed that knocked
+  // 17 cones on FSG19 (20 s outage), and with the GSS lost as well the EKF's speed
+  // drifted and the car left the track (docs/missions.md).
+  double gnss_lost_after_s = 0.5;
+  double gss_lost_after_s = 0.3;
+  double gnss_lost_speed_mps = 10.0;  ///< speed limit while the GNSS pose is missing
+  double both_lost_speed_mps = 5.0;   ///< while GNSS and GSS are both missing
   double path_timeout_s = 2.0;
   double lap_min_distance_m = 50.0;  ///< a start-line crossing counts after this much driving
   std::size_t max_cones = 1024;      ///< map capacity (cones per particle map)
@@ -116,8 +141,9 @@ struct AutonomousSystemOptions {
       return false;
     auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
     if (!pos(planning_period_s) || !pos(local_view_m) || !pos(mapping_max_speed_mps) ||
-        !pos(mapping_lateral_accel_mps2) || !pos(stop_decel_mps2) || !pos(path_timeout_s) ||
-        !pos(lap_min_distance_m))
+        !pos(mapping_lateral_accel_mps2) || !pos(mapping_path_decel_mps2) || !pos(stop_decel_mps2) || !pos(path_timeout_s) ||
+        !pos(lap_min_distance_m) || !pos(gnss_lost_after_s) || !pos(gss_lost_after_s) ||
+        !pos(gnss_lost_speed_mps) || !pos(both_lost_speed_mps))
       return fail("periods, speeds, accelerations and distances must be finite and > 0");
     if (max_cones < 16 || max_cones > 100000) return fail("max_cones must be in [16, 100000]");
     return true;
@@ -163,11 +189,20 @@ class AutonomousSystem {
 
   StackOutput step(const StackInput& in) noexcept {
     StackOutput out;
+    const Clock::time_point t_ekf = Clock::now();
     if (!ekf_.initialized()) initialise_ekf(in.samples);
-    for (const auto& s : in.samples) (void)ekf_.process(s);
+    for (const auto& s : in.samples) {
+      (void)ekf_.process(s);
+      if (const auto* p = std::get_if<estimation::GnssPositionSample>(&s); p && std::isfinite(p->t_s))
+        last_gnss_t_ = std::max(last_gnss_t_, p->t_s);
+      else if (const auto* g = std::get_if<estimation::GssSample>(&s); g && std::isfinite(g->t_s))
+        last_gss_t_ = std::max(last_gss_t_, g->t_s);
+    }
     estimation::VehicleEstimate e;
     const bool have_estimate = ekf_.extrapolate(in.t_s, e) && e.initialized;
-    if (have_estimate && !e.x.allFinite()) fault(StackFault::estimator_invalid, "the EKF state is not finite");
+    const bool finite_estimate = !have_estimate || e.x.allFinite();
+    timings_.ekf.record(seconds_since(t_ekf), !finite_estimate || (!have_estimate && phase_ != StackPhase::waiting));
+    if (!finite_estimate) fault(StackFault::estimator_invalid, "the EKF state is not finite");
 
     AsInputs as = in.as;
     as.t_s = in.t_s;
@@ -191,6 +226,15 @@ class AutonomousSystem {
       if (!std::isfinite(pose_.x) || !std::isfinite(pose_.y) || !std::isfinite(pose_.yaw))
         fault(StackFault::slam_diverged, "the SLAM pose is not finite");
       count_laps(e);
+      const bool gnss_lost = in.t_s - last_gnss_t_ > o_.gnss_lost_after_s;
+      const bool gss_lost = in.t_s - last_gss_t_ > o_.gss_lost_after_s;
+      degraded_limit_ = gnss_lost && gss_lost ? o_.both_lost_speed_mps
+                        : gnss_lost           ? o_.gnss_lost_speed_mps
+                                              : kNoLimit;
+      if (fault_ == StackFault::none && (phase_ == StackPhase::mapping || phase_ == StackPhase::racing)) {
+        if (gnss_lost) reason_ = gss_lost ? "GNSS and GSS lost: slowed down" : "GNSS lost: slowed down";
+        else if (reason_is_degraded()) reason_ = phase_ == StackPhase::racing ? "racing on the frozen map" : "mapping lap";
+      }
     }
 
     double steer = in.steer_rad, force = 0.0;
@@ -236,6 +280,9 @@ class AutonomousSystem {
   const std::vector<Eigen::Vector2d>& centerline() const noexcept { return centerline_; }
   const std::optional<control::RtiMpcSolver>& mpc() const noexcept { return mpc_; }
   int mpc_failures() const noexcept { return mpc_failures_total_; }
+  /// Per-module run time and failures since create() (fixed histograms: step() does not
+  /// allocate to keep them). See ModuleTiming for what a call and a failure are.
+  const StackTimings& timings() const noexcept { return timings_; }
 
  private:
   struct Velocity {
@@ -246,6 +293,10 @@ class AutonomousSystem {
     double t, x, y, yaw, sigma_xy, sigma_yaw;
   };
   static constexpr std::size_t kVelocities = 256, kGnss = 32;
+  using Clock = std::chrono::steady_clock;
+  static double seconds_since(Clock::time_point t0) noexcept {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+  }
 
   AutonomousSystem(const AutonomousSystemOptions& o, planning::GateTreePlanner planner)
       : o_(o), ekf_(o.ekf), slam_(std::make_unique<slam::FastSlam>(o.slam)), planner_(std::move(planner)), as_(o.as) {
@@ -352,8 +403,10 @@ class AutonomousSystem {
   }
   void slam_update(const ConeFrame& f) noexcept {
     if (!std::isfinite(f.t_s) || f.t_s < t_slam_) return;  // out of order: the filter does not go back
+    const Clock::time_point t0 = Clock::now();
     advance_slam(f.t_s);
     const auto r = slam_->update(f.cones);
+    timings_.slam.record(seconds_since(t0), r.weights_reset || r.kidnap_alarm);
     if (r.kidnap_alarm && !r.relocalised) fault(StackFault::slam_diverged, "kidnap alarm: the map does not match");
   }
 
@@ -387,7 +440,9 @@ class AutonomousSystem {
     // One-time set-up (allocates): freeze, plan the closed centerline, build the MPC.
     slam_->freeze_map();
     slam_->copy_best_map(map_);
+    const Clock::time_point t0 = Clock::now();
     const auto r = planner_.search(map_, start_pose_);
+    timings_.planning.record(seconds_since(t0), !r.closed());
     if (!r.closed()) {
       fault(StackFault::map_not_closed, "the full-map centerline does not close");
       return;
@@ -426,17 +481,20 @@ class AutonomousSystem {
 
   // --- Mapping lap: gate tree on the local map, pure pursuit on its path. ---
   void plan_local(double t) noexcept {
+    const Clock::time_point t0 = Clock::now();
     slam_->copy_best_map(map_);
     local_.clear();
     const Eigen::Vector2d p(pose_.x, pose_.y);
     for (const auto& c : map_)
       if ((c.position - p).norm() < o_.local_view_m && local_.size() < local_.capacity()) local_.push_back(c);
     const auto r = planner_.search(local_, pose_);
-    if (r.ok() && r.path.size() >= 3) {
+    const bool found = r.ok() && r.path.size() >= 3;
+    if (found) {
       path_.clear();
       for (const auto& pp : r.path) path_.push_back(pp.position);
       last_path_t_ = t;
     }
+    timings_.planning.record(seconds_since(t0), !found);
   }
   void drive_mapping(double t, const estimation::VehicleEstimate& e, double& steer, double& force) noexcept {
     if (t >= next_plan_t_) {
@@ -447,6 +505,11 @@ class AutonomousSystem {
       fault(StackFault::no_path, "no local path for path_timeout_s");
       return;  // the caller brakes (phase stopping)
     }
+    const Clock::time_point t0 = Clock::now();
+    pure_pursuit(e, steer, force);
+    timings_.control.record(seconds_since(t0));
+  }
+  void pure_pursuit(const estimation::VehicleEstimate& e, double& steer, double& force) const noexcept {
     const double v = std::max(0.0, e.vx_mps());
     if (path_.size() < 2) {
       steer = 0.0;
@@ -472,8 +535,8 @@ class AutonomousSystem {
     double path_len = 0.0;
     for (std::size_t i = 1; i < path_.size(); ++i) path_len += (path_[i] - path_[i - 1]).norm();
     // The path ends where the mapped cones end; the car must be able to stop there.
-    const double v_stop = std::sqrt(2.0 * o_.stop_decel_mps2 * std::max(0.0, path_len - 1.0));
-    force = speed_force(std::min({o_.mapping_max_speed_mps, v_curve, std::max(v_stop, 2.0)}), v);
+    const double v_stop = std::sqrt(2.0 * o_.mapping_path_decel_mps2 * std::max(0.0, path_len - 1.0));
+    force = speed_force(std::min({o_.mapping_max_speed_mps, degraded_limit_, v_curve, std::max(v_stop, 2.0)}), v);
   }
   static double menger_curvature(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
     const double ab = (b - a).norm(), bc = (c - b).norm(), ca = (a - c).norm();
@@ -494,9 +557,15 @@ class AutonomousSystem {
       control::MpcMeasurement m;
       m.state << pose_.x, pose_.y, pose_.yaw, std::max(e.vx_mps(), 0.0), e.vy_mps(), e.yaw_rate_radps();
       if (phase_ == StackPhase::stopping) (void)mpc_->set_speed_limit(std::max(0.0, e.vx_mps() - 1.0));
+      else if (degraded_limit_ != mpc_limit_) {
+        mpc_limit_ = degraded_limit_;
+        (void)mpc_->set_speed_limit(std::min(mpc_limit_, o_.mpc.max_speed_mps));
+      }
       m.steer_rad = in.steer_rad;
       m.force_N = force_cmd_;
+      const Clock::time_point t0 = Clock::now();
       const control::MpcSolution sol = mpc_->solve(m);
+      timings_.control.record(seconds_since(t0), !sol.usable());
       if (!sol.usable()) {
         ++mpc_failures_total_;
         if (++mpc_failures_in_row_ >= 2) fault(StackFault::mpc_failed, "the MPC failed twice in a row");
@@ -548,6 +617,13 @@ class AutonomousSystem {
   std::vector<Eigen::Vector2d> path_, centerline_;
   double steer_cmd_ = 0.0, force_cmd_ = 0.0;
   int mpc_failures_in_row_ = 0, mpc_failures_total_ = 0;
+  StackTimings timings_{};
+  static constexpr double kNoLimit = 1e9;
+  double last_gnss_t_ = -1e9, last_gss_t_ = -1e9, degraded_limit_ = kNoLimit, mpc_limit_ = kNoLimit;
+  bool reason_is_degraded() const noexcept {
+    return std::string_view(reason_) == "GNSS lost: slowed down" ||
+           std::string_view(reason_) == "GNSS and GSS lost: slowed down";
+  }
 };
 
 }  // namespace fsd::mission

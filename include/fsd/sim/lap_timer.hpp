@@ -2,6 +2,7 @@
 // Timekeeping: crossings of a timekeeping line (a segment between two
 // photocells), in the driving direction, interpolated to the crossing instant.
 #include <Eigen/Core>
+#include <limits>
 #include <optional>
 
 #include "fsd/core/track.hpp"
@@ -30,8 +31,8 @@ class LineCrossingDetector {
     const double w = cross(a_ - p0, d) / denom;
     if (u < 0.0 || u >= 1.0 || w < 0.0 || w > 1.0) return std::nullopt;
     const double t = t0 + u * (t1 - t0);
-    if (last_ && t - *last_ < min_interval_s_) return std::nullopt;
-    last_ = t;
+    if (t - last_s_ < min_interval_s_) return std::nullopt;
+    last_s_ = t;
     return t;
   }
 
@@ -41,7 +42,9 @@ class LineCrossingDetector {
   }
   Eigen::Vector2d a_, b_, forward_;
   double min_interval_s_;
-  std::optional<double> last_;
+  // -inf: no crossing yet (a plain double: GCC 12 -O3 misreports an optional<double>
+  // member as maybe-uninitialised).
+  double last_s_ = -std::numeric_limits<double>::infinity();
 };
 
 }  // namespace fsd::sim

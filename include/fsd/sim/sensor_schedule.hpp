@@ -57,7 +57,11 @@ inline bool valid_intervals(const std::vector<TimeInterval>& v, std::string_view
       if (why) {
         why->assign(prefix);
         why->append(name);
-        why->append("[" + std::to_string(i) + "] must be finite with start_s < end_s");
+        // Appended piece by piece: GCC 12's -Wrestrict misfires at -O3 on
+        // "literal" + std::string&& (GCC bug 105651).
+        why->append("[");
+        why->append(std::to_string(i));
+        why->append("] must be finite with start_s < end_s");
       }
       return false;
     }

@@ -22,10 +22,24 @@ struct CenterNetDetectorOptions {
   perception::CenterNetOptions decoder;         ///< decoder.stride = input / output size
 };
 
+/// Options for the model shipped in data/models/cone_centernet.onnx (tools/train/,
+/// model card data/models/cone_centernet.md): 512×320 BGR input scaled to [0, 1], stride 4,
+/// sigmoid heatmaps (blue, yellow, orange small, orange big), 11 keypoint offsets.
+inline CenterNetDetectorOptions cone_net_options() {
+  CenterNetDetectorOptions o;
+  o.input_width = 512;
+  o.input_height = 320;
+  o.swap_rb = false;  // trained on BGR, the renderer's and OpenCV's order
+  o.decoder.stride = 4.0;
+  o.decoder.score_threshold = 0.3f;
+  return o;
+}
+
 class CenterNetDetector final : public perception::ConeDetector {
  public:
   /// not_found for a missing file, parse_error for a file cv::dnn cannot read,
-  /// invalid_argument for impossible options.
+  /// invalid_argument for impossible options. Keypoints beyond the detected cone size's
+/// model (a small cone has 7 of the 11) are marked invalid.
   static Expected<std::unique_ptr<CenterNetDetector>> load(const std::string& onnx_path,
                                                            CenterNetDetectorOptions options = {});
   Status detect(const perception::ImageView& image, std::vector<perception::Detection>& out) override;

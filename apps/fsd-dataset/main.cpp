@@ -1,0 +1,308 @@
+// fsd-dataset: rendered training data for the CenterNet cone detector, and its evaluation
+// on a held-back rendered test set through cv::dnn, beside the classical colour detector.
+//
+//   fsd-dataset render   --out DIR [--split train|test] [--frames N] [--input 512x320]
+//   fsd-dataset evaluate --model cones.onnx [--frames N] [--max-range 15] [--json FILE]
+//
+// render writes DIR/images.u8 (N frames of H x W x 3 BGR bytes at the network input size,
+// resized like cv::dnn::blobFromImage does), DIR/labels.csv (one row per cone, network
+// input pixels) and DIR/meta.txt; tools/train/ reads them. The test split uses other
+// seeds (so other cone layouts, backgrounds, lighting) than the training split.
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "cone_scene.hpp"
+#include "fsd/perception/cone_fitter.hpp"
+#include "fsd/perception/depth_cluster.hpp"
+#include "fsd/vision/centernet_detector.hpp"
+#include "fsd/vision/colour_detector.hpp"
+#include "fsd/vision/opencv_views.hpp"
+#include "json_writer.hpp"
+
+namespace {
+
+using namespace fsd;
+
+constexpr std::uint32_t kTrainSeed = 1, kTestSeed = 1000;
+
+int usage(const char* why) {
+  std::fprintf(stderr,
+               "error: %s\nusage: fsd-dataset render --out DIR [--split train|test] [--frames N] [--input WxH]\n"
+               "       fsd-dataset evaluate --model FILE.onnx [--frames N] [--max-range M] [--json FILE]\n",
+               why);
+  return 2;
+}
+
+const char* class_name(ConeColor c) {
+  switch (c) {
+    case ConeColor::blue: return "blue";
+    case ConeColor::yellow: return "yellow";
+    case ConeColor::orange_small: return "orange_small";
+    case ConeColor::orange_big: return "orange_big";
+    case ConeColor::unknown: break;
+  }
+  return "unknown";
+}
+
+int render(const std::string& out_dir, const std::string& split, int frames, int in_w, int in_h) {
+  std::filesystem::create_directories(out_dir);
+  app::ConeSceneGenerator gen(false);
+  std::ofstream images(out_dir + "/images.u8", std::ios::binary);
+  std::ofstream labels(out_dir + "/labels.csv");
+  labels << "frame,class,x0,y0,x1,y1,ignore,range_m";
+  for (std::size_t k = 0; k < perception::kMaxConeKeypoints; ++k) labels << ",k" << k << "x,k" << k << "y";
+  labels << "\n";
+  const std::uint32_t seed = split == "train" ? kTrainSeed : kTestSeed;
+  app::SceneFrame f;
+  cv::Mat small;
+  long cones = 0;
+  for (int i = 0; i < frames; ++i) {
+    if (Status s = gen.generate(seed, static_cast<std::uint32_t>(i), f); !s.ok()) {
+      std::fprintf(stderr, "error: frame %d: %s\n", i, s.to_string().c_str());
+      return 1;
+    }
+    cv::resize(f.image, small, cv::Size(in_w, in_h), 0, 0, cv::INTER_LINEAR);
+    images.write(reinterpret_cast<const char*>(small.data), static_cast<std::streamsize>(small.total() * 3));
+    if (i < 6) cv::imwrite(out_dir + "/preview_" + std::to_string(i) + ".png", f.image);
+    const double sx = static_cast<double>(in_w) / f.image.cols, sy = static_cast<double>(in_h) / f.image.rows;
+    for (const auto& l : f.labels) {
+      const auto& b = l.truth.box;
+      char row[128];
+      std::snprintf(row, sizeof row, "%d,%d,%.3f,%.3f,%.3f,%.3f,%d,%.3f", i, static_cast<int>(l.colour), b.x0 * sx,
+                    b.y0 * sy, b.x1 * sx, b.y1 * sy, l.ignore ? 1 : 0, l.range_m);
+      labels << row;
+      const std::size_t model_count = perception::ConeKeypointModel::of(perception::cone_size(l.colour)).count;
+      for (std::size_t k = 0; k < perception::kMaxConeKeypoints; ++k) {
+        if (k < model_count && l.truth.keypoint_valid[k]) {
+          std::snprintf(row, sizeof row, ",%.3f,%.3f", l.truth.keypoints[k].x() * sx, l.truth.keypoints[k].y() * sy);
+          labels << row;
+        } else {
+          labels << ",nan,nan";
+        }
+      }
+      labels << "\n";
+      cones += l.ignore ? 0 : 1;
+    }
+  }
+  std::ofstream(out_dir + "/meta.txt") << "frames " << frames << "\nwidth " << in_w << "\nheight " << in_h << "\nseed "
+                                       << seed << "\n";
+  std::printf("%s: %d frames, %ld labelled cones (plus ignored ones) -> %s\n", split.c_str(), frames, cones,
+              out_dir.c_str());
+  return images.good() && labels.good() ? 0 : 1;
+}
+
+double iou(const perception::BoundingBox& a, const perception::BoundingBox& b) {
+  const double w = std::min(a.x1, b.x1) - std::max(a.x0, b.x0), h = std::min(a.y1, b.y1) - std::max(a.y0, b.y0);
+  if (w <= 0 || h <= 0) return 0.0;
+  const double i = w * h;
+  return i / (a.width() * a.height() + b.width() * b.height() - i);
+}
+
+/// Per-detector tallies on the test set.
+struct Tally {
+  std::array<long, 4> tp{}, fp{}, fn{};
+  long matched = 0, colour_ok = 0;
+  std::vector<double> keypoint_err_px;  ///< scaled to 1920 x 1200
+  std::array<std::vector<double>, 5> position_err_m;  ///< by range bin
+  std::array<long, 5> fitted{}, truths{};
+  std::vector<double> ms;
+};
+constexpr std::array<double, 6> kBins{2, 5, 10, 15, 20, 25.01};
+
+int bin_of(double r) {
+  for (int b = 0; b < 5; ++b)
+    if (r < kBins[static_cast<std::size_t>(b + 1)]) return b;
+  return 4;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  const auto k = static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[static_cast<std::size_t>(k)];
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+/// Greedy IoU matching (by score) of one frame's detections to its labels.
+void score_frame(const app::SceneFrame& f, const std::vector<perception::Detection>& dets, double max_range_m,
+                 const perception::PinholeCamera& cam, perception::DepthClusterer& clusterer, Tally& t) {
+  const perception::ConeFitter fitter(cam);
+  std::vector<std::size_t> order(dets.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return dets[a].score > dets[b].score; });
+  std::vector<char> used(f.labels.size(), 0);
+  const double kp_scale = 1920.0 / f.image.cols;
+  for (std::size_t di : order) {
+    const auto& d = dets[di];
+    std::size_t best = f.labels.size();
+    double best_iou = 0.5;
+    for (std::size_t j = 0; j < f.labels.size(); ++j) {
+      const double v = iou(d.box, f.labels[j].truth.box);
+      if (!used[j] && v >= best_iou) best_iou = v, best = j;
+    }
+    const int dc = static_cast<int>(d.colour());
+    if (best == f.labels.size()) {
+      // Unmatched: counted when its size says it is within the range limit.
+      const double h_m = perception::ConeKeypointModel::of(perception::cone_size(d.colour())).geometry.height_m;
+      const double r = cam.intrinsics.fy * h_m / std::max(1.0, d.box.height());
+      if (r <= max_range_m && dc < 4) ++t.fp[static_cast<std::size_t>(dc)];
+      continue;
+    }
+    used[best] = 1;
+    const app::SceneLabel& l = f.labels[best];
+    if (l.ignore) continue;
+    const int lc = static_cast<int>(l.colour);
+    // Position through depth clustering + ConeFitter, every range.
+    const auto depth = clusterer.estimate(vision::depth_view(f.depth), d.box, &cam);
+    const auto fit = fitter.fit(d, perception::cone_size(d.colour()), depth.status.ok() ? depth.depth_m : NAN);
+    if (fit.status.ok()) {
+      t.position_err_m[static_cast<std::size_t>(bin_of(l.range_m))].push_back((fit.position - l.base).head<2>().norm());
+      ++t.fitted[static_cast<std::size_t>(bin_of(l.range_m))];
+    }
+    if (l.range_m > max_range_m) continue;
+    ++t.matched;
+    if (dc == lc) {
+      ++t.colour_ok;
+      ++t.tp[static_cast<std::size_t>(lc)];
+      const std::size_t n = perception::ConeKeypointModel::of(perception::cone_size(l.colour)).count;
+      for (std::size_t k = 0; k < n; ++k)
+        if (d.keypoint_valid[k] && l.truth.keypoint_valid[k])
+          t.keypoint_err_px.push_back((d.keypoints[k] - l.truth.keypoints[k]).norm() * kp_scale);
+    } else {
+      if (dc < 4) ++t.fp[static_cast<std::size_t>(dc)];
+      ++t.fn[static_cast<std::size_t>(lc)];
+    }
+  }
+  for (std::size_t j = 0; j < f.labels.size(); ++j) {
+    const auto& l = f.labels[j];
+    if (l.ignore) continue;
+    ++t.truths[static_cast<std::size_t>(bin_of(l.range_m))];
+    if (!used[j] && l.range_m <= max_range_m) ++t.fn[static_cast<std::size_t>(l.colour)];
+  }
+}
+
+void print_tally(const char* name, const Tally& t, app::JsonObject& json) {
+  std::printf("%s\n  class         precision  recall   (tp/fp/fn)\n", name);
+  app::JsonObject o;
+  for (int c = 0; c < 4; ++c) {
+    const auto i = static_cast<std::size_t>(c);
+    const double p = t.tp[i] + t.fp[i] ? double(t.tp[i]) / double(t.tp[i] + t.fp[i]) : NAN;
+    const double r = t.tp[i] + t.fn[i] ? double(t.tp[i]) / double(t.tp[i] + t.fn[i]) : NAN;
+    std::printf("  %-13s %8.3f  %7.3f   (%ld/%ld/%ld)\n", class_name(static_cast<ConeColor>(c)), p, r, t.tp[i], t.fp[i],
+                t.fn[i]);
+    o.add(std::string("precision_") + class_name(static_cast<ConeColor>(c)), p)
+        .add(std::string("recall_") + class_name(static_cast<ConeColor>(c)), r);
+  }
+  const double colour = t.matched ? double(t.colour_ok) / double(t.matched) : NAN;
+  std::printf("  colour accuracy of IoU-matched cones: %.2f %% (%ld)\n", 100.0 * colour, t.matched);
+  std::printf("  keypoint error (1920x1200 px): median %.2f, p90 %.2f (%zu keypoints)\n", median(t.keypoint_err_px),
+              percentile(t.keypoint_err_px, 0.9), t.keypoint_err_px.size());
+  std::printf("  ConeFitter position error by range (median m, fitted/labelled):\n");
+  for (int b = 0; b < 5; ++b) {
+    const auto i = static_cast<std::size_t>(b);
+    std::printf("    %4.0f-%-4.0f m: %.3f  (%ld/%ld)\n", kBins[i], std::floor(kBins[i + 1]), median(t.position_err_m[i]),
+                t.fitted[i], t.truths[i]);
+    o.add("position_error_m_median_" + std::to_string(static_cast<int>(kBins[i])) + "_" +
+              std::to_string(static_cast<int>(kBins[i + 1])) + "m",
+          median(t.position_err_m[i]));
+  }
+  if (!t.ms.empty()) std::printf("  detect time per frame (incl. resize; loaded machine): median %.1f ms\n", median(t.ms));
+  o.add("colour_accuracy", colour).add("keypoint_error_px_median", median(t.keypoint_err_px))
+      .add("detect_ms_median", median(t.ms));
+  json.add(name, o);
+}
+
+int evaluate(const std::string& model, int frames, double max_range_m, const std::string& json_path) {
+  auto net = vision::CenterNetDetector::load(model, vision::cone_net_options());
+  if (!net) {
+    std::fprintf(stderr, "error: %s\n", net.error().to_string().c_str());
+    return 1;
+  }
+  vision::ColourConeDetector classical;
+  perception::DepthClusterer clusterer;
+  app::ConeSceneGenerator gen(true);
+  Tally tn, tc, tn_plain, tc_plain;
+  app::SceneFrame f;
+  std::vector<perception::Detection> dets;
+  for (int i = 0; i < frames; ++i) {
+    if (Status s = gen.generate(kTestSeed, static_cast<std::uint32_t>(i), f); !s.ok()) {
+      std::fprintf(stderr, "error: frame %d: %s\n", i, s.to_string().c_str());
+      return 1;
+    }
+    const auto& cam = gen.camera(f.camera).camera();
+    for (int which = 0; which < 2; ++which) {
+      perception::ConeDetector& det = which == 0 ? static_cast<perception::ConeDetector&>(**net) : classical;
+      const auto t0 = std::chrono::steady_clock::now();
+      if (Status s = det.detect(vision::image_view(f.image), dets); !s.ok()) {
+        std::fprintf(stderr, "error: frame %d: %s\n", i, s.to_string().c_str());
+        return 1;
+      }
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      Tally& t = which == 0 ? tn : tc;
+      t.ms.push_back(ms);
+      score_frame(f, dets, max_range_m, cam, clusterer, t);
+      if (f.plain) score_frame(f, dets, max_range_m, cam, clusterer, which == 0 ? tn_plain : tc_plain);
+    }
+  }
+  app::JsonObject json;
+  json.add("model", model).add("frames", static_cast<long>(frames)).add("max_range_m", max_range_m);
+  std::printf("held-back test split (seed %u): %d frames, P/R at IoU 0.5 up to %.0f m\n", kTestSeed, frames, max_range_m);
+  print_tally("net", tn, json);
+  print_tally("classical", tc, json);
+  std::printf("-- plain renderer background only (what fsd-sim shows) --\n");
+  print_tally("net_plain", tn_plain, json);
+  print_tally("classical_plain", tc_plain, json);
+  if (!json_path.empty()) std::ofstream(json_path) << json.str() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) return usage("missing command (render or evaluate)");
+  const std::string cmd = argv[1];
+  std::string out, split = "train", model, json;
+  int frames = cmd == "render" ? 3000 : 600, in_w = 512, in_h = 320;
+  double max_range = 15.0;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto value = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
+    if (a == "--out") out = value();
+    else if (a == "--split") split = value();
+    else if (a == "--frames") frames = std::atoi(value().c_str());
+    else if (a == "--model") model = value();
+    else if (a == "--json") json = value();
+    else if (a == "--max-range") max_range = std::atof(value().c_str());
+    else if (a == "--input") {
+      const std::string v = value();
+      if (std::sscanf(v.c_str(), "%dx%d", &in_w, &in_h) != 2 || in_w <= 0 || in_h <= 0)
+        return usage("--input must be WxH, e.g. 512x320");
+    } else
+      return usage(("unknown option " + a).c_str());
+  }
+  if (frames <= 0) return usage("--frames must be >= 1");
+  if (cmd == "render") {
+    if (out.empty()) return usage("render needs --out DIR");
+    if (split != "train" && split != "test") return usage("--split must be train or test");
+    return render(out, split, frames, in_w, in_h);
+  }
+  if (cmd == "evaluate") {
+    if (model.empty()) return usage("evaluate needs --model FILE.onnx");
+    return evaluate(model, frames, max_range, json);
+  }
+  return usage(("unknown command " + cmd).c_str());
+}

@@ -1,0 +1,86 @@
+# fsd-sim --driver stack --record DIR, then fsd-car --replay DIR: the replay's command
+# frames equal the recorded ones (fsd-car --compare-commands), a perturbed log does not,
+# and bad record directories give errors naming the file and line.
+include(${CMAKE_CURRENT_LIST_DIR}/cli_helpers.cmake)
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK})
+
+# One autocross lap of FSG19 with the full stack, recorded through the car's CAN mapping
+# (seed 5: a run the stack finishes; see docs/car.md on record-mode runs).
+execute_process(COMMAND ${SIM} --mission autocross --driver stack --seed 5 --record ${WORK}/rec --out ${WORK}/sim --quiet
+                RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "fsd-sim --record: exit ${rc}\n${o}\n${e}")
+endif()
+expect_contains("${o}" "stack (recorded through CAN): phase stopped, fault none")
+expect_contains("${o}" "record: ${WORK}/rec")
+foreach(f can.log cones.csv states.csv record.yaml fsd.dbc)
+  if(NOT EXISTS ${WORK}/rec/${f})
+    message(FATAL_ERROR "fsd-sim --record did not write ${f}")
+  endif()
+endforeach()
+
+# The replay, as fast as possible on the log's clock.
+run(0 o e --replay ${WORK}/rec --out ${WORK}/replay)
+expect_contains("${o}" "stack: phase stopped, fault none")
+expect_contains("${o}" " 0 unknown_id")
+message(STATUS "${o}")
+
+run(0 o e --compare-commands ${WORK}/rec/fsd.dbc ${WORK}/rec/can.log ${WORK}/replay/can.log --tolerance 0)
+expect_contains("${o}" "commands match")
+message(STATUS "${o}")
+
+# The comparison can fail: change the high byte of one Steer_Angle_Request (id 200, byte 1:
+# a change of at least 256 LSB = 0.0256 rad) in the replay's log.
+file(READ ${WORK}/replay/can.log log)
+string(REGEX MATCH "\n\\(([0-9.]+)\\) can0 200#([0-9A-F][0-9A-F])([0-9A-F][0-9A-F])([0-9A-F]+)\n" line "${log}")
+if(NOT line)
+  message(FATAL_ERROR "no Steering_Command frame in the replay's log")
+endif()
+if(CMAKE_MATCH_3 STREQUAL "00")
+  set(other "01")
+else()
+  set(other "00")
+endif()
+string(REPLACE "can0 200#${CMAKE_MATCH_2}${CMAKE_MATCH_3}${CMAKE_MATCH_4}" "can0 200#${CMAKE_MATCH_2}${other}${CMAKE_MATCH_4}"
+       perturbed_line "${line}")
+string(REPLACE "${line}" "${perturbed_line}" perturbed "${log}")
+file(WRITE ${WORK}/perturbed.log "${perturbed}")
+run(1 o e --compare-commands ${WORK}/rec/fsd.dbc ${WORK}/rec/can.log ${WORK}/perturbed.log)
+expect_contains("${o}" "Steering_Command.Steer_Angle_Request")
+# A log with a frame missing differs too.
+string(REPLACE "${line}" "\n" shorter "${log}")
+file(WRITE ${WORK}/shorter.log "${shorter}")
+run(1 o e --compare-commands ${WORK}/rec/fsd.dbc ${WORK}/rec/can.log ${WORK}/shorter.log)
+expect_contains("${o}" "mismatch")
+
+# Bad input: no such directory, a malformed cones.csv line, a broken can.log line.
+run(2 o e --replay ${WORK}/does-not-exist)
+expect_contains("${e}" "is not a directory")
+file(MAKE_DIRECTORY ${WORK}/bad)
+foreach(f can.log record.yaml fsd.dbc)
+  file(COPY ${WORK}/rec/${f} DESTINATION ${WORK}/bad)
+endforeach()
+file(WRITE ${WORK}/bad/cones.csv "frame,arrival_s,capture_s,cones,x_m,y_m,cov_xx_m2,cov_xy_m2,cov_yy_m2,colour\n0,10.0,9.99,1,2.0,oops,0.01,0,0.01,blue\n")
+run(2 o e --replay ${WORK}/bad)
+expect_contains("${e}" "cones.csv:2: malformed y_m 'oops'")
+file(WRITE ${WORK}/bad/cones.csv "frame,arrival_s,capture_s,cones,x_m,y_m,cov_xx_m2,cov_xy_m2,cov_yy_m2,colour\n")
+file(APPEND ${WORK}/bad/can.log "(99.000000) can0 1G0#00\n")
+run(2 o e --replay ${WORK}/bad)
+expect_contains("${e}" "can.log:")
+file(REMOVE ${WORK}/bad/record.yaml)
+run(2 o e --replay ${WORK}/bad)
+expect_contains("${e}" "record.yaml")
+run(64 o e --replay ${WORK}/rec --frobnicate)
+
+# --run on a candump log (the configuration's can.log, as fast as possible): the loop
+# ticks on the frames' stamps and logs rx + tx. Cameras are not wired into --run yet, so
+# the stack gets no cones and stops with no_path: asserted, so that this test changes
+# when they are.
+file(WRITE ${WORK}/run.yaml "can:\n  log: rec/can.log\n  dbc: rec/fsd.dbc\n  replay:\n    original_timing: false\nmission:\n  kind: autocross\n")
+run(0 o e --run ${WORK}/run.yaml --out ${WORK}/run)
+expect_contains("${o}" " 0 unknown_id")
+file(READ ${WORK}/run/states.csv states)
+expect_contains("${states}" ",stopping,no_path,")
+file(READ ${WORK}/run/can.log runlog)
+expect_contains("${runlog}" " can0 200#")
