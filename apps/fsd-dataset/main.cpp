@@ -2,12 +2,15 @@
 // on a held-back rendered test set through cv::dnn, beside the classical colour detector.
 //
 //   fsd-dataset render   --out DIR [--split train|test] [--frames N] [--input 512x320]
-//   fsd-dataset evaluate --model cones.onnx [--frames N] [--max-range 15] [--json FILE]
+//   fsd-dataset evaluate --model cones.onnx [--split test|validation] [--frames N] [--max-range 15]
+//                        [--score-threshold T] [--json FILE]
 //
 // render writes DIR/images.u8 (N frames of H x W x 3 BGR bytes at the network input size,
 // resized like cv::dnn::blobFromImage does), DIR/labels.csv (one row per cone, network
 // input pixels) and DIR/meta.txt; tools/train/ reads them. The test split uses other
-// seeds (so other cone layouts, backgrounds, lighting) than the training split.
+// seeds (so other cone layouts, backgrounds, lighting) than the training split. evaluate
+// renders its split at camera resolution; decoder settings (the score threshold) are chosen
+// on the validation split (a third seed), the figures are reported on the test split.
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -32,12 +35,15 @@ namespace {
 
 using namespace fsd;
 
-constexpr std::uint32_t kTrainSeed = 1, kTestSeed = 1000;
+// Train, held-back test, and a validation split for choosing decoder settings (so nothing
+// is tuned on the test split).
+constexpr std::uint32_t kTrainSeed = 1, kTestSeed = 1000, kValidationSeed = 2000;
 
 int usage(const char* why) {
   std::fprintf(stderr,
                "error: %s\nusage: fsd-dataset render --out DIR [--split train|test] [--frames N] [--input WxH]\n"
-               "       fsd-dataset evaluate --model FILE.onnx [--frames N] [--max-range M] [--json FILE]\n",
+               "       fsd-dataset evaluate --model FILE.onnx [--split test|validation] [--frames N] [--max-range M]\n"
+               "                            [--score-threshold T] [--json FILE]\n",
                why);
   return 2;
 }
@@ -226,8 +232,11 @@ void print_tally(const char* name, const Tally& t, app::JsonObject& json) {
   json.add(name, o);
 }
 
-int evaluate(const std::string& model, int frames, double max_range_m, const std::string& json_path) {
-  auto net = vision::CenterNetDetector::load(model, vision::cone_net_options());
+int evaluate(const std::string& model, int frames, double max_range_m, std::uint32_t seed, float score_threshold,
+             const std::string& json_path) {
+  vision::CenterNetDetectorOptions options = vision::cone_net_options();
+  if (score_threshold >= 0.0f) options.decoder.score_threshold = score_threshold;
+  auto net = vision::CenterNetDetector::load(model, options);
   if (!net) {
     std::fprintf(stderr, "error: %s\n", net.error().to_string().c_str());
     return 1;
@@ -239,7 +248,7 @@ int evaluate(const std::string& model, int frames, double max_range_m, const std
   app::SceneFrame f;
   std::vector<perception::Detection> dets;
   for (int i = 0; i < frames; ++i) {
-    if (Status s = gen.generate(kTestSeed, static_cast<std::uint32_t>(i), f); !s.ok()) {
+    if (Status s = gen.generate(seed, static_cast<std::uint32_t>(i), f); !s.ok()) {
       std::fprintf(stderr, "error: frame %d: %s\n", i, s.to_string().c_str());
       return 1;
     }
@@ -260,7 +269,10 @@ int evaluate(const std::string& model, int frames, double max_range_m, const std
   }
   app::JsonObject json;
   json.add("model", model).add("frames", static_cast<long>(frames)).add("max_range_m", max_range_m);
-  std::printf("held-back test split (seed %u): %d frames, P/R at IoU 0.5 up to %.0f m\n", kTestSeed, frames, max_range_m);
+  json.add("seed", static_cast<long>(seed)).add("score_threshold", static_cast<double>(options.decoder.score_threshold));
+  std::printf("%s split (seed %u): %d frames, score threshold %.2f, P/R at IoU 0.5 up to %.0f m\n",
+              seed == kTestSeed ? "held-back test" : "validation", seed, frames, options.decoder.score_threshold,
+              max_range_m);
   print_tally("net", tn, json);
   print_tally("classical", tc, json);
   std::printf("-- plain renderer background only (what fsd-sim shows) --\n");
@@ -275,9 +287,10 @@ int evaluate(const std::string& model, int frames, double max_range_m, const std
 int main(int argc, char** argv) {
   if (argc < 2) return usage("missing command (render or evaluate)");
   const std::string cmd = argv[1];
-  std::string out, split = "train", model, json;
+  std::string out, split, model, json;  // split: train (render) / test (evaluate) by default
   int frames = cmd == "render" ? 3000 : 600, in_w = 512, in_h = 320;
   double max_range = 15.0;
+  float score_threshold = -1.0f;  // < 0: cone_net_options()'s
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     const auto value = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
@@ -287,6 +300,10 @@ int main(int argc, char** argv) {
     else if (a == "--model") model = value();
     else if (a == "--json") json = value();
     else if (a == "--max-range") max_range = std::atof(value().c_str());
+    else if (a == "--score-threshold") {
+      score_threshold = static_cast<float>(std::atof(value().c_str()));
+      if (!(score_threshold > 0.0f && score_threshold < 1.0f)) return usage("--score-threshold must be in (0, 1)");
+    }
     else if (a == "--input") {
       const std::string v = value();
       if (std::sscanf(v.c_str(), "%dx%d", &in_w, &in_h) != 2 || in_w <= 0 || in_h <= 0)
@@ -297,12 +314,15 @@ int main(int argc, char** argv) {
   if (frames <= 0) return usage("--frames must be >= 1");
   if (cmd == "render") {
     if (out.empty()) return usage("render needs --out DIR");
+    if (split.empty()) split = "train";
     if (split != "train" && split != "test") return usage("--split must be train or test");
     return render(out, split, frames, in_w, in_h);
   }
   if (cmd == "evaluate") {
     if (model.empty()) return usage("evaluate needs --model FILE.onnx");
-    return evaluate(model, frames, max_range, json);
+    if (split.empty()) split = "test";
+    if (split != "test" && split != "validation") return usage("--split must be test or validation for evaluate");
+    return evaluate(model, frames, max_range, split == "validation" ? kValidationSeed : kTestSeed, score_threshold, json);
   }
   return usage(("unknown command " + cmd).c_str());
 }

@@ -9,6 +9,7 @@
 #include "fsd/mission/autonomous_system.hpp"
 #include "fsd/sim.hpp"
 #include "alloc_counter.hpp"
+#include "sanitizer_build.hpp"
 #include "sim_stack.hpp"
 
 namespace fsd::mission {
@@ -151,16 +152,19 @@ Track generated(std::uint64_t seed) {
 // generated tracks 2 and 5 are the ones the stack left in lap 2 before the EKF's
 // process noise was raised (docs/missions.md); the issue's bounds: lap 1 <= 1.6 x and
 // laps 2-10 <= 1.25 x the QSS bound of the true centerline.
+// 10 laps in the release suite; 3 under AddressSanitizer (mapping lap, MPC take-over and
+// a racing lap; sanitizer_build.hpp).
 TEST(AutonomousSystemClosedLoop, TrackdriveTenLapsWithinTheIssueBounds) {
+  const int laps = testing::full_or_sanitized(10, 3);
   const std::vector<Track> tracks{*io::builtin_track("FSG19"), generated(2), generated(5)};
   for (const Track& t : tracks) {
-    const StackRun r = drive(t, sim::Discipline::trackdrive, 10);
+    const StackRun r = drive(t, sim::Discipline::trackdrive, laps);
     EXPECT_TRUE(r.run.finished) << t.name << ": " << r.run.dnf_reason;
     EXPECT_EQ(r.run.doo_total, 0) << t.name;
     EXPECT_EQ(r.run.off_course_total, 0) << t.name;
     EXPECT_EQ(r.last.fault, StackFault::none) << t.name << ": " << r.last.reason;
-    EXPECT_EQ(r.last.laps, 10) << t.name;
-    ASSERT_EQ(r.run.laps.size(), 10u) << t.name;
+    EXPECT_EQ(r.last.laps, laps) << t.name;
+    ASSERT_EQ(r.run.laps.size(), static_cast<std::size_t>(laps)) << t.name;
     EXPECT_LE(r.run.laps[0].ratio, 1.6) << t.name;
     for (std::size_t k = 1; k < r.run.laps.size(); ++k) EXPECT_LE(r.run.laps[k].ratio, 1.25) << t.name << " lap " << k + 1;
   }

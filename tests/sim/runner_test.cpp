@@ -4,6 +4,7 @@
 #include "data_path.hpp"
 #include "fsd/io/track_io.hpp"
 #include "fsd/sim.hpp"
+#include "sanitizer_build.hpp"
 
 namespace {
 
@@ -134,9 +135,11 @@ TEST(Runner, HandbookAccelerationLayout) {
   EXPECT_GT(r.time_s, r.laps.at(0).bound_s);
 }
 
+// 100 tracks in the release suite; the first 20 under AddressSanitizer (sanitizer_build.hpp).
 TEST(Runner, OracleDrivesOneHundredGeneratedTracksCleanly) {
   int failures = 0;
-  for (std::uint64_t seed = 0; seed < 100; ++seed) {
+  const int tracks = fsd::testing::full_or_sanitized(100, 20);
+  for (std::uint64_t seed = 0; seed < static_cast<std::uint64_t>(tracks); ++seed) {
     const auto track = fsd::sim::generate_track(seed);
     ASSERT_TRUE(track) << "seed " << seed << ": " << track.error().message();
     const auto r = run_oracle(*track, Discipline::trackdrive);
