@@ -143,15 +143,20 @@ struct Frame {
   vision::SyntheticFrame frame = render_straight(near_camera());
 };
 
-void BM_ColourDetector1920x1200(benchmark::State& state) {
-  const Frame f;
+/// The classical colour detector on one rendered frame, again and again.
+void run_colour_detector(benchmark::State& state, const cv::Mat& image) {
   vision::ColourConeDetector det;
   std::vector<Detection> out;
   for (auto _ : state) {
-    (void)det.detect(f.frame.image, out);
+    (void)det.detect(image, out);
     benchmark::DoNotOptimize(out.data());
   }
   state.counters["cones"] = static_cast<double>(out.size());
+}
+
+void BM_ColourDetector1920x1200(benchmark::State& state) {
+  const Frame f;
+  run_colour_detector(state, f.frame.image);
 }
 BENCHMARK(BM_ColourDetector1920x1200)->Unit(benchmark::kMillisecond);
 
@@ -165,13 +170,7 @@ struct HalfFrame {
 void BM_ColourDetector960x600(benchmark::State& state) {
   cv::setNumThreads(1);
   const HalfFrame f;
-  vision::ColourConeDetector det;
-  std::vector<Detection> out;
-  for (auto _ : state) {
-    (void)det.detect(f.frame.image, out);
-    benchmark::DoNotOptimize(out.data());
-  }
-  state.counters["cones"] = static_cast<double>(out.size());
+  run_colour_detector(state, f.frame.image);
 }
 BENCHMARK(BM_ColourDetector960x600)->Unit(benchmark::kMillisecond);
 
