@@ -816,6 +816,12 @@ perception:
   detector: colour
   # detector centernet: ONNX model file (relative to this file); default ""
   centernet_model: ""
+  # keypoint sigma the cone fitter assumes (centernet: ~4 at 960x600) [px]; default 2.0
+  keypoint_sigma_px: 2.0
+  # frames of several cameras captured within this are one cone frame, deduplicated [s]; default 0.005
+  camera_sync_s: 0.005
+  # cone frame reaches the stack at capture + this; < 0: + the measured processing time (live) [s]; default -1.0
+  processing_latency_s: -1.0
   # colour-segmentation detector (HSV hue ranges 0..180)
   colour_detector:
     # blue hue range
@@ -850,20 +856,20 @@ perception:
     border_margin_px: 1
   # CenterNet network detector
   centernet:
-    # network input width [px]; default 1024
-    input_width: 1024
-    # network input height [px]; default 640
-    input_height: 640
+    # network input width [px]; default 512
+    input_width: 512
+    # network input height [px]; default 320
+    input_height: 320
     # pixel scaling before the network; default 0.00392156862745098
     scale: 0.00392156862745098
-    # BGR image -> RGB network input; default true
-    swap_rb: true
+    # BGR image -> RGB network input; default false
+    swap_rb: false
     # network outputs: heatmap, size, offset[, keypoints]; default ["heatmap", "size", "offset", "keypoints"]
     output_names: ["heatmap", "size", "offset", "keypoints"]
     # heatmap decoding
     decoder:
-      # minimum centre score [0..1]; default 0.3
-      score_threshold: 0.3
+      # minimum centre score [0..1]; default 0.4
+      score_threshold: 0.4
       # at most this many detections per image; default 100
       max_detections: 100
       # input pixels per output pixel; default 4.0

@@ -60,11 +60,13 @@ struct SlamErrors {
   }
 };
 
-/// Compares a map with the world's cones (the track's true cones).
+/// Compares a map with the world's cones (the track's true cones). `truth_of`, when
+/// given, receives per mapped cone the index of its true cone (-1: a false cone).
 inline SlamMapErrors score_map(const std::vector<Coned>& map, const std::vector<sim::WorldCone>& truth,
-                               double radius_m) {
+                               double radius_m, std::vector<int>* truth_of = nullptr) {
   SlamMapErrors e;
   e.mapped = map.size();
+  if (truth_of) truth_of->assign(map.size(), -1);
   std::vector<int> hits(truth.size(), 0);
   double se = 0.0;
   std::size_t n = 0;
@@ -80,6 +82,7 @@ inline SlamMapErrors score_map(const std::vector<Coned>& map, const std::vector<
       continue;
     }
     ++hits[bi];
+    if (truth_of) (*truth_of)[static_cast<std::size_t>(&c - map.data())] = static_cast<int>(bi);
     se += best * best;
     ++n;
   }

@@ -13,6 +13,7 @@
 #include "fsd/sim/driver.hpp"
 #include "json_writer.hpp"
 #include "sim_estimation.hpp"
+#include "stack_failures.hpp"
 
 namespace fsd::app {
 
@@ -88,8 +89,10 @@ class StackDriver {
 };
 
 /// summary.json's "modules" block: per module median / p99 / max run time [ms], calls
-/// and failures (see fsd::mission::StackTimings for what they count).
-inline std::string stack_modules_json(const mission::AutonomousSystem& s) {
+/// and failures (see fsd::mission::StackTimings for what they count); with a failure log,
+/// also the last failure's reason and time (`last_failure`, `last_failure_t_s`, null
+/// without failures).
+inline std::string stack_modules_json(const mission::AutonomousSystem& s, const ModuleFailureLog* log = nullptr) {
   const mission::StackTimings& t = s.timings();
   const mission::ModuleTiming* m[4] = {&t.ekf, &t.slam, &t.planning, &t.control};
   JsonObject o;
@@ -97,20 +100,40 @@ inline std::string stack_modules_json(const mission::AutonomousSystem& s) {
     JsonObject x;
     x.add("median_ms", 1e3 * m[k]->median_s()).add("p99_ms", 1e3 * m[k]->p99_s()).add("max_ms", 1e3 * m[k]->max_s());
     x.add("calls", static_cast<unsigned long>(m[k]->count())).add("failures", static_cast<unsigned long>(m[k]->failures()));
+    if (log) {
+      const ModuleFailureRecord& r = log->records()[static_cast<std::size_t>(k)];
+      if (r.count) x.add("last_failure", r.last_reason).add("first_failure_t_s", r.first_t_s).add("last_failure_t_s", r.last_t_s);
+      else x.raw("last_failure", "null").raw("first_failure_t_s", "null").raw("last_failure_t_s", "null");
+    }
     o.add(mission::kStackModuleNames[k], x);
   }
   return o.str();
 }
 
-/// One line per module for fsd-sim's console summary.
-inline void print_stack_modules(const mission::AutonomousSystem& s) {
+/// One line per module (+ the failures' times and last reason with a log): fsd-sim's
+/// console summary and the report's module table.
+inline std::string stack_modules_text(const mission::AutonomousSystem& s, const ModuleFailureLog* log = nullptr) {
   const mission::StackTimings& t = s.timings();
   const mission::ModuleTiming* m[4] = {&t.ekf, &t.slam, &t.planning, &t.control};
-  for (int k = 0; k < 4; ++k)
-    std::printf("  %-8s median %.3f ms, p99 %.3f ms, max %.3f ms, %llu calls, %llu failures\n",
-                std::string(mission::kStackModuleNames[k]).c_str(), 1e3 * m[k]->median_s(), 1e3 * m[k]->p99_s(),
-                1e3 * m[k]->max_s(), static_cast<unsigned long long>(m[k]->count()),
-                static_cast<unsigned long long>(m[k]->failures()));
+  std::string out;
+  char buf[320];
+  for (int k = 0; k < 4; ++k) {
+    std::snprintf(buf, sizeof buf, "  %-8s median %.3f ms, p99 %.3f ms, max %.3f ms, %llu calls, %llu failures\n",
+                  std::string(mission::kStackModuleNames[k]).c_str(), 1e3 * m[k]->median_s(), 1e3 * m[k]->p99_s(),
+                  1e3 * m[k]->max_s(), static_cast<unsigned long long>(m[k]->count()),
+                  static_cast<unsigned long long>(m[k]->failures()));
+    out += buf;
+    if (log && log->records()[static_cast<std::size_t>(k)].count) {
+      const ModuleFailureRecord& r = log->records()[static_cast<std::size_t>(k)];
+      std::snprintf(buf, sizeof buf, "           failures at t %.2f ... %.2f s, last: %s\n", r.first_t_s, r.last_t_s,
+                    std::string(r.last_reason).c_str());
+      out += buf;
+    }
+  }
+  return out;
+}
+inline void print_stack_modules(const mission::AutonomousSystem& s, const ModuleFailureLog* log = nullptr) {
+  std::fputs(stack_modules_text(s, log).c_str(), stdout);
 }
 
 }  // namespace fsd::app

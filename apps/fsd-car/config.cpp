@@ -733,6 +733,10 @@ void describe(Builder& b, PerceptionConfig& p) {
   b.choice("detector", p.detector, {{DetectorType::colour, "colour"}, {DetectorType::centernet, "centernet"}},
            "cone detector: colour (classical segmentation) or centernet (ONNX network)");
   FSD_OPT(b, p, centernet_model, "detector centernet: ONNX model file (relative to this file)");
+  FSD_OPT(b, p, keypoint_sigma_px, "keypoint sigma the cone fitter assumes (centernet: ~4 at 960x600) [px]");
+  FSD_OPT(b, p, camera_sync_s, "frames of several cameras captured within this are one cone frame, deduplicated [s]");
+  FSD_OPT(b, p, processing_latency_s,
+          "cone frame reaches the stack at capture + this; < 0: + the measured processing time (live) [s]");
   b.group("colour_detector", "colour-segmentation detector (HSV hue ranges 0..180)", [&] {
     auto& c = p.colour_detector;
     for (auto [name, range] : {std::pair{"blue", &c.blue}, std::pair{"yellow", &c.yellow}, std::pair{"orange", &c.orange}})
@@ -820,6 +824,18 @@ bool camera_name_valid(const std::vector<CameraConfig>& cams, std::size_t i, std
 bool perception_valid(const PerceptionConfig& p, std::string* why) {
   if (p.detector == DetectorType::centernet && p.centernet_model.empty()) {
     if (why) *why = "centernet_model must name the ONNX file when detector is centernet";
+    return false;
+  }
+  if (!(std::isfinite(p.keypoint_sigma_px) && p.keypoint_sigma_px > 0.0)) {
+    if (why) *why = "keypoint_sigma_px must be finite and > 0";
+    return false;
+  }
+  if (!(std::isfinite(p.camera_sync_s) && p.camera_sync_s >= 0.0)) {
+    if (why) *why = "camera_sync_s must be finite and >= 0";
+    return false;
+  }
+  if (!std::isfinite(p.processing_latency_s)) {
+    if (why) *why = "processing_latency_s must be finite (< 0: measured)";
     return false;
   }
   return true;

@@ -116,8 +116,21 @@ enum class DetectorType : unsigned char { colour, centernet };
 struct PerceptionConfig {
   DetectorType detector = DetectorType::colour;
   std::string centernet_model;  ///< ONNX file for detector: centernet
+  /// Keypoint sigma the ConeFitter assumes [px]. The shipped net's keypoints at 960x600
+  /// need ~4 px (long error tail, see apps/common/sim_camera_perception.hpp); the colour
+  /// detector's are within the fitter's default 2 px.
+  double keypoint_sigma_px = 2.0;
+  /// Frames of different cameras captured within this of the earliest are one cone frame,
+  /// deduplicated with `dedup` (hardware-triggered cameras: equal stamps) [s].
+  double camera_sync_s = 0.005;
+  /// When a cone frame reaches the stack: < 0 = capture + the measured processing time
+  /// (live cameras); >= 0 = capture + this, so a replay of recorded images hands the
+  /// stack its cones at the same ticks on every run (bit-identical commands) [s].
+  double processing_latency_s = -1.0;
   vision::ColourDetectorOptions colour_detector;
-  vision::CenterNetDetectorOptions centernet;
+  /// The shipped model's settings (data/models/cone_centernet.onnx: 512x320 BGR input,
+  /// threshold chosen on the validation split); a team's own model changes them here.
+  vision::CenterNetDetectorOptions centernet = vision::cone_net_options();
   perception::GroundPlaneOptions ground_plane;
   perception::DepthClusterOptions depth_cluster;
   perception::ConeFitterOptions cone_fitter;

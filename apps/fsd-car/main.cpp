@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "car_camera.hpp"
 #include "car_loop.hpp"
 #include "config.hpp"
 #include "fsd/can/candump.hpp"
@@ -27,8 +28,9 @@ constexpr const char* kUsage =
     "usage: fsd-car --check-config FILE     load FILE (and its DBC), print a summary\n"
     "       fsd-car --print-default-config  the defaults as a documented YAML file\n"
     "       fsd-car --run FILE [--out DIR] [--duration S]\n"
-    "                                       the stack on the CAN bus (or the candump log) FILE names;\n"
-    "                                       logs DIR/can.log (rx + tx) and DIR/states.csv\n"
+    "                                       the stack on the CAN bus (or the candump log) FILE names,\n"
+    "                                       with its cameras' cones; logs DIR/can.log (rx + tx),\n"
+    "                                       DIR/cones.csv and DIR/states.csv\n"
     "       fsd-car --replay DIR [--out OUTDIR]\n"
     "                                       a recorded drive (fsd-sim --record DIR) as fast as possible,\n"
     "                                       on the log's clock; writes OUTDIR/can.log, OUTDIR/states.csv\n"
@@ -88,6 +90,11 @@ fsd::Expected<fsd::can::CandumpLog> read_log(const std::filesystem::path& p) {
   return log;
 }
 
+void print_stack(const fsd::mission::StackOutput& last) {
+  std::printf("stack: phase %s, fault %s (%s), %d laps counted\n", std::string(fsd::mission::to_string(last.phase)).c_str(),
+              std::string(fsd::mission::to_string(last.fault)).c_str(), last.reason, last.laps);
+}
+
 int replay(const std::filesystem::path& dir, const std::filesystem::path& out) {
   if (!std::filesystem::is_directory(dir)) return fail("--replay: " + dir.string() + " is not a directory");
   auto meta_text = fsd::car::read_text_file(dir / "record.yaml");
@@ -141,8 +148,7 @@ int replay(const std::filesystem::path& dir, const std::filesystem::path& out) {
               static_cast<long long>(meta->ticks),
               static_cast<double>(meta->ticks * meta->control_period_ns) * 1e-9, wall, tx_frames);
   std::printf("rx frames: %s; %zu of %zu cone frames\n", loop->counts().summary().c_str(), ci, cones->size());
-  std::printf("stack: phase %s, fault %s (%s), %d laps counted\n", std::string(fsd::mission::to_string(last.phase)).c_str(),
-              std::string(fsd::mission::to_string(last.fault)).c_str(), last.reason, last.laps);
+  print_stack(last);
   if (ri < records.size())
     std::printf("note: %zu frames stamped after the last tick were not used\n", records.size() - ri);
   std::printf("wrote %s, %s\n", (out / "can.log").string().c_str(), (out / "states.csv").string().c_str());
@@ -208,7 +214,37 @@ int compare_commands(const std::string& dbc_path, const std::string& a, const st
   return kExitOk;
 }
 
-/// On the bus: frames from the configured transport, the loop ticking on their stamps.
+/// The configuration's cameras with their frame sources open and the perception pipeline
+/// its `perception` section selects.
+fsd::Expected<fsd::car::CarCameras> open_cameras(const fsd::car::FsdCarConfig& config) {
+  std::vector<fsd::car::CarCamera> cams;
+  for (std::size_t i = 0; i < config.cameras.size(); ++i) {
+    const auto& c = config.cameras[i];
+    const std::string key = "cameras[" + std::to_string(i) + "] '" + c.name + "'";
+    if (c.source.type == fsd::vision::FrameSourceType::device)  // refused before a device is opened
+      return fsd::Status(fsd::StatusCode::invalid_argument,
+                         key + ": live device sources are not supported in the car loop yet (they need a capture "
+                               "thread); record to an image directory or a video file");
+    auto source = fsd::vision::open_frame_source(c.source);
+    if (!source) return fsd::Status(source.error().code(), key + ": " + source.error().message());
+    cams.push_back({c.name, std::move(*source), c.pinhole()});
+  }
+  const auto& p = config.perception;
+  fsd::car::CarPerceptionOptions o;
+  if (p.detector == fsd::car::DetectorType::centernet) o.centernet_model = p.centernet_model;
+  o.colour_detector = p.colour_detector;
+  o.centernet = p.centernet;
+  o.cone_fitter = p.cone_fitter;
+  o.keypoint_sigma_px = p.keypoint_sigma_px;
+  o.dedup = p.dedup;
+  o.camera_sync_s = p.camera_sync_s;
+  o.processing_latency_s = p.processing_latency_s;
+  return fsd::car::CarCameras::create(std::move(cams), o);
+}
+
+/// On the bus: frames from the configured transport, the loop ticking on their stamps;
+/// before each tick the cameras' frames captured up to it are processed and the cone
+/// frames that have arrived handed to the loop (single-threaded, car_camera.hpp).
 int run(const std::string& config_file, const std::filesystem::path& out, double duration_s) {
   auto config = fsd::car::load_config(config_file);
   if (!config) return fail(config.error().message());
@@ -237,8 +273,15 @@ int run(const std::string& config_file, const std::filesystem::path& out, double
     if (!s) return fail("can.interface: " + s.error().message());
     bus = std::move(*s);
   }
-  if (!config->cameras.empty())
-    std::cerr << "fsd-car: note: camera perception is not wired into --run yet; the stack gets no cones\n";
+  std::unique_ptr<fsd::car::CarCameras> cameras;
+  if (!config->cameras.empty()) {
+    auto c = open_cameras(*config);
+    if (!c) return fail(config_file + ": " + c.error().message());
+    cameras = std::make_unique<fsd::car::CarCameras>(std::move(*c));
+  }
+  std::string cones_csv(fsd::car::cone_csv_header());
+  std::vector<fsd::car::ConeFrameRecord> cone_frames;
+  std::size_t cone_frames_in = 0;
   const std::int64_t period = 10'000'000;  // 100 Hz, as the simulator's control loop
   std::string log, states(fsd::car::CarLoop::state_csv_header());
   std::vector<fsd::can::Frame> tx;
@@ -252,6 +295,14 @@ int run(const std::string& config_file, const std::filesystem::path& out, double
     if (r == fsd::can::ReceiveStatus::timeout) continue;
     if (next_tick < 0) next_tick = first_tick = (stamp / period + 1) * period;
     while (stamp > next_tick) {  // the frames up to a tick are in: step
+      if (cameras) {
+        cone_frames.clear();
+        if (auto s = cameras->poll(next_tick, cone_frames); !s.ok()) return fail(s.message());
+        for (auto& c : cone_frames) {
+          fsd::car::append_cone_frame_csv(cone_frames_in++, c, cones_csv);
+          loop->receive_cones(std::move(c));
+        }
+      }
       tx.clear();
       (void)loop->step(next_tick, tx);
       for (const auto& c : tx) {
@@ -267,9 +318,19 @@ int run(const std::string& config_file, const std::filesystem::path& out, double
   }
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
-  if (ec || !write_file(out / "can.log", log) || !write_file(out / "states.csv", states))
+  if (ec || !write_file(out / "can.log", log) || !write_file(out / "states.csv", states) ||
+      !write_file(out / "cones.csv", cones_csv))
     return fail("cannot write to " + out.string());
   std::printf("rx frames: %s\n", loop->counts().summary().c_str());
+  if (cameras) {
+    const auto& n = cameras->counts();
+    std::printf("cameras: %zu, %ld images, %ld cone frames (%zu handed to the stack), %ld detections, %ld failed fits, "
+                "%ld cones; max %.1f ms per cone frame\n",
+                cameras->size(), n.frames, n.cone_frames, cone_frames_in, n.detections, n.failed_fits, n.cones,
+                n.max_processing_ms);
+    if (!cameras->done()) std::printf("note: camera frames after the last tick were not used\n");
+  }
+  print_stack(loop->last());
   return kExitOk;
 }
 

@@ -3,7 +3,7 @@
 //
 //   fsd-dataset render   --out DIR [--split train|test] [--frames N] [--input 512x320]
 //   fsd-dataset evaluate --model cones.onnx [--split test|validation] [--frames N] [--max-range 15]
-//                        [--score-threshold T] [--json FILE]
+//                        [--score-threshold T | --sweep T1,T2,...] [--json FILE]
 //
 // render writes DIR/images.u8 (N frames of H x W x 3 BGR bytes at the network input size,
 // resized like cv::dnn::blobFromImage does), DIR/labels.csv (one row per cone, network
@@ -11,14 +11,20 @@
 // seeds (so other cone layouts, backgrounds, lighting) than the training split. evaluate
 // renders its split at camera resolution; decoder settings (the score threshold) are chosen
 // on the validation split (a third seed), the figures are reported on the test split.
+// --sweep runs the net once per frame and prints the net's precision / recall per class for
+// each listed threshold (counts only), for choosing the threshold in one pass.
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -43,7 +49,7 @@ int usage(const char* why) {
   std::fprintf(stderr,
                "error: %s\nusage: fsd-dataset render --out DIR [--split train|test] [--frames N] [--input WxH]\n"
                "       fsd-dataset evaluate --model FILE.onnx [--split test|validation] [--frames N] [--max-range M]\n"
-               "                            [--score-threshold T] [--json FILE]\n",
+               "                            [--score-threshold T | --sweep T1,T2,...] [--json FILE]\n",
                why);
   return 2;
 }
@@ -144,8 +150,9 @@ double median(std::vector<double> v) {
 }
 
 /// Greedy IoU matching (by score) of one frame's detections to its labels.
+/// `clusterer` null: no ConeFitter positions (the threshold sweep only needs the counts).
 void score_frame(const app::SceneFrame& f, const std::vector<perception::Detection>& dets, double max_range_m,
-                 const perception::PinholeCamera& cam, perception::DepthClusterer& clusterer, Tally& t) {
+                 const perception::PinholeCamera& cam, perception::DepthClusterer* clusterer, Tally& t) {
   const perception::ConeFitter fitter(cam);
   std::vector<std::size_t> order(dets.size());
   std::iota(order.begin(), order.end(), 0);
@@ -173,11 +180,13 @@ void score_frame(const app::SceneFrame& f, const std::vector<perception::Detecti
     if (l.ignore) continue;
     const int lc = static_cast<int>(l.colour);
     // Position through depth clustering + ConeFitter, every range.
-    const auto depth = clusterer.estimate(vision::depth_view(f.depth), d.box, &cam);
-    const auto fit = fitter.fit(d, perception::cone_size(d.colour()), depth.status.ok() ? depth.depth_m : NAN);
-    if (fit.status.ok()) {
-      t.position_err_m[static_cast<std::size_t>(bin_of(l.range_m))].push_back((fit.position - l.base).head<2>().norm());
-      ++t.fitted[static_cast<std::size_t>(bin_of(l.range_m))];
+    if (clusterer) {
+      const auto depth = clusterer->estimate(vision::depth_view(f.depth), d.box, &cam);
+      const auto fit = fitter.fit(d, perception::cone_size(d.colour()), depth.status.ok() ? depth.depth_m : NAN);
+      if (fit.status.ok()) {
+        t.position_err_m[static_cast<std::size_t>(bin_of(l.range_m))].push_back((fit.position - l.base).head<2>().norm());
+        ++t.fitted[static_cast<std::size_t>(bin_of(l.range_m))];
+      }
     }
     if (l.range_m > max_range_m) continue;
     ++t.matched;
@@ -201,19 +210,26 @@ void score_frame(const app::SceneFrame& f, const std::vector<perception::Detecti
   }
 }
 
+double precision(const Tally& t, std::size_t c) {
+  return t.tp[c] + t.fp[c] ? double(t.tp[c]) / double(t.tp[c] + t.fp[c]) : NAN;
+}
+double recall(const Tally& t, std::size_t c) {
+  return t.tp[c] + t.fn[c] ? double(t.tp[c]) / double(t.tp[c] + t.fn[c]) : NAN;
+}
+double colour_accuracy(const Tally& t) { return t.matched ? double(t.colour_ok) / double(t.matched) : NAN; }
+
 void print_tally(const char* name, const Tally& t, app::JsonObject& json) {
   std::printf("%s\n  class         precision  recall   (tp/fp/fn)\n", name);
   app::JsonObject o;
   for (int c = 0; c < 4; ++c) {
     const auto i = static_cast<std::size_t>(c);
-    const double p = t.tp[i] + t.fp[i] ? double(t.tp[i]) / double(t.tp[i] + t.fp[i]) : NAN;
-    const double r = t.tp[i] + t.fn[i] ? double(t.tp[i]) / double(t.tp[i] + t.fn[i]) : NAN;
+    const double p = precision(t, i), r = recall(t, i);
     std::printf("  %-13s %8.3f  %7.3f   (%ld/%ld/%ld)\n", class_name(static_cast<ConeColor>(c)), p, r, t.tp[i], t.fp[i],
                 t.fn[i]);
     o.add(std::string("precision_") + class_name(static_cast<ConeColor>(c)), p)
         .add(std::string("recall_") + class_name(static_cast<ConeColor>(c)), r);
   }
-  const double colour = t.matched ? double(t.colour_ok) / double(t.matched) : NAN;
+  const double colour = colour_accuracy(t);
   std::printf("  colour accuracy of IoU-matched cones: %.2f %% (%ld)\n", 100.0 * colour, t.matched);
   std::printf("  keypoint error (1920x1200 px): median %.2f, p90 %.2f (%zu keypoints)\n", median(t.keypoint_err_px),
               percentile(t.keypoint_err_px, 0.9), t.keypoint_err_px.size());
@@ -232,15 +248,28 @@ void print_tally(const char* name, const Tally& t, app::JsonObject& json) {
   json.add(name, o);
 }
 
-int evaluate(const std::string& model, int frames, double max_range_m, std::uint32_t seed, float score_threshold,
-             const std::string& json_path) {
+const char* split_name(std::uint32_t seed) { return seed == kTestSeed ? "held-back test" : "validation"; }
+
+/// The shipped model's options, with the decoder threshold replaced when `score_threshold` >= 0.
+vision::CenterNetDetectorOptions net_options(float score_threshold) {
   vision::CenterNetDetectorOptions options = vision::cone_net_options();
   if (score_threshold >= 0.0f) options.decoder.score_threshold = score_threshold;
+  return options;
+}
+
+std::unique_ptr<vision::CenterNetDetector> load_net(const std::string& model,
+                                                    const vision::CenterNetDetectorOptions& options) {
   auto net = vision::CenterNetDetector::load(model, options);
-  if (!net) {
-    std::fprintf(stderr, "error: %s\n", net.error().to_string().c_str());
-    return 1;
-  }
+  if (net) return std::move(*net);
+  std::fprintf(stderr, "error: %s\n", net.error().to_string().c_str());
+  return nullptr;
+}
+
+int evaluate(const std::string& model, int frames, double max_range_m, std::uint32_t seed, float score_threshold,
+             const std::string& json_path) {
+  const vision::CenterNetDetectorOptions options = net_options(score_threshold);
+  auto net = load_net(model, options);
+  if (!net) return 1;
   vision::ColourConeDetector classical;
   perception::DepthClusterer clusterer;
   app::ConeSceneGenerator gen(true);
@@ -254,7 +283,7 @@ int evaluate(const std::string& model, int frames, double max_range_m, std::uint
     }
     const auto& cam = gen.camera(f.camera).camera();
     for (int which = 0; which < 2; ++which) {
-      perception::ConeDetector& det = which == 0 ? static_cast<perception::ConeDetector&>(**net) : classical;
+      perception::ConeDetector& det = which == 0 ? static_cast<perception::ConeDetector&>(*net) : classical;
       const auto t0 = std::chrono::steady_clock::now();
       if (Status s = det.detect(vision::image_view(f.image), dets); !s.ok()) {
         std::fprintf(stderr, "error: frame %d: %s\n", i, s.to_string().c_str());
@@ -263,16 +292,15 @@ int evaluate(const std::string& model, int frames, double max_range_m, std::uint
       const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       Tally& t = which == 0 ? tn : tc;
       t.ms.push_back(ms);
-      score_frame(f, dets, max_range_m, cam, clusterer, t);
-      if (f.plain) score_frame(f, dets, max_range_m, cam, clusterer, which == 0 ? tn_plain : tc_plain);
+      score_frame(f, dets, max_range_m, cam, &clusterer, t);
+      if (f.plain) score_frame(f, dets, max_range_m, cam, &clusterer, which == 0 ? tn_plain : tc_plain);
     }
   }
   app::JsonObject json;
   json.add("model", model).add("frames", static_cast<long>(frames)).add("max_range_m", max_range_m);
   json.add("seed", static_cast<long>(seed)).add("score_threshold", static_cast<double>(options.decoder.score_threshold));
   std::printf("%s split (seed %u): %d frames, score threshold %.2f, P/R at IoU 0.5 up to %.0f m\n",
-              seed == kTestSeed ? "held-back test" : "validation", seed, frames, options.decoder.score_threshold,
-              max_range_m);
+              split_name(seed), seed, frames, options.decoder.score_threshold, max_range_m);
   print_tally("net", tn, json);
   print_tally("classical", tc, json);
   std::printf("-- plain renderer background only (what fsd-sim shows) --\n");
@@ -280,6 +308,86 @@ int evaluate(const std::string& model, int frames, double max_range_m, std::uint
   print_tally("classical_plain", tc_plain, json);
   if (!json_path.empty()) std::ofstream(json_path) << json.str() << "\n";
   return 0;
+}
+
+/// Runs the net once per frame at the lowest threshold and scores each threshold of
+/// `thresholds` on the detections at or above it (the decoder's peaks do not depend on the
+/// threshold, so this equals one evaluate run per threshold, without the render and
+/// inference cost of each). Only the counts: no ConeFitter, no classical detector.
+int sweep(const std::string& model, int frames, double max_range_m, std::uint32_t seed,
+          const std::vector<float>& thresholds, const std::string& json_path) {
+  const float lowest = *std::min_element(thresholds.begin(), thresholds.end());
+  auto net = load_net(model, net_options(lowest));
+  if (!net) return 1;
+  // Depth is not scored here, but rendering it draws from OpenCV's generator, which the
+  // scene's sensor noise also uses: without it the frames would differ from evaluate's.
+  app::ConeSceneGenerator gen(true);
+  std::vector<Tally> tallies(thresholds.size());
+  app::SceneFrame f;
+  std::vector<perception::Detection> dets, kept;
+  for (int i = 0; i < frames; ++i) {
+    if (Status s = gen.generate(seed, static_cast<std::uint32_t>(i), f); !s.ok()) {
+      std::fprintf(stderr, "error: frame %d: %s\n", i, s.to_string().c_str());
+      return 1;
+    }
+    if (Status s = net->detect(vision::image_view(f.image), dets); !s.ok()) {
+      std::fprintf(stderr, "error: frame %d: %s\n", i, s.to_string().c_str());
+      return 1;
+    }
+    const auto& cam = gen.camera(f.camera).camera();
+    for (std::size_t k = 0; k < thresholds.size(); ++k) {
+      kept.clear();
+      for (const auto& d : dets)
+        if (d.score >= thresholds[k]) kept.push_back(d);
+      score_frame(f, kept, max_range_m, cam, nullptr, tallies[k]);
+    }
+  }
+  std::printf("%s split (seed %u): %d frames, net precision / recall at IoU 0.5 up to %.0f m per score threshold\n",
+              split_name(seed), seed, frames, max_range_m);
+  std::printf("threshold");
+  for (int c = 0; c < 4; ++c) std::printf("  %-13s", class_name(static_cast<ConeColor>(c)));
+  std::printf("  colour\n");
+  app::JsonObject json;
+  json.add("model", model).add("frames", static_cast<long>(frames)).add("max_range_m", max_range_m);
+  json.add("seed", static_cast<long>(seed));
+  for (std::size_t k = 0; k < thresholds.size(); ++k) {
+    const Tally& t = tallies[k];
+    std::printf("%9.2f", thresholds[k]);
+    app::JsonObject o;
+    for (std::size_t c = 0; c < 4; ++c) {
+      std::printf("  %.3f / %.3f ", precision(t, c), recall(t, c));
+      o.add(std::string("precision_") + class_name(static_cast<ConeColor>(c)), precision(t, c))
+          .add(std::string("recall_") + class_name(static_cast<ConeColor>(c)), recall(t, c));
+    }
+    std::printf("  %.4f\n", colour_accuracy(t));
+    o.add("colour_accuracy", colour_accuracy(t));
+    char key[32];
+    std::snprintf(key, sizeof key, "threshold_%.2f", static_cast<double>(thresholds[k]));
+    json.add(key, o);
+  }
+  if (!json_path.empty()) std::ofstream(json_path) << json.str() << "\n";
+  return 0;
+}
+
+/// The whole of `text` as a finite number (no trailing characters).
+bool parse_number(const std::string& text, double& v) {
+  char* stop = nullptr;
+  v = std::strtod(text.c_str(), &stop);
+  return !text.empty() && *stop == '\0' && std::isfinite(v);
+}
+
+/// "0.3,0.4,0.5" -> thresholds, each in (0, 1); empty on a malformed list.
+std::vector<float> parse_thresholds(const std::string& list) {
+  std::vector<float> out;
+  std::size_t pos = 0;
+  while (pos <= list.size()) {
+    const std::size_t end = std::min(list.find(',', pos), list.size());
+    double v = 0;
+    if (!parse_number(list.substr(pos, end - pos), v) || !(v > 0.0 && v < 1.0)) return {};
+    out.push_back(static_cast<float>(v));
+    pos = end + 1;
+  }
+  return out;
 }
 
 }  // namespace
@@ -291,18 +399,30 @@ int main(int argc, char** argv) {
   int frames = cmd == "render" ? 3000 : 600, in_w = 512, in_h = 320;
   double max_range = 15.0;
   float score_threshold = -1.0f;  // < 0: cone_net_options()'s
+  std::vector<float> sweep_thresholds;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     const auto value = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
     if (a == "--out") out = value();
     else if (a == "--split") split = value();
-    else if (a == "--frames") frames = std::atoi(value().c_str());
+    else if (a == "--frames") {
+      double v = 0;
+      if (!parse_number(value(), v) || v < 1 || v > 1e7 || v != std::floor(v)) return usage("--frames must be an integer >= 1");
+      frames = static_cast<int>(v);
+    }
     else if (a == "--model") model = value();
     else if (a == "--json") json = value();
-    else if (a == "--max-range") max_range = std::atof(value().c_str());
+    else if (a == "--max-range") {
+      if (!parse_number(value(), max_range) || !(max_range > 0.0)) return usage("--max-range must be a number > 0 [m]");
+    }
     else if (a == "--score-threshold") {
-      score_threshold = static_cast<float>(std::atof(value().c_str()));
-      if (!(score_threshold > 0.0f && score_threshold < 1.0f)) return usage("--score-threshold must be in (0, 1)");
+      double v = 0;
+      if (!parse_number(value(), v) || !(v > 0.0 && v < 1.0)) return usage("--score-threshold must be in (0, 1)");
+      score_threshold = static_cast<float>(v);
+    }
+    else if (a == "--sweep") {
+      sweep_thresholds = parse_thresholds(value());
+      if (sweep_thresholds.empty()) return usage("--sweep must be a comma-separated list of thresholds in (0, 1)");
     }
     else if (a == "--input") {
       const std::string v = value();
@@ -311,7 +431,6 @@ int main(int argc, char** argv) {
     } else
       return usage(("unknown option " + a).c_str());
   }
-  if (frames <= 0) return usage("--frames must be >= 1");
   if (cmd == "render") {
     if (out.empty()) return usage("render needs --out DIR");
     if (split.empty()) split = "train";
@@ -322,7 +441,12 @@ int main(int argc, char** argv) {
     if (model.empty()) return usage("evaluate needs --model FILE.onnx");
     if (split.empty()) split = "test";
     if (split != "test" && split != "validation") return usage("--split must be test or validation for evaluate");
-    return evaluate(model, frames, max_range, split == "validation" ? kValidationSeed : kTestSeed, score_threshold, json);
+    const std::uint32_t seed = split == "validation" ? kValidationSeed : kTestSeed;
+    if (!sweep_thresholds.empty()) {
+      if (score_threshold >= 0.0f) return usage("--sweep and --score-threshold exclude each other");
+      return sweep(model, frames, max_range, seed, sweep_thresholds, json);
+    }
+    return evaluate(model, frames, max_range, seed, score_threshold, json);
   }
   return usage(("unknown command " + cmd).c_str());
 }

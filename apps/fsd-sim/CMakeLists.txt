@@ -1,4 +1,4 @@
-add_executable(fsd-sim main.cpp report.cpp)
+add_executable(fsd-sim main.cpp report.cpp time_plot.cpp)
 # The simulator wires every module of the stack: the EKF, FastSLAM, the MPC (--driver mpc)
 # and camera perception on rendered images (--perception camera).
 target_link_libraries(fsd-sim PRIVATE fsd::sim fsd::estimation fsd::slam fsd::control fsd::vision fsd::io

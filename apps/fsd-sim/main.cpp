@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <string>
 
 #include "fsd/io/track_io.hpp"
@@ -17,6 +18,7 @@
 #include "sim_estimation.hpp"
 #include "sim_slam.hpp"
 #include "sim_stack.hpp"
+#include "stack_observer.hpp"
 
 namespace {
 
@@ -25,26 +27,29 @@ constexpr int kExitOk = 0, kExitDnf = 1, kExitBadInput = 2, kExitUsage = 64;
 const char* kUsage =
     "usage: fsd-sim [--mission acceleration|skidpad|autocross|trackdrive]\n"
     "               [--track FILE|builtin:NAME|handbook|random]\n"
-    "               [--laps N] [--seed N] [--driver oracle|mpc|stack] [--estimator on|off] [--slam on|off]\n"
+    "               [--laps N] [--seed N] [--driver stack|oracle|mpc] [--estimator on|off] [--slam on|off]\n"
     "               [--perception sim|camera] [--out DIR] [--record DIR [--dbc FILE]] [--quiet]\n"
-    "Defaults: trackdrive, 10 laps, builtin:FSG19, seed 1, oracle driver, --out out.\n"
+    "Defaults: trackdrive, 10 laps, builtin:FSG19, seed 1, stack driver, --out out.\n"
     "Acceleration and skidpad default to the handbook layouts ('handbook'); 'random'\n"
     "generates a rules-compliant closed track from --seed.\n"
-    "--estimator on (default): the vehicle EKF runs on the simulated sensors and the\n"
-    "oracle steers on its estimate; off: the oracle steers on the truth.\n"
-    "--slam on (default for trackdrive/autocross, needs the estimator): FastSLAM maps the\n"
-    "simulated cone detections with the EKF's velocities (map frozen after lap 1).\n"
+    "--driver oracle: pure pursuit on the true centerline (a reference). With it:\n"
+    "  --estimator on (default): the vehicle EKF runs on the simulated sensors and the\n"
+    "  oracle steers on its estimate; off: the oracle steers on the truth.\n"
+    "  --slam on (default for trackdrive/autocross, needs the estimator): FastSLAM maps the\n"
+    "  simulated cone detections with the EKF's velocities (map frozen after lap 1).\n"
     "--driver stack: the full stack (fsd::mission::AutonomousSystem: EKF, FastSLAM, gate tree,\n"
-    "MPC from lap 2) on the simulated sensors; trackdrive and autocross.\n"
+    "MPC from lap 2; the hard-coded path + MPC for acceleration and skidpad) on the simulated sensors.\n"
     "--driver mpc: the MPC (fsd::control) drives on the true state and the true centerline\n"
     "(the reference for the full stack; implies --estimator off --slam off).\n"
-    "--perception camera (needs --slam on): SLAM's cones come from rendered camera images\n"
+    "--perception camera (oracle, needs --slam on): SLAM's cones come from rendered camera images\n"
     "(colour detector + ConeFitter) instead of the statistical detector; slower.\n"
     "--detector classical|net (with --perception camera): the colour detector (default) or the\n"
     "CenterNet model through cv::dnn (--model FILE, default data/models/cone_centernet.onnx).\n"
     "--record DIR (with --driver stack): the stack runs on the car's CAN frames (fsd.dbc) and\n"
     "cone frames; writes DIR/can.log, cones.csv, states.csv, record.yaml, fsd.dbc for fsd-car --replay.\n"
-    "Writes DIR/report.png, DIR/timeseries.csv, DIR/summary.json.\n"
+    "Writes DIR/report.png, DIR/timeseries.csv, DIR/summary.json; with the stack also\n"
+    "DIR/stack_trace.csv (its pose vs the truth per control step) and DIR/slam_map.csv (its\n"
+    "final map, each cone matched to the true cones); the report shows both.\n"
     "Exit codes: 0 finished, 1 DNF, 2 bad input (nothing written), 64 usage error.\n";
 
 int bad_input(const std::string& why) {
@@ -70,11 +75,11 @@ bool write_file(const std::filesystem::path& p, const std::string& content) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string mission = "trackdrive", track_arg, driver = "oracle", out_dir = "out";
+  std::string mission = "trackdrive", track_arg, driver, out_dir = "out";  // driver: empty = the stack
   std::string detector = "classical", net_model;  // --perception camera: cone detector
   long laps = 10, seed = 1;
   bool quiet = false, laps_given = false, estimator = true, estimator_given = false, slam = true, slam_given = false;
-  bool camera = false;
+  bool camera = false, detector_given = false;
   std::string record_dir, record_dbc = fsd::car::default_dbc_path();
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -100,6 +105,7 @@ int main(int argc, char** argv) {
     }
     else if (a == "--detector") {
       detector = value("--detector");
+      detector_given = true;
       if (detector != "classical" && detector != "net") return bad_input("--detector must be classical or net");
     }
     else if (a == "--model") net_model = value("--model");
@@ -129,13 +135,22 @@ int main(int argc, char** argv) {
   }
   const auto discipline = fsd::sim::parse_discipline(mission);
   if (!discipline) return bad_input("unknown mission '" + mission + "' (acceleration, skidpad, autocross, trackdrive)");
+  const bool driver_given = !driver.empty();
+  if (!driver_given) driver = "stack";
   if (driver != "oracle" && driver != "mpc" && driver != "stack")
-    return bad_input("unknown driver '" + driver + "' (available: oracle, mpc, stack)");
+    return bad_input("unknown driver '" + driver + "' (available: stack, oracle, mpc)");
   const bool mpc = driver == "mpc", stack = driver == "stack";
+  // The stack runs its own EKF and FastSLAM: the oracle's module switches do not apply.
+  if (stack && (estimator_given || slam_given || detector_given || !net_model.empty()))
+    return bad_input(std::string(driver_given ? "" : "the default driver is the stack: ") +
+                     "--estimator, --slam, --detector and --model configure --driver oracle "
+                     "(the stack runs its own EKF and FastSLAM)");
   if (mpc && ((estimator_given && estimator) || (slam_given && slam) || camera))
     return bad_input("--driver mpc drives on the true state: --estimator on, --slam on and --perception camera do not apply");
   if (mpc) estimator = slam = false;
-  if (stack && camera) return bad_input("--perception camera with --driver stack: not yet");
+  if (stack && camera)
+    return bad_input(std::string(driver_given ? "" : "the default driver is the stack: ") +
+                     "--perception camera with --driver stack: not yet (add --driver oracle)");
   if (stack) estimator = slam = false;  // the stack runs its own EKF and FastSLAM
   if (laps_given && *discipline != fsd::sim::Discipline::trackdrive)
     return bad_input("--laps only applies to trackdrive");
@@ -194,12 +209,10 @@ int main(int argc, char** argv) {
   if (mpc && !mpc_driver) return bad_input("mpc: " + mpc_driver.error().message());
   // The full stack: fsd::mission::AutonomousSystem on the simulated sensors.
   fsd::mission::AutonomousSystemOptions stack_options;
-  stack_options.mission = fsd::mission::mission_spec(*discipline == fsd::sim::Discipline::autocross
-                                                         ? fsd::mission::MissionKind::autocross
-                                                         : fsd::mission::MissionKind::trackdrive);
+  // The simulator's disciplines are named as the stack's missions.
+  stack_options.mission = fsd::mission::mission_spec(*fsd::mission::parse_mission(fsd::sim::to_string(*discipline)));
   if (*discipline == fsd::sim::Discipline::trackdrive) stack_options.mission.laps = static_cast<int>(laps);
   stack_options.vehicle = opt.vehicle;
-  if (stack && handbook_event) return bad_input("--driver stack drives trackdrive and autocross (not yet " + mission + ")");
   auto stack_driver = stack ? fsd::app::StackDriver::create(stack_options, opt.sensors)
                             : fsd::Expected<fsd::app::StackDriver>(fsd::Status(fsd::StatusCode::internal, "not used"));
   if (stack && !stack_driver) return bad_input("stack: " + stack_driver.error().message());
@@ -240,9 +253,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "fsd-sim: %s on %s (%.0f m centerline, QSS bound %.2f s/lap), %s driver%s\n",
                  mission.c_str(), track->name.c_str(), scenario->path->length_m(), scenario->profile.flying_lap_s,
                  driver_text.c_str(), camera ? ", camera perception" : "");
+  // The stack's pose beside the truth and its module failures, for the report.
+  std::unique_ptr<fsd::app::StackObserver<fsd::app::StackDriver>> observed;
+  std::unique_ptr<fsd::app::StackObserver<fsd::app::RecordingStackDriver>> observed_record;
+  if (record) observed_record = std::make_unique<fsd::app::StackObserver<fsd::app::RecordingStackDriver>>(*recorder);
+  else if (stack) observed = std::make_unique<fsd::app::StackObserver<fsd::app::StackDriver>>(*stack_driver);
   const auto t0 = std::chrono::steady_clock::now();
-  const fsd::sim::RunResult result = record      ? fsd::sim::run(*scenario, *recorder, opt, progress)
-                                     : stack     ? fsd::sim::run(*scenario, *stack_driver, opt, progress)
+  const fsd::sim::RunResult result = record      ? fsd::sim::run(*scenario, *observed_record, opt, progress)
+                                     : stack     ? fsd::sim::run(*scenario, *observed, opt, progress)
                                      : camera    ? fsd::sim::run(*scenario, seeing, opt, progress)
                                      : slam      ? fsd::sim::run(*scenario, slamming, opt, progress)
                                      : estimator ? fsd::sim::run(*scenario, estimating, opt, progress)
@@ -268,6 +286,17 @@ int main(int argc, char** argv) {
   }
   if (mpc) info.control = fsd::app::control_summary(mpc_driver->stats());
   if (camera) info.perception = fsd::app::camera_perception_summary(seeing.stats());
+  const fsd::mission::AutonomousSystem* the_stack = record ? &observed_record->stack() : stack ? &observed->stack() : nullptr;
+  const fsd::app::ModuleFailureLog* failures =
+      record ? &observed_record->failures() : stack ? &observed->failures() : nullptr;
+  fsd::app::StackView stack_view;
+  if (the_stack) {
+    stack_view.trace = record ? &observed_record->trace() : &observed->trace();
+    stack_view.truth = fsd::sim::world_cones(scenario->track);
+    fsd::app::score_stack_map(*the_stack, stack_view);
+    stack_view.modules_text = "stack modules:\n" + fsd::app::stack_modules_text(*the_stack, failures);
+    info.stack = &stack_view;
+  }
   std::cout << fsd::app::results_table(result, info);
   if (slam) {
     const auto& s = slamming.errors();
@@ -294,7 +323,15 @@ int main(int argc, char** argv) {
                 std::string(fsd::mission::to_string(st.last().phase)).c_str(),
                 std::string(fsd::mission::to_string(st.last().fault)).c_str(),
                 st.last().reason, st.last().laps, st.stack().centerline().size(), st.stack().mpc_failures());
-    fsd::app::print_stack_modules(st.stack());
+  }
+  if (the_stack) {
+    fsd::app::print_stack_modules(*the_stack, failures);
+    const fsd::app::PathErrors pe = fsd::app::path_errors(*stack_view.trace);
+    const auto& m = stack_view.map_errors;
+    std::printf("stack pose vs truth: RMSE %.3f m, p95 %.3f m, max %.3f m, heading RMSE %.4f rad; map: RMSE %.3f m, "
+                "%zu mapped, %zu duplicates, %zu missed, %zu false (of %zu true cones)\n",
+                pe.position_rmse_m, pe.position_p95_m, pe.position_max_m, pe.heading_rmse_rad, m.rmse_m, m.mapped,
+                m.duplicates, m.missed, m.false_cones, stack_view.truth.size());
   }
   if (mpc) {
     const auto& c = mpc_driver->stats();
@@ -321,9 +358,11 @@ int main(int argc, char** argv) {
   std::filesystem::create_directories(out_dir, ec);
   const std::filesystem::path out(out_dir);
   std::string summary = fsd::app::summary_json(*scenario, result, info);
-  if (const auto close = summary.rfind('}'); stack && close != std::string::npos)  // per-module timings, failures
-    summary.insert(close, ", \"modules\": " + fsd::app::stack_modules_json(stack_driver->stack()));
+  if (const auto close = summary.rfind('}'); the_stack && close != std::string::npos)  // per-module timings, failures
+    summary.insert(close, ", \"modules\": " + fsd::app::stack_modules_json(*the_stack, failures));
   if (ec || !write_file(out / "summary.json", summary) ||
+      (the_stack && (!write_file(out / "stack_trace.csv", fsd::app::stack_trace_csv(*stack_view.trace)) ||
+                     !write_file(out / "slam_map.csv", fsd::app::slam_map_csv(stack_view)))) ||
       !write_file(out / "timeseries.csv", fsd::app::timeseries_csv(result)) ||
       !fsd::app::write_report_png(*scenario, result, info, out / "report.png")) {
     std::cerr << "fsd-sim: cannot write the report to " << out_dir << "\n";

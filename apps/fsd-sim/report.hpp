@@ -6,10 +6,37 @@
 
 #include <Eigen/Core>
 
+#include "fsd/core/cone.hpp"
+#include "fsd/sim/cone_contact.hpp"
 #include "fsd/sim/runner.hpp"
 #include "fsd/sim/scenario.hpp"
+#include "sim_slam.hpp"
+#include "stack_observer.hpp"
 
 namespace fsd::app {
+
+/// The stack's own view of the run (--driver stack), for the report: its pose per
+/// control step beside the truth, and its final SLAM map matched to the true cones.
+struct StackView {
+  const std::vector<StackTraceRow>* trace = nullptr;
+  std::vector<Coned> map;            ///< best particle, cones seen at least twice (what the planner uses)
+  std::vector<sim::WorldCone> truth;  ///< the track's true cones
+  std::vector<int> truth_of;          ///< per mapped cone: its true cone, -1 = false cone (score_map)
+  SlamMapErrors map_errors{};
+  double match_radius_m = 1.0;
+  std::string modules_text;           ///< the per-module table (timings, failures, last reason)
+};
+
+/// Position / heading error of the stack's pose against the truth over the trace.
+struct PathErrors {
+  std::size_t samples = 0;
+  double position_rmse_m = 0.0, position_p95_m = 0.0, position_max_m = 0.0, heading_rmse_rad = 0.0;
+};
+PathErrors path_errors(const std::vector<StackTraceRow>& trace);
+/// Fills map, truth_of and map_errors of `v` from the stack's final map.
+void score_stack_map(const mission::AutonomousSystem& s, StackView& v);
+std::string stack_trace_csv(const std::vector<StackTraceRow>& trace);
+std::string slam_map_csv(const StackView& v);
 
 struct RunInfo {
   std::string mission, track, driver;
@@ -21,6 +48,7 @@ struct RunInfo {
   std::string control;     ///< JSON object with the MPC's solve times, empty unless --driver mpc
   std::string perception;  ///< JSON object with the camera perception figures, empty unless --perception camera
   std::vector<Eigen::Vector2d> slam_map;  ///< FastSLAM's final map (best particle), drawn over the true cones
+  const StackView* stack = nullptr;       ///< --driver stack: the stack's path and map vs the truth
 };
 
 std::string summary_json(const sim::Scenario& sc, const sim::RunResult& r, const RunInfo& info);

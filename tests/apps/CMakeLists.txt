@@ -9,6 +9,12 @@ if(TARGET fsd-sim)
            -DDATA=${PROJECT_SOURCE_DIR}/data -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_sim
            -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_sim_cli.cmake)
 endif()
+if(TARGET fsd-sim AND TARGET fsd-track)
+  # The stack's report (default driver): figures recomputed from the written files.
+  add_test(NAME app.fsd_sim_report COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fsd-sim>
+           -DTRACK_EXE=$<TARGET_FILE:fsd-track> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_sim_report
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_sim_report.cmake)
+endif()
 if(TARGET fsd-ebs)
   add_test(NAME app.fsd_ebs COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fsd-ebs>
            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_ebs
@@ -39,9 +45,25 @@ if(TARGET fsd_car_io)
   fsd_warnings(car_can_io_test PRIVATE)
   gtest_discover_tests(car_can_io_test DISCOVERY_MODE PRE_TEST)
 endif()
+if(TARGET fsd_car_camera AND TARGET fsd-car)
+  # The car's cameras: rendered image directories through CarCameras and fsd-car --run.
+  add_executable(car_camera_test car_camera_test.cpp)
+  target_link_libraries(car_camera_test PRIVATE fsd_car_camera fsd_test_support GTest::gtest GTest::gtest_main)
+  target_compile_definitions(car_camera_test PRIVATE FSD_CAR_EXE="$<TARGET_FILE:fsd-car>"
+                             FSD_CAR_CAMERA_WORK="${CMAKE_CURRENT_BINARY_DIR}/car_camera")
+  add_dependencies(car_camera_test fsd-car)
+  fsd_warnings(car_camera_test PRIVATE)
+  gtest_discover_tests(car_camera_test DISCOVERY_MODE PRE_TEST)
+endif()
 if(TARGET fsd-car AND TARGET fsd-sim)
   # fsd-sim --driver stack --record, fsd-car --replay: the same commands.
   add_test(NAME app.fsd_car_replay COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:fsd-sim> -DEXE=$<TARGET_FILE:fsd-car>
            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_car_replay
            -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_car_replay.cmake)
+endif()
+if(TARGET fsd-dataset)
+  # fsd-dataset: usage errors, render outputs, evaluate / --sweep figures with the shipped model.
+  add_test(NAME app.fsd_dataset COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fsd-dataset>
+           -DMODEL=${PROJECT_SOURCE_DIR}/data/models/cone_centernet.onnx -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_dataset
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_dataset_cli.cmake)
 endif()

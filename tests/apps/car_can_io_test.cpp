@@ -10,6 +10,7 @@
 
 #include "car_loop.hpp"
 #include "fsd/can/codec.hpp"
+#include "fsd/can/loopback.hpp"
 #include "fsd/core/angle.hpp"
 
 namespace fsd::car {
@@ -266,6 +267,73 @@ TEST(CarCanIo, ADbcWithoutAMessageTheStackNeedsIsRefusedByName) {
   auto io2 = CarCanIo::create(fsd_dbc(), bad);
   ASSERT_FALSE(io2);
   EXPECT_NE(io2.error().message().find("wheel_radius_m"), std::string::npos);
+}
+
+// The CAN path of the car's loop over an in-process bus: the ASB, the RES and the sensors
+// on one endpoint, CarLoop behind the DCU's; the AS_Status and Steering_Command frames the
+// ASB reads back must follow the rules' start sequence (Ready needs ASMS on and the
+// EBS armed, Go is accepted 5 s after Ready, the car may move 3 s after Driving) and the
+// RES stop must brake.
+TEST(CarLoop, StartSequenceOverALoopbackBus) {
+  auto bus = can::LoopbackBus::create();
+  auto car = bus->open();  // the sensors, ASB and RES
+  auto dcu = bus->open();
+  CarCanIo sensors = make_io();
+  auto loop = CarLoop::create(*stack_options_for("autocross", 1), make_io());
+  ASSERT_TRUE(loop) << loop.error().message();
+  CarCanIo reader = make_io();
+  // The stop comes 0.5 s after the enable: without cones (no path) the stack's own
+  // supervisor triggers AS Emergency about 2 s after the enable (11.03 s here).
+  const double asms_at = 1.0, go_at = 3.0, stop_at = 9.5;
+  double ready_t = -1, driving_t = -1, enable_t = -1, emergency_t = -1;
+  int last_state = 0;
+  std::vector<can::Frame> out, tx;
+  can::Frame f;
+  for (int k = 0; k <= 1000; ++k) {
+    const double t = 0.01 * k;
+    const std::int64_t t_ns = static_cast<std::int64_t>(k) * 10'000'000;
+    out.clear();
+    AsBusSignals as;
+    as.asms_on = t >= asms_at;
+    as.ebs_state = t >= asms_at ? 1 : 0;
+    as.res_go = t >= go_at;  // held from 3 s: accepted only 5 s after Ready
+    as.res_emergency = t >= stop_at;
+    ASSERT_TRUE(sensors.encode_as(as, out).ok());
+    GnssBusReading g;
+    g.t_s = t;
+    ASSERT_TRUE(sensors.encode_gnss(g, out).ok());
+    ASSERT_TRUE(sensors.encode_imu({}, out).ok());
+    ASSERT_TRUE(sensors.encode_gss({}, out).ok());
+    for (const auto& x : out) ASSERT_TRUE(car->send(x).ok());
+    // The DCU: every frame on the bus, stamped on the test's clock, then the tick.
+    while (dcu->receive(&f, std::chrono::microseconds(0)) == can::ReceiveStatus::frame)
+      EXPECT_EQ(loop->receive(f, t_ns), FrameStatus::decoded);
+    tx.clear();
+    (void)loop->step(t_ns, tx);
+    ASSERT_EQ(tx.size(), 3u);
+    for (const auto& x : tx) ASSERT_TRUE(dcu->send(x).ok());
+    // The ASB's view: AS_State and Steer_Enable as decoded from the bus.
+    CommandValues v;
+    while (car->receive(&f, std::chrono::microseconds(0)) == can::ReceiveStatus::frame) {
+      ASSERT_TRUE(reader.decode_command(f, v));
+      for (const auto& [name, value] : v.signals) {
+        if (name == "AS_State" && static_cast<int>(value) != last_state) {
+          last_state = static_cast<int>(value);
+          if (last_state == 2) ready_t = t;
+          if (last_state == 3) driving_t = t;
+          if (last_state == 4) emergency_t = t;
+        }
+        if (name == "Steer_Enable" && value == 1.0 && enable_t < 0) enable_t = t;
+      }
+    }
+  }
+  // Each transition at the first tick that sees its cause (frames sent at t are in by t).
+  EXPECT_NEAR(ready_t, asms_at, 1e-9);
+  EXPECT_NEAR(driving_t, asms_at + 5.0, 1e-9);
+  EXPECT_NEAR(enable_t, asms_at + 5.0 + 3.0, 1e-9);
+  EXPECT_NEAR(emergency_t, stop_at, 1e-9);
+  EXPECT_EQ(last_state, 4);
+  EXPECT_EQ(loop->counts()[FrameStatus::decoded], loop->counts().total());
 }
 
 TEST(ConeCsv, RoundTripAndEmptyFrames) {

@@ -101,6 +101,7 @@ TEST(FsdCarConfig, EveryOptionsFieldHasAKey) {
   // Members the counting trick cannot see (std::string / Eigen members): counted by hand.
   EXPECT_EQ(schema_children(s, "perception.ground_plane"), 9u);  // GroundPlaneOptions
   EXPECT_EQ(schema_children(s, "perception.centernet"), 6u);     // CenterNetDetectorOptions
+  EXPECT_EQ(schema_children(s, "perception"), 11u);              // PerceptionConfig
   for (const ConfigField& f : s.fields) EXPECT_FALSE(f.doc.empty()) << f.path;
   for (const ConfigGroup& g : s.groups) EXPECT_FALSE(g.doc.empty()) << g.path;
 }
@@ -424,6 +425,12 @@ TEST(FsdCarConfig, ImpossibleValuesAreRejectedByTheModules) {
             "car.yaml:2:17: perception.cone_fitter.max_iterations: max_iterations must be >= 1");
   EXPECT_EQ(error_of("perception: {detector: centernet}\n"),
             "car.yaml:1:14: perception.detector: centernet_model must name the ONNX file when detector is centernet");
+  EXPECT_EQ(error_of("perception: {keypoint_sigma_px: 0}\n"),
+            "car.yaml:1:14: perception.keypoint_sigma_px: keypoint_sigma_px must be finite and > 0");
+  EXPECT_EQ(error_of("perception: {camera_sync_s: -0.1}\n"),
+            "car.yaml:1:14: perception.camera_sync_s: camera_sync_s must be finite and >= 0");
+  EXPECT_EQ(error_of("perception: {processing_latency_s: .nan}\n"),
+            "car.yaml:1:14: perception.processing_latency_s: processing_latency_s must be finite (< 0: measured)");
   EXPECT_EQ(error_of("cameras:\n  - name: a\n    source: {path: /dev/video0}\n    intrinsics: {fx: 0}\n"),
             "car.yaml:4:5: cameras[0].intrinsics: focal lengths must be positive and finite");
   EXPECT_EQ(error_of("cameras:\n  - name: a\n"),

@@ -1,7 +1,8 @@
 include(${CMAKE_CURRENT_LIST_DIR}/cli_helpers.cmake)
 file(REMOVE_RECURSE ${WORK})
 
-# Same seed -> byte-identical timeseries.csv; another seed -> different sensor noise.
+# The default driver is the full stack (trackdrive/autocross). Same seed -> byte-identical
+# timeseries.csv; another seed -> different sensor noise.
 run(0 o e --laps 1 --seed 5 --out ${WORK}/a --quiet)
 run(0 o e --laps 1 --seed 5 --out ${WORK}/b --quiet)
 run(0 o e --laps 1 --seed 6 --out ${WORK}/c --quiet)
@@ -20,16 +21,23 @@ foreach(key mission track seed finished laps doo_total off_course_total dnf max_
 endforeach()
 expect_contains("${s}" "\"mission\": \"trackdrive\"")
 expect_contains("${s}" "\"finished\": true")
+expect_contains("${s}" "\"driver\": \"stack (EKF, FastSLAM, gate tree, MPC)\"")
+expect_contains("${s}" "\"modules\": {\"ekf\": {\"median_ms\": ")
+# The oracle (a reference now) with its estimator and FastSLAM blocks.
+run(0 o e --driver oracle --laps 1 --seed 5 --out ${WORK}/oracle --quiet)
+file(READ ${WORK}/oracle/summary.json s)
+expect_contains("${s}" "\"driver\": \"oracle on the EKF estimate\"")
 foreach(f report.png timeseries.csv)
   if(NOT EXISTS ${WORK}/a/${f})
     message(FATAL_ERROR "missing ${f}")
   endif()
 endforeach()
 
-# Skidpad and acceleration on the handbook layouts.
-run(0 o e --mission skidpad --out ${WORK}/skidpad --quiet)
+# Skidpad and acceleration on the handbook layouts: the oracle here, the stack (the
+# default) below.
+run(0 o e --driver oracle --mission skidpad --out ${WORK}/skidpad --quiet)
 expect_contains("${o}" "sequence right-right-left-left ok")
-run(0 o e --mission acceleration --out ${WORK}/accel --quiet)
+run(0 o e --driver oracle --mission acceleration --out ${WORK}/accel --quiet)
 expect_contains("${o}" "stopped inside the exit lane: yes")
 
 # Bad input: exit 2 and nothing written.
@@ -49,7 +57,7 @@ endforeach()
 
 # The estimator block (on by default) and --estimator off.
 expect_contains("${s}" "\"estimation\": {\"rmse_vx_mps\": ")
-run(0 o e --laps 1 --estimator off --out ${WORK}/noest --quiet)
+run(0 o e --driver oracle --laps 1 --estimator off --out ${WORK}/noest --quiet)
 file(READ ${WORK}/noest/summary.json s2)
 string(FIND "${s2}" "\"estimation\"" pos)
 if(NOT pos EQUAL -1)
@@ -68,7 +76,7 @@ string(FIND "${s2}" "\"slam\"" pos)
 if(NOT pos EQUAL -1)
   message(FATAL_ERROR "--estimator off still reports slam")
 endif()
-run(2 o e --mission skidpad --slam on --out ${WORK}/bad7)
+run(2 o e --driver oracle --mission skidpad --slam on --out ${WORK}/bad7)
 expect_contains("${e}" "--slam on needs --estimator on")
 run(2 o e --slam sometimes --out ${WORK}/bad8)
 
@@ -83,24 +91,24 @@ endforeach()
 expect_contains("${sm}" "\"failures\": 0")
 expect_contains("${o}" "control (MPC")
 run(2 o e --driver nobody --out ${WORK}/bad9)
-expect_contains("${e}" "available: oracle, mpc")
+expect_contains("${e}" "available: stack, oracle, mpc")
 
 # --perception camera: SLAM's cones come from rendered images (autocross: one lap).
-run(0 o e --mission autocross --perception camera --out ${WORK}/camera --quiet)
+run(0 o e --driver oracle --mission autocross --perception camera --out ${WORK}/camera --quiet)
 file(READ ${WORK}/camera/summary.json sc)
 expect_contains("${sc}" "\"finished\": true")
 expect_contains("${sc}" "\"perception\": {\"source\": \"rendered cameras\"")
 expect_contains("${sc}" "\"duplicates\": 0")
 expect_contains("${sc}" "\"missed_cones\": 0")
 expect_contains("${o}" "perception (2 rendered cameras")
-run(2 o e --perception camera --estimator off --out ${WORK}/bad10)
+run(2 o e --driver oracle --perception camera --estimator off --out ${WORK}/bad10)
 expect_contains("${e}" "--perception camera feeds FastSLAM")
 run(2 o e --perception lidar --out ${WORK}/bad11)
 expect_contains("${e}" "--perception must be sim or camera")
 # --detector net: a missing model is bad input naming the file; --detector needs camera perception.
-run(2 o e --mission autocross --perception camera --detector net --model ${WORK}/none.onnx --out ${WORK}/bad12)
+run(2 o e --driver oracle --mission autocross --perception camera --detector net --model ${WORK}/none.onnx --out ${WORK}/bad12)
 expect_contains("${e}" "no ONNX model at")
-run(2 o e --detector net --out ${WORK}/bad13)
+run(2 o e --driver oracle --detector net --out ${WORK}/bad13)
 expect_contains("${e}" "--detector and --model apply to --perception camera")
 foreach(d bad9 bad10 bad11)
   if(EXISTS ${WORK}/${d})
@@ -112,8 +120,27 @@ endforeach()
 # mapping lap with the gate tree on the SLAM map).
 run(0 o e --driver stack --mission autocross --out ${WORK}/stack --quiet)
 expect_contains("${o}" "stack: phase stopped, fault none (mission finished: at standstill), 1 laps counted")
-run(2 o e --driver stack --mission skidpad --out ${WORK}/bad12)
-expect_contains("${e}" "--driver stack drives trackdrive and autocross")
+# Skidpad and acceleration (no --driver: the stack): the hard-coded path + MPC, the
+# sequence and the exit-lane stop scored by the simulator.
+run(0 o e --mission acceleration --out ${WORK}/stack-accel --quiet)
+expect_contains("${o}" "stopped inside the exit lane: yes")
+expect_contains("${o}" "fault none")
+run(0 o e --mission skidpad --out ${WORK}/stack-skidpad --quiet)
+expect_contains("${o}" "skidpad: sequence right-right-left-left ok")
+expect_contains("${o}" "stopped inside the exit lane: yes")
+expect_contains("${o}" "fault none")
+expect_contains("${o}" "4 laps counted")
 if(EXISTS ${WORK}/bad12)
   message(FATAL_ERROR "bad input still wrote bad12")
 endif()
+
+# The oracle's switches with the stack (the default): bad input naming the fix.
+run(2 o e --estimator off --out ${WORK}/bad14)
+expect_contains("${e}" "the default driver is the stack: --estimator, --slam, --detector and --model configure --driver oracle")
+run(2 o e --perception camera --out ${WORK}/bad15)
+expect_contains("${e}" "--perception camera with --driver stack: not yet (add --driver oracle)")
+foreach(d bad14 bad15)
+  if(EXISTS ${WORK}/${d})
+    message(FATAL_ERROR "bad input still wrote ${d}")
+  endif()
+endforeach()

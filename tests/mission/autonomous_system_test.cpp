@@ -8,7 +8,7 @@
 #include "fsd/io/track_io.hpp"
 #include "fsd/mission/autonomous_system.hpp"
 #include "fsd/sim.hpp"
-#include "alloc_counter.hpp"
+#include "counted_step.hpp"
 #include "sanitizer_build.hpp"
 #include "sim_stack.hpp"
 
@@ -18,9 +18,10 @@ namespace {
 TEST(AutonomousSystem, RejectsImpossibleOptionsWithTheReason) {
   AutonomousSystemOptions o;
   o.mission = mission_spec(MissionKind::acceleration);
+  o.mission.finish_distance_m = -1.0;
   auto s = AutonomousSystem::create(o);
   ASSERT_FALSE(s);
-  EXPECT_NE(s.error().message().find("trackdrive and autocross"), std::string::npos) << s.error().message();
+  EXPECT_NE(s.error().message().find("mission spec invalid"), std::string::npos) << s.error().message();
   o = AutonomousSystemOptions{};
   o.mapping_max_speed_mps = std::nan("");
   s = AutonomousSystem::create(o);
@@ -200,12 +201,7 @@ class CountingStackDriver {
     return driver_.step(in, [this, &in](AutonomousSystem& s, const StackInput& x) {
       const StackPhase before = s.phase();
       std::size_t n = 0;
-      StackOutput out;
-      {
-        testing::AllocationCounter counter;
-        out = s.step(x);
-        n = counter.count();
-      }
+      StackOutput out = counted_step(s, x, n);
       const bool set_up = before == StackPhase::mapping && out.phase == StackPhase::racing;
       (set_up ? set_up_allocations : allocations) += n;
       if (n > 0 && !set_up && first_allocating_t < 0.0) first_allocating_t = in.t_s;

@@ -1,11 +1,14 @@
 #!/usr/bin/python3
 """Train the small CenterNet-style cone detector on fsd-dataset renders and export ONNX.
 
-One reproducible command (fixed seeds, one thread; see data/models/cone_centernet.md):
+One reproducible command (fixed seeds, one thread; see data/models/cone_centernet.md) renders
+the data with fsd-dataset, trains and exports:
 
-    build/<dir>/apps/fsd-dataset/fsd-dataset render --out /tmp/cones/train --frames 1600
-    build/<dir>/apps/fsd-dataset/fsd-dataset render --out /tmp/cones/test --split test --frames 200
-    nice -n 10 /usr/bin/python3 tools/train/train_centernet.py --data /tmp/cones --out data/models
+    nice -n 10 /usr/bin/python3 tools/train/train_centernet.py \
+        --render build/<dir>/apps/fsd-dataset/fsd-dataset --data /tmp/cones --out data/models
+
+--render runs `fsd-dataset render` for DATA/train (--train-frames, seed 1) and DATA/test
+(--test-frames, seed 1000) first; without it, DATA must already hold both renders.
 
 Heads at stride 4 (CHW, what fsd::perception::CenterNetDecoder reads):
   heatmap   4 x H/4 x W/4   sigmoid centre score per class (blue, yellow, orange small, orange big)
@@ -231,9 +234,25 @@ def export(model, out_dir, ref_image, w, h):
 
 
 # ----------------------------------------------------------------------------- main
+def render_splits(fsd_dataset, data_dir, train_frames, test_frames):
+    """Renders DATA/train and DATA/test with fsd-dataset (deterministic per split seed)."""
+    for split, frames in (("train", train_frames), ("test", test_frames)):
+        cmd = [fsd_dataset, "render", "--out", os.path.join(data_dir, split), "--split", split,
+               "--frames", str(frames)]
+        print("+ " + " ".join(cmd), flush=True)
+        try:
+            subprocess.check_call(cmd)
+        except (OSError, subprocess.CalledProcessError) as e:
+            sys.exit(f"error: --render: {' '.join(cmd)} failed: {e}")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--data", required=True, help="directory with train/ and test/ from fsd-dataset render")
+    ap.add_argument("--render", metavar="FSD_DATASET", default=None,
+                    help="render DATA/train and DATA/test with this fsd-dataset binary first")
+    ap.add_argument("--train-frames", type=int, default=1600, help="frames rendered for train/ (with --render)")
+    ap.add_argument("--test-frames", type=int, default=200, help="frames rendered for test/ (with --render)")
     ap.add_argument("--out", default="data/models")
     ap.add_argument("--steps", type=int, default=1600)
     ap.add_argument("--batch", type=int, default=12)
@@ -244,6 +263,10 @@ def main():
     ap.add_argument("--fsoco", default=None, help="optional FSOCO-style annotated real images (tools/train/fsoco.py)")
     ap.add_argument("--init", default=None, help="start from this state_dict (.pt), e.g. to fine-tune")
     args = ap.parse_args()
+    if args.train_frames < 1 or args.test_frames < 1 or args.steps < 1:
+        ap.error("--train-frames, --test-frames and --steps must be >= 1")
+    if args.render:
+        render_splits(args.render, args.data, args.train_frames, args.test_frames)
 
     torch.set_num_threads(args.threads)
     torch.manual_seed(args.seed)

@@ -1,9 +1,8 @@
 #pragma once
-// AutonomousSystem: the one class that wires the stack for a lap mission (trackdrive,
-// autocross): vehicle EKF -> FastSLAM -> gate-tree planning -> control, under the AS
-// state machine and a supervisor. No I/O, deterministic; the caller hands in the sensor
-// samples and cone frames that arrived since the previous step (time-ordered) and sends
-// the returned command.
+// AutonomousSystem: the one class that wires the stack for a mission: vehicle EKF ->
+// FastSLAM -> planning -> control, under the AS state machine and a supervisor. No I/O,
+// deterministic; the caller hands in the sensor samples and cone frames that arrived
+// since the previous step (time-ordered) and sends the returned command.
 //
 // Data flow per step:
 //   samples -> VehicleEkf (velocities, yaw rate; the pose from GNSS)
@@ -17,6 +16,14 @@
 //   lap 1 done:  the map is frozen, the gate tree plans the closed centerline of the
 //                whole map, its spline goes to the MPC (created once, at that moment),
 //                and FastSLAM localises on the frozen map for the remaining laps
+//
+// Missions with a hard-coded path (acceleration, skidpad, EBS test): at the start the
+// path (fsd::planning::acceleration_path / skidpad_path) is placed in the start-pose
+// frame and the MPC is created on it; FastSLAM maps with GNSS weights (the pose for
+// control, as in the mapping lap); a MissionSequencer follows the progress and phase,
+// the MissionMonitor decides the stop (exit lane) or the EBS trigger (EBS test: AS
+// Emergency, the EBS brakes). Inspection drives nothing: a steering sweep and a small
+// drive force (the car is on jacks) for duration_s, then AS Finished.
 //
 // Supervisor (fault -> safe stop: steering held, constant deceleration to standstill,
 // then the EBS is triggered (AS Emergency); the fault and its reason are reported):
@@ -43,6 +50,7 @@
 #include "fsd/models/resistance.hpp"
 #include "fsd/planning/centerline_spline.hpp"
 #include "fsd/planning/gate_tree.hpp"
+#include "fsd/planning/mission_paths.hpp"
 #include "fsd/slam/fast_slam.hpp"
 
 namespace fsd::mission {
@@ -51,7 +59,7 @@ enum class StackFault : std::uint8_t {
   none,
   estimator_invalid,   ///< the EKF is not initialised after Go or its state is not finite
   slam_diverged,       ///< kidnap alarm in localisation or a non-finite SLAM pose
-  no_path,             ///< the local planner found no path for path_timeout_s
+  no_path,             ///< the local planner found no path for path_timeout_s (or no mission path)
   map_not_closed,      ///< after lap 1 the full-map centerline did not close
   mpc_failed,          ///< the MPC failed twice in a row
 };
@@ -68,7 +76,7 @@ constexpr std::string_view to_string(StackFault f) noexcept {
   return "invalid";
 }
 
-enum class StackPhase : std::uint8_t { waiting, mapping, racing, stopping, stopped };
+enum class StackPhase : std::uint8_t { waiting, mapping, racing, stopping, stopped, inspecting };
 
 constexpr std::string_view to_string(StackPhase p) noexcept {
   switch (p) {
@@ -77,6 +85,7 @@ constexpr std::string_view to_string(StackPhase p) noexcept {
     case StackPhase::racing: return "racing";
     case StackPhase::stopping: return "stopping";
     case StackPhase::stopped: return "stopped";
+    case StackPhase::inspecting: return "inspecting";
   }
   return "invalid";
 }
@@ -127,6 +136,27 @@ struct AutonomousSystemOptions {
   double both_lost_speed_mps = 5.0;   ///< while GNSS and GSS are both missing
   double path_timeout_s = 2.0;
   double lap_min_distance_m = 50.0;  ///< a start-line crossing counts after this much driving
+  // Hard-coded mission paths; their `origin` is ignored (set from the start pose). 2 m
+  // point spacing, as the centerline the MPC is tested on (tests/control).
+  planning::AccelerationOptions acceleration_path = [] {
+    planning::AccelerationOptions a;
+    a.spacing_m = 2.0;
+    return a;
+  }();
+  planning::SkidpadOptions skidpad_path = [] {
+    planning::SkidpadOptions k;
+    k.spacing_m = 2.0;
+    return k;
+  }();
+  // Path missions: the path's frame is the start pose, averaged over the GNSS poses of
+  // this long at rest before the car moves (one heading sample, 0.2 deg sigma, put the
+  // acceleration path 0.46 m beside the lane at the finish line on one sensor seed; the
+  // lane leaves 0.66 m. 20 samples: 0.06 m at 1 sigma). The timing starts at the lines.
+  double start_average_s = 1.0;
+  // Inspection (the car on jacks): steering sine sweep, drive force to spin the wheels.
+  double inspection_steer_fraction = 0.8;   ///< sweep amplitude / max steering angle
+  double inspection_sweep_period_s = 5.0;
+  double inspection_spin_force_N = 100.0;
   std::size_t max_cones = 1024;      ///< map capacity (cones per particle map)
 
   bool valid(std::string* why) const {
@@ -135,15 +165,30 @@ struct AutonomousSystemOptions {
       return false;
     };
     if (!validate(mission).ok()) return fail("mission spec invalid");
-    if (mission.kind != MissionKind::trackdrive && mission.kind != MissionKind::autocross)
-      return fail("AutonomousSystem drives trackdrive and autocross (other missions: not yet)");
+    if (mission.path == PathSource::acceleration_path && !acceleration_path.valid(why)) return false;
+    if (mission.path == PathSource::skidpad_path) {
+      if (!skidpad_path.valid(why)) return false;
+      if (2 * skidpad_path.laps_per_side != mission.laps) return fail("skidpad_path.laps_per_side must be mission.laps / 2");
+    }
+    if (mission.path == PathSource::acceleration_path &&
+        !(mission.finish_distance_m < acceleration_path.length_m + acceleration_path.braking_length_m))
+      return fail("mission.finish_distance_m must lie on the acceleration path (length_m + braking_length_m)");
+    if (mission.path == PathSource::gate_tree && mission.stop != StopRule::after_last_lap)
+      return fail("a gate-tree mission (trackdrive, autocross) ends after its last lap");
+    if ((mission.path == PathSource::none) != (mission.stop == StopRule::after_duration))
+      return fail("a mission without a path (inspection) is the one that ends after duration_s");
+    if (!(std::isfinite(inspection_steer_fraction) && inspection_steer_fraction >= 0.0 && inspection_steer_fraction <= 1.0))
+      return fail("inspection_steer_fraction must be in [0, 1]");
+    if (!(std::isfinite(inspection_spin_force_N) && inspection_spin_force_N >= 0.0 &&
+          inspection_spin_force_N <= vehicle.max_drive_force_N))
+      return fail("inspection_spin_force_N must be in [0, vehicle.max_drive_force_N]");
     if (!vehicle.valid(why) || !ekf.valid(why) || !slam.valid(why) || !planner.valid(why) || !mpc.valid(why))
       return false;
     auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
     if (!pos(planning_period_s) || !pos(local_view_m) || !pos(mapping_max_speed_mps) ||
         !pos(mapping_lateral_accel_mps2) || !pos(mapping_path_decel_mps2) || !pos(stop_decel_mps2) || !pos(path_timeout_s) ||
         !pos(lap_min_distance_m) || !pos(gnss_lost_after_s) || !pos(gss_lost_after_s) ||
-        !pos(gnss_lost_speed_mps) || !pos(both_lost_speed_mps))
+        !pos(gnss_lost_speed_mps) || !pos(both_lost_speed_mps) || !pos(inspection_sweep_period_s) || !pos(start_average_s))
       return fail("periods, speeds, accelerations and distances must be finite and > 0");
     if (max_cones < 16 || max_cones > 100000) return fail("max_cones must be in [16, 100000]");
     return true;
@@ -202,21 +247,25 @@ class AutonomousSystem {
     const bool have_estimate = ekf_.extrapolate(in.t_s, e) && e.initialized;
     const bool finite_estimate = !have_estimate || e.x.allFinite();
     timings_.ekf.record(seconds_since(t_ekf), !finite_estimate || (!have_estimate && phase_ != StackPhase::waiting));
+    if (phase_ == StackPhase::waiting)
+      for (const auto& s : in.samples) average_start_pose(s);
     if (!finite_estimate) fault(StackFault::estimator_invalid, "the EKF state is not finite");
 
     AsInputs as = in.as;
     as.t_s = in.t_s;
     as.standstill = have_estimate && std::abs(e.vx_mps()) < 0.05;
     as.mission_finished = phase_ == StackPhase::stopped && fault_ == StackFault::none;
-    // A fault ends in the EBS once the car is stopped (or when the stack cannot tell).
-    as.emergency = as.emergency || (fault_ != StackFault::none && phase_ == StackPhase::stopped &&
-                                    (as.standstill || !have_estimate));
+    // A fault ends in the EBS once the car is stopped (or when the stack cannot tell);
+    // the EBS test triggers it at speed (and keeps it triggered: the state is latched).
+    as.emergency = as.emergency || ebs_triggered_ ||
+                   (fault_ != StackFault::none && phase_ == StackPhase::stopped && (as.standstill || !have_estimate));
     out.as = as_.step(as);
 
     if (out.as.may_move && phase_ == StackPhase::waiting) {
       if (t_go_ < 0.0) t_go_ = in.t_s;
-      if (have_estimate) start(e, in.t_s);
-      else if (in.t_s - t_go_ > 1.0) fault(StackFault::estimator_invalid, "the EKF is not initialised 1 s after the car may move");
+      if (have_estimate) {
+        if (start_pose_averaged(in.t_s)) start(e, in.t_s);
+      } else if (in.t_s - t_go_ > 1.0) fault(StackFault::estimator_invalid, "the EKF is not initialised 1 s after the car may move");
     }
     if (have_estimate && phase_ != StackPhase::waiting) {
       record_velocity(in.t_s, e);
@@ -225,7 +274,8 @@ class AutonomousSystem {
       pose_ = current_pose(e);
       if (!std::isfinite(pose_.x) || !std::isfinite(pose_.y) || !std::isfinite(pose_.yaw))
         fault(StackFault::slam_diverged, "the SLAM pose is not finite");
-      count_laps(e);
+      if (o_.mission.path == PathSource::gate_tree) count_laps(e);
+      else follow_mission(in.t_s, e, as.standstill);
       const bool gnss_lost = in.t_s - last_gnss_t_ > o_.gnss_lost_after_s;
       const bool gss_lost = in.t_s - last_gss_t_ > o_.gss_lost_after_s;
       degraded_limit_ = gnss_lost && gss_lost ? o_.both_lost_speed_mps
@@ -233,7 +283,7 @@ class AutonomousSystem {
                                               : kNoLimit;
       if (fault_ == StackFault::none && (phase_ == StackPhase::mapping || phase_ == StackPhase::racing)) {
         if (gnss_lost) reason_ = gss_lost ? "GNSS and GSS lost: slowed down" : "GNSS lost: slowed down";
-        else if (reason_is_degraded()) reason_ = phase_ == StackPhase::racing ? "racing on the frozen map" : "mapping lap";
+        else if (reason_is_degraded()) reason_ = phase_ == StackPhase::racing ? racing_reason() : "mapping lap";
       }
     }
 
@@ -257,10 +307,16 @@ class AutonomousSystem {
           }
           break;
         case StackPhase::stopped: brake(e, steer, force); break;
+        case StackPhase::inspecting: inspect(in.t_s, steer, force); break;
         case StackPhase::waiting: break;
       }
     } else if (phase_ != StackPhase::waiting) {
       force = -vehicle().max_brake_force_N;
+      // The EBS test's stop is the EBS's: at standstill the test is over.
+      if (ebs_triggered_ && phase_ == StackPhase::stopping && as.standstill) {
+        phase_ = StackPhase::stopped;
+        reason_ = "EBS test: stopped by the EBS";
+      }
     }
     out.steer_rad = steer;
     out.force_N = force;
@@ -280,6 +336,12 @@ class AutonomousSystem {
   const std::vector<Eigen::Vector2d>& centerline() const noexcept { return centerline_; }
   const std::optional<control::RtiMpcSolver>& mpc() const noexcept { return mpc_; }
   int mpc_failures() const noexcept { return mpc_failures_total_; }
+  /// The hard-coded mission path (acceleration, skidpad, EBS test) once started, else null.
+  const planning::MissionPath* mission_path() const noexcept { return mission_path_.get(); }
+  /// The mission path's phase at the stack's progress (finished without a mission path).
+  planning::MissionPhase mission_phase() const noexcept {
+    return sequencer_ ? sequencer_->state().phase : planning::MissionPhase::finished;
+  }
   /// Per-module run time and failures since create() (fixed histograms: step() does not
   /// allocate to keep them). See ModuleTiming for what a call and a failure are.
   const StackTimings& timings() const noexcept { return timings_; }
@@ -334,11 +396,131 @@ class AutonomousSystem {
   void start(const estimation::VehicleEstimate& e, double t) noexcept {
     (void)slam_->reset(e.pose());
     t_slam_ = t;
+    t_start_ = t;
     start_pose_ = e.pose();
     last_pos_ = {start_pose_.x, start_pose_.y};
     phase_ = StackPhase::mapping;
     reason_ = "mapping lap";
     last_path_t_ = t;
+    if (o_.mission.path == PathSource::acceleration_path || o_.mission.path == PathSource::skidpad_path) {
+      start_pose_ = Pose2d{avg_x_ / avg_n_, avg_y_ / avg_n_, std::atan2(avg_sin_, avg_cos_)};
+      last_pos_ = {start_pose_.x, start_pose_.y};
+    }
+    if (o_.mission.path == PathSource::none) {
+      phase_ = StackPhase::inspecting;
+      reason_ = "inspection: steering sweep and drivetrain spin";
+    } else if (o_.mission.path != PathSource::gate_tree) {
+      start_mission_path();
+    }
+  }
+
+  // --- Hard-coded mission paths (acceleration, skidpad, EBS test). ---
+  /// GNSS poses (position + heading with one stamp) while waiting: sums for the mean.
+  void average_start_pose(const estimation::SensorSample& s) noexcept {
+    if (const auto* p = std::get_if<estimation::GnssPositionSample>(&s); p && p->position_m.allFinite()) {
+      avg_pos_ = *p;
+      avg_have_pos_ = true;
+    } else if (const auto* h = std::get_if<estimation::GnssHeadingSample>(&s);
+               h && avg_have_pos_ && std::isfinite(h->yaw_rad) && std::abs(avg_pos_.t_s - h->t_s) < 1e-6) {
+      avg_x_ += avg_pos_.position_m.x();
+      avg_y_ += avg_pos_.position_m.y();
+      avg_sin_ += std::sin(h->yaw_rad);
+      avg_cos_ += std::cos(h->yaw_rad);
+      if (avg_n_++ == 0) avg_first_t_ = h->t_s;
+      avg_last_t_ = h->t_s;
+      avg_have_pos_ = false;
+    }
+  }
+  /// Lap missions and inspection start at once; path missions once the GNSS poses span
+  /// start_average_s (or, without GNSS poses coming, start_average_s + 1 s after Go).
+  bool start_pose_averaged(double t) const noexcept {
+    if (o_.mission.path != PathSource::acceleration_path && o_.mission.path != PathSource::skidpad_path) return true;
+    if (avg_n_ == 0) return false;
+    return avg_last_t_ - avg_first_t_ >= o_.start_average_s - 1e-9 || t - t_go_ > o_.start_average_s + 1.0;
+  }
+  const char* racing_reason() const noexcept {
+    switch (o_.mission.path) {
+      case PathSource::acceleration_path: return "driving the hard-coded acceleration path";
+      case PathSource::skidpad_path: return "driving the hard-coded skidpad path";
+      default: return "racing on the frozen map";
+    }
+  }
+  /// One-time set-up at the start (allocates): the path in the start-pose frame (the car
+  /// stands where the path begins: start_offset_m behind the start line, entry_length_m
+  /// before the skidpad crossing) and the MPC on its spline.
+  void start_mission_path() noexcept {
+    const bool accel = o_.mission.path == PathSource::acceleration_path;
+    const double ahead = accel ? o_.acceleration_path.start_offset_m : o_.skidpad_path.entry_length_m;
+    const Pose2d origin{start_pose_.x + ahead * std::cos(start_pose_.yaw), start_pose_.y + ahead * std::sin(start_pose_.yaw),
+                        start_pose_.yaw};
+    auto path = [&] {
+      if (accel) {
+        planning::AccelerationOptions a = o_.acceleration_path;
+        a.origin = origin;
+        return planning::acceleration_path(a);
+      }
+      planning::SkidpadOptions k = o_.skidpad_path;
+      k.origin = origin;
+      return planning::skidpad_path(k);
+    }();
+    if (!path) {
+      fault(StackFault::no_path, "the hard-coded mission path could not be built");
+      return;
+    }
+    mission_path_ = std::make_unique<planning::MissionPath>(std::move(*path));
+    sequencer_ = std::make_unique<planning::MissionSequencer>(*mission_path_);
+    auto mpc = control::RtiMpcSolver::create(o_.vehicle, o_.mpc, mission_path_->spline);
+    if (!mpc) {
+      fault(StackFault::mpc_failed, "the MPC could not be created on the mission path");
+      return;
+    }
+    mpc_.emplace(std::move(*mpc));
+    phase_ = StackPhase::racing;
+    reason_ = racing_reason();
+  }
+  /// Progress along the mission path -> laps (skidpad circles, the acceleration run) and
+  /// the MissionMonitor's decision: brake in the exit lane, or trigger the EBS (EBS test).
+  /// Inspection: its time.
+  void follow_mission(double t, const estimation::VehicleEstimate& e, bool standstill) noexcept {
+    MissionProgress p;
+    p.t_s = t - t_start_;
+    p.speed_mps = std::max(0.0, e.vx_mps());
+    if (sequencer_) {
+      const planning::MissionSequencer::State st = sequencer_->update(pose_);
+      if (o_.mission.path == PathSource::acceleration_path) {
+        p.distance_m = st.progress_m - o_.acceleration_path.start_offset_m;  // from the start line
+        laps_ = p.distance_m >= o_.mission.finish_distance_m ? 1 : 0;
+      } else {
+        // Phases begun after the entry and the first circle = circles completed.
+        int begun = 0;
+        for (const planning::PhaseSpan& span : mission_path_->phases) begun += span.begin_m <= st.progress_m ? 1 : 0;
+        laps_ = std::max(0, begun - 2);
+      }
+      p.laps_completed = laps_;
+      p.path_finished = st.phase == planning::MissionPhase::exit || st.phase == planning::MissionPhase::finished;
+    }
+    const MissionRequest before = monitor_.request();
+    const MissionRequest r = monitor_.update(p, standstill);
+    if (before != MissionRequest::race || r == MissionRequest::race || fault_ != StackFault::none) return;
+    if (phase_ != StackPhase::racing && phase_ != StackPhase::inspecting) return;
+    if (r == MissionRequest::trigger_ebs) {
+      ebs_triggered_ = true;
+      phase_ = StackPhase::stopping;
+      reason_ = "EBS test: test speed reached, EBS triggered";
+    } else if (phase_ == StackPhase::inspecting) {
+      phase_ = StackPhase::stopped;
+      reason_ = "mission finished: inspection done";
+    } else {
+      phase_ = StackPhase::stopping;
+      reason_ = o_.mission.path == PathSource::skidpad_path ? "skidpad done: braking in the exit lane"
+                                                              : "finish line passed: braking in the exit lane";
+    }
+  }
+  /// Inspection: a sine sweep of the steering and a constant drive force (wheel spin).
+  void inspect(double t, double& steer, double& force) const noexcept {
+    const double w = 2.0 * pi_v<double> / o_.inspection_sweep_period_s;
+    steer = o_.inspection_steer_fraction * vehicle().max_steer_rad * std::sin(w * (t - t_start_));
+    force = o_.inspection_spin_force_N;
   }
 
   // --- SLAM timing: the filter is propagated to each cone frame's capture time. ---
@@ -598,11 +780,20 @@ class AutonomousSystem {
   AsStateMachine as_;
   std::optional<planning::CenterlineSpline> spline_;
   std::optional<control::RtiMpcSolver> mpc_;
+  // Mission path and its sequencer: heap, so the sequencer's pointer survives a move.
+  std::unique_ptr<planning::MissionPath> mission_path_;
+  std::unique_ptr<planning::MissionSequencer> sequencer_;
+  MissionMonitor monitor_{o_.mission};
+  bool ebs_triggered_ = false;
+  estimation::GnssPositionSample avg_pos_{};
+  bool avg_have_pos_ = false;
+  double avg_x_ = 0.0, avg_y_ = 0.0, avg_sin_ = 0.0, avg_cos_ = 0.0, avg_first_t_ = 0.0, avg_last_t_ = 0.0;
+  int avg_n_ = 0;
 
   StackPhase phase_ = StackPhase::waiting;
   StackFault fault_ = StackFault::none;
   const char* reason_ = "waiting for Go";
-  double t_go_ = -1.0, t_slam_ = 0.0, next_plan_t_ = 0.0, last_path_t_ = 0.0, next_mpc_t_ = -1.0;
+  double t_go_ = -1.0, t_slam_ = 0.0, t_start_ = 0.0, next_plan_t_ = 0.0, last_path_t_ = 0.0, next_mpc_t_ = -1.0;
   Pose2d pose_{}, start_pose_{};
   Eigen::Vector2d last_pos_ = Eigen::Vector2d::Zero();
   double distance_since_lap_ = 0.0;

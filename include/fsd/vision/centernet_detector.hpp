@@ -25,13 +25,16 @@ struct CenterNetDetectorOptions {
 /// Options for the model shipped in data/models/cone_centernet.onnx (tools/train/,
 /// model card data/models/cone_centernet.md): 512×320 BGR input scaled to [0, 1], stride 4,
 /// sigmoid heatmaps (blue, yellow, orange small, orange big), 11 keypoint offsets.
+/// Score threshold 0.4, chosen on the validation split (`fsd-dataset evaluate --split
+/// validation --sweep ...`): it maximises the worst per-class precision / recall there
+/// (0.955; 0.3 left small orange precision at 0.892, 0.45 drops its recall to 0.945).
 inline CenterNetDetectorOptions cone_net_options() {
   CenterNetDetectorOptions o;
   o.input_width = 512;
   o.input_height = 320;
   o.swap_rb = false;  // trained on BGR, the renderer's and OpenCV's order
   o.decoder.stride = 4.0;
-  o.decoder.score_threshold = 0.3f;
+  o.decoder.score_threshold = 0.4f;
   return o;
 }
 
