@@ -6,6 +6,7 @@
 
 #include "fsd/perception/cone_model.hpp"
 #include "fsd/perception/keypoint_noise.hpp"
+#include "fsd/perception/reference_cameras.hpp"
 #include "fsd/vision/opencv_views.hpp"
 
 namespace fsd::car {
@@ -19,6 +20,17 @@ Status camera_error(StatusCode code, const std::string& camera, const std::strin
 std::int64_t seconds_to_us_ns(double s) { return std::llround(s * 1e6) * 1000; }
 
 }  // namespace
+
+std::vector<RecordedCamera> recorded_camera_rig(double image_scale, double yaw_rad) {
+  return {{"left", perception::paper_near_camera(yaw_rad, image_scale)},
+          {"right", perception::paper_near_camera(-yaw_rad, image_scale)}};
+}
+
+CarPerceptionOptions recorded_perception_options(double processing_latency_s) {
+  CarPerceptionOptions o;
+  o.processing_latency_s = processing_latency_s;
+  return o;
+}
 
 Expected<CarCameras> CarCameras::create(std::vector<CarCamera> cameras, const CarPerceptionOptions& o) {
   if (cameras.empty()) return Status(StatusCode::invalid_argument, "no cameras");
@@ -70,8 +82,13 @@ Status CarCameras::poll(std::int64_t t_ns, std::vector<ConeFrameRecord>& out) {
   const double t = static_cast<double>(t_ns) * 1e-9;
   while (true) {
     // Look one frame ahead in every source: the group is decided by the earliest stamp.
+    bool waiting = false;  // a source fed while it runs has no frame yet
     for (Slot& s : slots_) {
       if (s.have || s.ended) continue;
+      if (!s.camera.source->frame_ready()) {
+        waiting = true;
+        continue;
+      }
       const Status st = s.camera.source->next(s.frame);
       if (st.ok()) s.have = true;
       else if (vision::end_of_stream(st)) s.ended = true;
@@ -81,6 +98,8 @@ Status CarCameras::poll(std::int64_t t_ns, std::vector<ConeFrameRecord>& out) {
     for (const Slot& s : slots_)
       if (s.have) t0 = std::min(t0, s.frame.timestamp_s);
     if (!(t0 <= t)) break;
+    // The waiting camera may still deliver a frame of this capture: not before the sync window has passed.
+    if (waiting && t < t0 + sync_s_) break;
     if (Status st = process_group(t0); !st.ok()) return st;
   }
   // Processing times differ, so arrival order can differ from capture order.

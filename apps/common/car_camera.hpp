@@ -8,10 +8,11 @@
 //
 // Single-threaded, driven by the loop's clock: poll(t) processes, in capture order, the
 // frames captured up to t and hands out the cone frames that have arrived by t (arrival
-// = capture + the measured detect/fit/dedup time). That is exact for recorded sources
-// (image directories, video files) replayed against a candump log; a live camera would
-// block the loop in its grab, so device sources need a capture thread first (not done:
-// fsd-car refuses them, see docs/car.md).
+// = capture + the measured detect/fit/dedup time, or a fixed latency). That is exact for
+// recorded sources (image directories, video files) replayed against a candump log. A
+// source fed while it runs (a live camera behind its capture thread, the simulator's
+// renders) is only read once frame_ready(): poll() never blocks, and it waits for a
+// camera without a frame until the sync window of the group's earliest frame has passed.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -52,6 +53,19 @@ struct CarCameraCounts {
   long detections = 0, failed_fits = 0, cones = 0;  ///< cones: after dedup
   double max_processing_ms = 0.0;
 };
+
+/// The rig fsd-sim --record renders with camera perception on and fsd-car --replay
+/// reads back: the paper's two near cameras, "left" at +yaw_rad and "right" at -yaw_rad,
+/// at `image_scale` of 1920x1200 (perception::paper_near_camera); their frames are the
+/// image directories DIR/cameras/left and DIR/cameras/right.
+struct RecordedCamera {
+  std::string name;
+  perception::PinholeCamera camera;
+};
+std::vector<RecordedCamera> recorded_camera_rig(double image_scale, double yaw_rad);
+/// The perception both sides run on that rig: the colour detector, the default fitter and
+/// deduplicator, and a fixed latency so the replay hands each cone frame to the same tick.
+CarPerceptionOptions recorded_perception_options(double processing_latency_s);
 
 class CarCameras {
  public:

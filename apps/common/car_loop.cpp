@@ -174,6 +174,9 @@ std::string RecordMeta::to_yaml() const {
     << "\nimu_yaw_rate_sigma_radps: " << can.imu_yaw_rate_sigma_radps
     << "\ngss_velocity_sigma_mps: " << can.gss_velocity_sigma_mps << "\nwheel_radius_m: " << can.wheel_radius_m
     << "\n";
+  if (has_cameras())
+    o << "camera_image_scale: " << camera_image_scale << "\ncamera_yaw_rad: " << camera_yaw_rad
+      << "\ncamera_latency_s: " << camera_latency_s << "\n";
   return o.str();
 }
 
@@ -215,6 +218,20 @@ Expected<RecordMeta> parse_record_meta(std::string_view text, std::string_view n
     if (key == "imu_yaw_rate_sigma_radps") return num(m.can.imu_yaw_rate_sigma_radps);
     if (key == "gss_velocity_sigma_mps") return num(m.can.gss_velocity_sigma_mps);
     if (key == "wheel_radius_m") return num(m.can.wheel_radius_m);
+    if (key == "camera_image_scale") {
+      if (!num(m.camera_image_scale)) return false;
+      const double k = m.camera_image_scale;
+      return k > 0.0 && k <= 1.0 ? true : fail("camera_image_scale must be in (0, 1], got '" + std::string(value) + "'");
+    }
+    if (key == "camera_yaw_rad") {
+      if (!num(m.camera_yaw_rad)) return false;
+      return std::isfinite(m.camera_yaw_rad) ? true : fail("camera_yaw_rad must be finite");
+    }
+    if (key == "camera_latency_s") {
+      if (!num(m.camera_latency_s)) return false;
+      const double l = m.camera_latency_s;
+      return std::isfinite(l) && l >= 0.0 ? true : fail("camera_latency_s must be finite and >= 0, got '" + std::string(value) + "'");
+    }
     return fail(key + ": unknown key");
   });
   if (!error.ok()) return error;

@@ -49,7 +49,14 @@ struct RecordMeta {
   std::int64_t first_tick_ns = 0;
   std::int64_t ticks = 0;
   CarCanOptions can;
+  /// Rendered cameras (fsd-sim --record with --perception camera): > 0 is the image scale
+  /// of car::recorded_camera_rig(), whose frames replace cones.csv as the replay's input;
+  /// 0: no cameras, the cone frames come from cones.csv.
+  double camera_image_scale = 0.0;
+  double camera_yaw_rad = 0.0;
+  double camera_latency_s = 0.0;  ///< the rig's fixed processing latency (recorded_perception_options)
 
+  bool has_cameras() const noexcept { return camera_image_scale > 0.0; }
   std::string to_yaml() const;
 };
 /// Reads the flat `key: value` file to_yaml() writes. Unknown keys, bad numbers and

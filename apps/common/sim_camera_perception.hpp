@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <deque>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,6 +26,7 @@
 #include "fsd/vision/colour_detector.hpp"
 #include "fsd/vision/opencv_views.hpp"
 #include "fsd/vision/synthetic_camera.hpp"
+#include "camera_scene.hpp"
 #include "json_writer.hpp"
 
 namespace fsd::app {
@@ -103,8 +103,7 @@ class CameraPerceptionDriver {
   }
 
   sim::VehicleCommand step(const sim::DriverInput& in) {
-    truth_.push_back({in.t_s, in.truth.pose});
-    while (truth_.size() > 200) truth_.pop_front();
+    truth_.push(in.t_s, in.truth.pose);
     if (!in.sensors || in.sensors->cones.empty()) return inner_.step(in);
     frame_ = *in.sensors;
     for (auto& d : frame_.cones) perceive(d);
@@ -117,31 +116,9 @@ class CameraPerceptionDriver {
   const CameraPerceptionStats& stats() const noexcept { return stats_; }
 
  private:
-  struct TruthPose {
-    double t_s;
-    Pose2d pose;
-  };
-
-  Pose2d pose_at(double t_s) const {
-    const TruthPose* best = &truth_.back();
-    for (const auto& t : truth_)
-      if (std::abs(t.t_s - t_s) < std::abs(best->t_s - t_s)) best = &t;
-    return best->pose;
-  }
-
   void perceive(sim::ConeDetection& d) {
     const auto t0 = std::chrono::steady_clock::now();
-    const Pose2d pose = pose_at(d.t_s);
-    const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-    scene_.clear();
-    scene_truth_.clear();
-    for (std::size_t i = 0; i < world_.size(); ++i) {
-      const Eigen::Vector2d w = world_[i].position - Eigen::Vector2d(pose.x, pose.y);
-      const Eigen::Vector2d v(c * w.x() + s * w.y(), -s * w.x() + c * w.y());
-      if (v.x() < 0.3 || v.norm() > o_.max_range_m) continue;
-      scene_.push_back({world_[i].color, Eigen::Vector3d(v.x(), v.y(), 0.0)});
-      scene_truth_.push_back(i);
-    }
+    cones_around(world_, truth_.at(d.t_s), o_.max_range_m, scene_, &scene_truth_);
     measurements_.clear();
     in_view_.assign(scene_.size(), 0);
     for (std::size_t k = 0; k < cameras_.size(); ++k) {
@@ -205,7 +182,7 @@ class CameraPerceptionDriver {
   Status net_status_;
   perception::DepthClusterer clusterer_;
   perception::ConeDeduplicator dedup_;
-  std::deque<TruthPose> truth_;
+  TruthHistory truth_;
   sim::SensorFrame frame_;
   std::vector<vision::SceneCone> scene_;
   std::vector<std::size_t> scene_truth_;

@@ -14,6 +14,11 @@
 //
 // Writes DIR/can.log (rx and tx, time order), DIR/cones.csv, DIR/states.csv,
 // DIR/record.yaml and a copy of the DBC (DIR/fsd.dbc).
+//
+// With rendered cameras (sim_car_cameras.hpp: --perception camera) the stack's cones come
+// from the car's camera pipeline on the rendered frames, which are written to
+// DIR/cameras/<name>/; cones.csv then lists what that pipeline produced (the replay
+// recomputes it from the frames and writes its own for comparison).
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -25,6 +30,7 @@
 #include "fsd/can/candump.hpp"
 #include "fsd/can/dbc.hpp"
 #include "fsd/sim/driver.hpp"
+#include "sim_car_cameras.hpp"
 
 namespace fsd::app {
 
@@ -38,7 +44,8 @@ class RecordingStackDriver {
   static Expected<RecordingStackDriver> create(const mission::AutonomousSystemOptions& o,
                                                const sim::SensorSuiteOptions& sensors, double control_rate_hz,
                                                const std::string& dbc_path, std::filesystem::path dir,
-                                               car::RecordMeta meta) {
+                                               car::RecordMeta meta,
+                                               std::optional<RenderedCarCameras> cameras = std::nullopt) {
     can::TextError where;
     auto db = can::read_dbc_file(dbc_path, &where);
     if (!db) return Status(db.error().code(), dbc_path + ": " + db.error().message());
@@ -58,7 +65,14 @@ class RecordingStackDriver {
     meta.dbc = "fsd.dbc";
     meta.control_period_ns = std::llround(1e9 / control_rate_hz);
     meta.first_tick_ns = kTimeOffsetNs - kPreRollNs;
-    return RecordingStackDriver(std::move(*loop), std::move(io_copy), std::move(dir), dbc_path, std::move(meta));
+    if (cameras) {
+      meta.camera_image_scale = cameras->options().image_scale;
+      meta.camera_yaw_rad = cameras->options().yaw_rad;
+      meta.camera_latency_s = cameras->options().latency_s;
+    }
+    RecordingStackDriver r(std::move(*loop), std::move(io_copy), std::move(dir), dbc_path, std::move(meta));
+    r.cameras_ = std::move(cameras);
+    return r;
   }
 
   sim::VehicleCommand step(const sim::DriverInput& in) {
@@ -67,6 +81,7 @@ class RecordingStackDriver {
       for (std::int64_t t = meta_.first_tick_ns; t < kTimeOffsetNs; t = next_tick()) tick(t, nullptr, 0.0);
       started_ = true;
     }
+    truth_.push(in.t_s, in.truth.pose);  // where the rendered cameras look from
     const std::int64_t t = next_tick();
     const double sim_t_ns = (in.t_s * 1e9) + static_cast<double>(kTimeOffsetNs);
     if (std::abs(sim_t_ns - static_cast<double>(t)) > 0.25 * static_cast<double>(meta_.control_period_ns) && status_.ok())
@@ -79,9 +94,10 @@ class RecordingStackDriver {
   }
   void request_stop() { stop_requested_ = true; }
 
-  /// Writes the directory; the first encode error of the run, if any, is returned instead.
+  /// Writes the directory (nothing without one: the car's loop only, for camera
+  /// perception); the first encode error of the run, if any, is returned instead.
   Status finish() {
-    if (!status_.ok()) return status_;
+    if (!status_.ok() || dir_.empty()) return status_;
     std::error_code ec;
     std::filesystem::create_directories(dir_, ec);
     if (ec) return Status(StatusCode::unavailable, "cannot create " + dir_.string() + ": " + ec.message());
@@ -102,6 +118,7 @@ class RecordingStackDriver {
   const car::CarLoop& loop() const noexcept { return loop_; }
   const car::RecordMeta& meta() const noexcept { return meta_; }
   std::size_t cone_frames() const noexcept { return cone_frames_; }
+  const RenderedCarCameras* cameras() const noexcept { return cameras_ ? &*cameras_ : nullptr; }
 
  private:
   RecordingStackDriver(car::CarLoop loop, car::CarCanIo sensors, std::filesystem::path dir, std::string dbc,
@@ -176,7 +193,9 @@ class RecordingStackDriver {
       log_frame(t, frame);
       (void)loop_.receive(frame, t);  // counted by the loop
     }
-    if (f) {
+    if (f && cameras_) {
+      for (const auto& d : f->cones) check(cameras_->capture(d.t_s + off_s, truth_.at(d.t_s)));
+    } else if (f) {
       for (const auto& d : f->cones) {
         car::ConeFrameRecord r;
         r.arrival_ns = stamp(d.arrival_s, t_ns);
@@ -192,6 +211,19 @@ class RecordingStackDriver {
           continue;
         }
         for (auto& frame : *back) loop_.receive_cones(std::move(frame));
+      }
+    }
+    if (cameras_) {
+      camera_frames_.clear();
+      check(cameras_->poll(t_ns, camera_frames_));
+      for (auto& r : camera_frames_) {
+        // Handed out at the first tick on or after its arrival, as the replay does: a frame
+        // rendered at this tick must not have been due at an earlier one.
+        if (r.arrival_ns <= t_ns - meta_.control_period_ns)
+          check(Status(StatusCode::internal, "a camera frame arrives before the simulator delivers its capture: the "
+                                             "camera latency is shorter than the simulator's cone latency"));
+        car::append_cone_frame_csv(cone_frames_++, r, cones_);
+        loop_.receive_cones(std::move(r));
       }
     }
     tx_.clear();
@@ -221,6 +253,9 @@ class RecordingStackDriver {
   std::vector<std::pair<std::int64_t, can::Frame>> rx_;
   std::string log_, cones_, states_;
   std::size_t cone_frames_ = 0;
+  std::optional<RenderedCarCameras> cameras_;
+  std::vector<car::ConeFrameRecord> camera_frames_;
+  TruthHistory truth_;
   Status status_;
   bool started_ = false, stop_requested_ = false;
 };

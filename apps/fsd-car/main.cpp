@@ -19,6 +19,7 @@
 #include "fsd/can/dbc.hpp"
 #include "fsd/can/replay.hpp"
 #include "fsd/can/socketcan.hpp"
+#include "fsd/vision/live_frame_source.hpp"
 
 namespace {
 
@@ -30,7 +31,7 @@ constexpr const char* kUsage =
     "       fsd-car --run FILE [--out DIR] [--duration S]\n"
     "                                       the stack on the CAN bus (or the candump log) FILE names,\n"
     "                                       with its cameras' cones; logs DIR/can.log (rx + tx),\n"
-    "                                       DIR/cones.csv and DIR/states.csv\n"
+    "                                       DIR/cones.csv and DIR/states.csv (device cameras: live bus only)\n"
     "       fsd-car --replay DIR [--out OUTDIR]\n"
     "                                       a recorded drive (fsd-sim --record DIR) as fast as possible,\n"
     "                                       on the log's clock; writes OUTDIR/can.log, OUTDIR/states.csv\n"
@@ -106,10 +107,26 @@ int replay(const std::filesystem::path& dir, const std::filesystem::path& out) {
   if (!db) return fail((dir / meta->dbc).string() + ": " + db.error().message());
   auto log = read_log(dir / "can.log");
   if (!log) return fail(log.error().message());
-  auto cones_text = fsd::car::read_text_file(dir / "cones.csv");
-  if (!cones_text) return fail(cones_text.error().message());
-  auto cones = fsd::car::parse_cone_csv(*cones_text, (dir / "cones.csv").string());
-  if (!cones) return fail(cones.error().message());
+  // The cone frames: recorded (cones.csv), or made again from the recorded camera frames by
+  // the pipeline the simulator ran (then cones.csv is only the simulator's account of them).
+  fsd::Expected<std::vector<fsd::car::ConeFrameRecord>> cones = std::vector<fsd::car::ConeFrameRecord>{};
+  std::unique_ptr<fsd::car::CarCameras> cameras;
+  if (meta->has_cameras()) {
+    std::vector<fsd::car::CarCamera> cams;
+    for (auto& rc : fsd::car::recorded_camera_rig(meta->camera_image_scale, meta->camera_yaw_rad)) {
+      auto src = fsd::vision::ImageDirectorySource::open(dir / "cameras" / rc.name);
+      if (!src) return fail("camera '" + rc.name + "': " + src.error().message());
+      cams.push_back({rc.name, std::move(*src), rc.camera});
+    }
+    auto c = fsd::car::CarCameras::create(std::move(cams), fsd::car::recorded_perception_options(meta->camera_latency_s));
+    if (!c) return fail(c.error().message());
+    cameras = std::make_unique<fsd::car::CarCameras>(std::move(*c));
+  } else {
+    auto cones_text = fsd::car::read_text_file(dir / "cones.csv");
+    if (!cones_text) return fail(cones_text.error().message());
+    cones = fsd::car::parse_cone_csv(*cones_text, (dir / "cones.csv").string());
+    if (!cones) return fail(cones.error().message());
+  }
   auto options = fsd::car::stack_options_for(meta->mission, meta->laps);
   if (!options) return fail("record.yaml: " + options.error().message());
   auto io = fsd::car::CarCanIo::create(std::make_shared<const fsd::can::Database>(std::move(*db)), meta->can);
@@ -117,10 +134,11 @@ int replay(const std::filesystem::path& dir, const std::filesystem::path& out) {
   auto loop = fsd::car::CarLoop::create(*options, std::move(*io));
   if (!loop) return fail(loop.error().message());
 
-  std::string out_log, states(fsd::car::CarLoop::state_csv_header());
+  std::string out_log, states(fsd::car::CarLoop::state_csv_header()), camera_cones(fsd::car::cone_csv_header());
   std::vector<fsd::can::Frame> tx;
+  std::vector<fsd::car::ConeFrameRecord> camera_frames;
   const auto& records = log->records;
-  std::size_t ri = 0, ci = 0, tx_frames = 0;
+  std::size_t ri = 0, ci = 0, tx_frames = 0, camera_frames_in = 0;
   const auto t0 = std::chrono::steady_clock::now();
   // The loop's ticks come from the recording (not the wall clock): each tick gets the
   // frames and cone frames stamped up to it, as on the car.
@@ -132,6 +150,14 @@ int replay(const std::filesystem::path& dir, const std::filesystem::path& out) {
       if (loop->receive(r.frame, stamp) != fsd::car::FrameStatus::own_message) log_line(out_log, stamp, r.frame);
     }
     for (; ci < cones->size() && (*cones)[ci].arrival_ns <= t; ++ci) loop->receive_cones(std::move((*cones)[ci]));
+    if (cameras) {
+      camera_frames.clear();
+      if (auto st = cameras->poll(t, camera_frames); !st.ok()) return fail(st.message());
+      for (auto& f : camera_frames) {
+        fsd::car::append_cone_frame_csv(camera_frames_in++, f, camera_cones);
+        loop->receive_cones(std::move(f));
+      }
+    }
     tx.clear();
     (void)loop->step(t, tx);
     for (const auto& f : tx) log_line(out_log, t, f);
@@ -141,17 +167,27 @@ int replay(const std::filesystem::path& dir, const std::filesystem::path& out) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
-  if (ec || !write_file(out / "can.log", out_log) || !write_file(out / "states.csv", states))
+  if (ec || !write_file(out / "can.log", out_log) || !write_file(out / "states.csv", states) ||
+      (cameras && !write_file(out / "cones.csv", camera_cones)))
     return fail("cannot write to " + out.string());
   const auto& last = loop->last();
   std::printf("replay: %lld ticks (%.1f s of driving) in %.2f s wall, %zu command frames\n",
               static_cast<long long>(meta->ticks),
               static_cast<double>(meta->ticks * meta->control_period_ns) * 1e-9, wall, tx_frames);
-  std::printf("rx frames: %s; %zu of %zu cone frames\n", loop->counts().summary().c_str(), ci, cones->size());
+  if (cameras) {
+    const auto& n = cameras->counts();
+    std::printf("rx frames: %s; cameras: %ld images, %zu cone frames (%ld cones) from the recorded frames\n",
+                loop->counts().summary().c_str(), n.frames, camera_frames_in, n.cones);
+  } else {
+    std::printf("rx frames: %s; %zu of %zu cone frames\n", loop->counts().summary().c_str(), ci, cones->size());
+  }
   print_stack(last);
   if (ri < records.size())
     std::printf("note: %zu frames stamped after the last tick were not used\n", records.size() - ri);
-  std::printf("wrote %s, %s\n", (out / "can.log").string().c_str(), (out / "states.csv").string().c_str());
+  std::string also;
+  if (cameras) also.append(", ").append((out / "cones.csv").string());
+  std::printf("wrote %s, %s%s\n", (out / "can.log").string().c_str(), (out / "states.csv").string().c_str(),
+              also.c_str());
   return kExitOk;
 }
 
@@ -214,20 +250,43 @@ int compare_commands(const std::string& dbc_path, const std::string& a, const st
   return kExitOk;
 }
 
+/// A device camera's capture thread, for its counts at the end of the run (owned by CarCameras).
+struct LiveCamera {
+  std::string name;
+  const fsd::vision::LiveFrameSource* source;
+};
+
 /// The configuration's cameras with their frame sources open and the perception pipeline
-/// its `perception` section selects.
-fsd::Expected<fsd::car::CarCameras> open_cameras(const fsd::car::FsdCarConfig& config) {
+/// its `perception` section selects. A device camera runs behind a LiveFrameSource (its
+/// own capture thread, newest frame only), so the single-threaded loop never waits in
+/// grab(). Its frames are stamped with the host's steady clock, which is the loop's clock
+/// only on a live bus: with `bus_on_log_time` (a candump replay) it is refused, before
+/// any camera is opened.
+fsd::Expected<fsd::car::CarCameras> open_cameras(const fsd::car::FsdCarConfig& config, bool bus_on_log_time,
+                                                 std::vector<LiveCamera>& live) {
   std::vector<fsd::car::CarCamera> cams;
   for (std::size_t i = 0; i < config.cameras.size(); ++i) {
     const auto& c = config.cameras[i];
-    const std::string key = "cameras[" + std::to_string(i) + "] '" + c.name + "'";
-    if (c.source.type == fsd::vision::FrameSourceType::device)  // refused before a device is opened
+    if (bus_on_log_time && c.source.type == fsd::vision::FrameSourceType::device)
       return fsd::Status(fsd::StatusCode::invalid_argument,
-                         key + ": live device sources are not supported in the car loop yet (they need a capture "
-                               "thread); record to an image directory or a video file");
+                         "cameras[" + std::to_string(i) + "] '" + c.name +
+                             "': a device camera stamps its frames with the host's steady clock, but can.log "
+                             "replays the bus on the log's time, so its frames cannot be matched to the ticks; "
+                             "use the live bus (can.interface, no can.log) or a recorded camera (images, video)");
+  }
+  for (std::size_t i = 0; i < config.cameras.size(); ++i) {
+    const auto& c = config.cameras[i];
+    const std::string key = "cameras[" + std::to_string(i) + "] '" + c.name + "'";
     auto source = fsd::vision::open_frame_source(c.source);
     if (!source) return fsd::Status(source.error().code(), key + ": " + source.error().message());
-    cams.push_back({c.name, std::move(*source), c.pinhole()});
+    if (c.source.type == fsd::vision::FrameSourceType::device) {
+      auto threaded = fsd::vision::LiveFrameSource::start(std::move(*source));
+      if (!threaded) return fsd::Status(threaded.error().code(), key + ": " + threaded.error().message());
+      live.push_back({c.name, threaded->get()});
+      cams.push_back({c.name, std::move(*threaded), c.pinhole()});
+    } else {
+      cams.push_back({c.name, std::move(*source), c.pinhole()});
+    }
   }
   const auto& p = config.perception;
   fsd::car::CarPerceptionOptions o;
@@ -242,9 +301,11 @@ fsd::Expected<fsd::car::CarCameras> open_cameras(const fsd::car::FsdCarConfig& c
   return fsd::car::CarCameras::create(std::move(cams), o);
 }
 
-/// On the bus: frames from the configured transport, the loop ticking on their stamps;
+/// On the bus: frames from the configured transport, the loop ticking on their stamps
+/// (SocketCAN: the host's steady clock at receive; a candump replay: the log's time);
 /// before each tick the cameras' frames captured up to it are processed and the cone
-/// frames that have arrived handed to the loop (single-threaded, car_camera.hpp).
+/// frames that have arrived handed to the loop (on this thread, car_camera.hpp; a device
+/// camera's grab() runs on its capture thread).
 int run(const std::string& config_file, const std::filesystem::path& out, double duration_s) {
   auto config = fsd::car::load_config(config_file);
   if (!config) return fail(config.error().message());
@@ -263,6 +324,15 @@ int run(const std::string& config_file, const std::filesystem::path& out, double
   if (!io) return fail(io.error().message());
   auto loop = fsd::car::CarLoop::create(o, std::move(*io));
   if (!loop) return fail(loop.error().message());
+  // Cameras before the bus: a camera that cannot run (a device beside a replayed bus, a
+  // missing device or file) is reported whichever bus is configured.
+  std::unique_ptr<fsd::car::CarCameras> cameras;
+  std::vector<LiveCamera> live_cameras;
+  if (!config->cameras.empty()) {
+    auto c = open_cameras(*config, !config->can.log.empty(), live_cameras);
+    if (!c) return fail(config_file + ": " + c.error().message());
+    cameras = std::make_unique<fsd::car::CarCameras>(std::move(*c));
+  }
   std::unique_ptr<fsd::can::Transport> bus;
   if (!config->can.log.empty()) {
     auto log = read_log(config->can.log);
@@ -272,12 +342,6 @@ int run(const std::string& config_file, const std::filesystem::path& out, double
     auto s = fsd::can::SocketCanTransport::open(config->can.interface, config->can.socketcan);
     if (!s) return fail("can.interface: " + s.error().message());
     bus = std::move(*s);
-  }
-  std::unique_ptr<fsd::car::CarCameras> cameras;
-  if (!config->cameras.empty()) {
-    auto c = open_cameras(*config);
-    if (!c) return fail(config_file + ": " + c.error().message());
-    cameras = std::make_unique<fsd::car::CarCameras>(std::move(*c));
   }
   std::string cones_csv(fsd::car::cone_csv_header());
   std::vector<fsd::car::ConeFrameRecord> cone_frames;
@@ -328,7 +392,15 @@ int run(const std::string& config_file, const std::filesystem::path& out, double
                 "%ld cones; max %.1f ms per cone frame\n",
                 cameras->size(), n.frames, n.cone_frames, cone_frames_in, n.detections, n.failed_fits, n.cones,
                 n.max_processing_ms);
-    if (!cameras->done()) std::printf("note: camera frames after the last tick were not used\n");
+    for (const auto& l : live_cameras) {
+      const auto k = l.source->counts();
+      std::printf("camera '%s' (live): %llu frames captured, %llu taken by the loop, %llu dropped (a newer frame came "
+                  "first)\n",
+                  l.name.c_str(), static_cast<unsigned long long>(k.captured),
+                  static_cast<unsigned long long>(k.handed_out), static_cast<unsigned long long>(k.dropped));
+    }
+    if (!cameras->done() && live_cameras.empty())
+      std::printf("note: camera frames after the last tick were not used\n");
   }
   print_stack(loop->last());
   return kExitOk;

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "fsd/io/track_io.hpp"
@@ -14,6 +15,7 @@
 #include "control_summary.hpp"
 #include "report.hpp"
 #include "sim_camera_perception.hpp"
+#include "sim_car_cameras.hpp"
 #include "sim_car_record.hpp"
 #include "sim_estimation.hpp"
 #include "sim_slam.hpp"
@@ -28,7 +30,7 @@ const char* kUsage =
     "usage: fsd-sim [--mission acceleration|skidpad|autocross|trackdrive]\n"
     "               [--track FILE|builtin:NAME|handbook|random]\n"
     "               [--laps N] [--seed N] [--driver stack|oracle|mpc] [--estimator on|off] [--slam on|off]\n"
-    "               [--perception sim|camera] [--out DIR] [--record DIR [--dbc FILE]] [--quiet]\n"
+    "               [--perception sim|camera [--camera-scale K]] [--out DIR] [--record DIR [--dbc FILE]] [--quiet]\n"
     "Defaults: trackdrive, 10 laps, builtin:FSG19, seed 1, stack driver, --out out.\n"
     "Acceleration and skidpad default to the handbook layouts ('handbook'); 'random'\n"
     "generates a rules-compliant closed track from --seed.\n"
@@ -41,12 +43,15 @@ const char* kUsage =
     "MPC from lap 2; the hard-coded path + MPC for acceleration and skidpad) on the simulated sensors.\n"
     "--driver mpc: the MPC (fsd::control) drives on the true state and the true centerline\n"
     "(the reference for the full stack; implies --estimator off --slam off).\n"
-    "--perception camera (oracle, needs --slam on): SLAM's cones come from rendered camera images\n"
-    "(colour detector + ConeFitter) instead of the statistical detector; slower.\n"
+    "--perception camera: the cones come from rendered camera images instead of the statistical\n"
+    "detector; slower. With the stack: the car's pipeline (fsd-car: two mono cameras, colour detector,\n"
+    "ConeFitter) through the car's loop, --camera-scale K (default 0.5: 960x600); with the oracle\n"
+    "(needs --slam on): stereo depth + ConeFitter.\n"
     "--detector classical|net (with --perception camera): the colour detector (default) or the\n"
     "CenterNet model through cv::dnn (--model FILE, default data/models/cone_centernet.onnx).\n"
     "--record DIR (with --driver stack): the stack runs on the car's CAN frames (fsd.dbc) and\n"
-    "cone frames; writes DIR/can.log, cones.csv, states.csv, record.yaml, fsd.dbc for fsd-car --replay.\n"
+    "cone frames; writes DIR/can.log, cones.csv, states.csv, record.yaml, fsd.dbc for fsd-car --replay\n"
+    "(with --perception camera also the rendered frames, DIR/cameras/left|right).\n"
     "Writes DIR/report.png, DIR/timeseries.csv, DIR/summary.json; with the stack also\n"
     "DIR/stack_trace.csv (its pose vs the truth per control step) and DIR/slam_map.csv (its\n"
     "final map, each cone matched to the true cones); the report shows both.\n"
@@ -80,6 +85,8 @@ int main(int argc, char** argv) {
   long laps = 10, seed = 1;
   bool quiet = false, laps_given = false, estimator = true, estimator_given = false, slam = true, slam_given = false;
   bool camera = false, detector_given = false;
+  double camera_scale = 0.5;  // --perception camera with the stack: image scale of 1920x1200
+  bool camera_scale_given = false;
   std::string record_dir, record_dbc = fsd::car::default_dbc_path();
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -109,6 +116,14 @@ int main(int argc, char** argv) {
       if (detector != "classical" && detector != "net") return bad_input("--detector must be classical or net");
     }
     else if (a == "--model") net_model = value("--model");
+    else if (a == "--camera-scale") {
+      const std::string v = value("--camera-scale");
+      char* end = nullptr;
+      camera_scale = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !(camera_scale >= 0.1 && camera_scale <= 1.0))
+        return bad_input("--camera-scale must be a number in [0.1, 1], got '" + v + "'");
+      camera_scale_given = true;
+    }
     else if (a == "--perception") {
       const std::string v = value("--perception");
       if (v != "sim" && v != "camera") return bad_input("--perception must be sim or camera");
@@ -148,9 +163,6 @@ int main(int argc, char** argv) {
   if (mpc && ((estimator_given && estimator) || (slam_given && slam) || camera))
     return bad_input("--driver mpc drives on the true state: --estimator on, --slam on and --perception camera do not apply");
   if (mpc) estimator = slam = false;
-  if (stack && camera)
-    return bad_input(std::string(driver_given ? "" : "the default driver is the stack: ") +
-                     "--perception camera with --driver stack: not yet (add --driver oracle)");
   if (stack) estimator = slam = false;  // the stack runs its own EKF and FastSLAM
   if (laps_given && *discipline != fsd::sim::Discipline::trackdrive)
     return bad_input("--laps only applies to trackdrive");
@@ -188,7 +200,10 @@ int main(int argc, char** argv) {
   if (slam && slam_given && (!estimator || !mapping_event))
     return bad_input("--slam on needs --estimator on and a trackdrive/autocross mission");
   slam = slam && estimator && mapping_event;
-  if (camera && !slam) return bad_input("--perception camera feeds FastSLAM: it needs --slam on (trackdrive/autocross)");
+  if (camera_scale_given && !(stack && camera))
+    return bad_input("--camera-scale applies to --perception camera with --driver stack");
+  if (camera && !stack && !slam)
+    return bad_input("--perception camera with --driver oracle feeds FastSLAM: it needs --slam on (trackdrive/autocross)");
   if (!camera && (detector != "classical" || !net_model.empty()))
     return bad_input("--detector and --model apply to --perception camera");
   fsd::app::EstimatingDriver<fsd::sim::OracleDriver> estimating(oracle, opt.sensors);
@@ -217,17 +232,35 @@ int main(int argc, char** argv) {
                             : fsd::Expected<fsd::app::StackDriver>(fsd::Status(fsd::StatusCode::internal, "not used"));
   if (stack && !stack_driver) return bad_input("stack: " + stack_driver.error().message());
   // --record: the same stack behind the car's CAN mapping (fsd-car --replay DIR repeats it).
+  // Camera perception with the stack runs that way too: the car's camera pipeline feeds the car's loop.
   const bool record = !record_dir.empty();
   if (record && !stack) return bad_input("--record DIR records the stack's inputs and commands: it needs --driver stack");
+  const bool car_loop = record || (stack && camera);
+  std::optional<fsd::app::RenderedCarCameras> car_cameras;
+  if (record) {  // a new recording: no frames of an earlier one in DIR/cameras
+    std::error_code ec;
+    std::filesystem::remove_all(std::filesystem::path(record_dir) / "cameras", ec);
+    if (ec) return bad_input("--record: cannot clear " + record_dir + "/cameras: " + ec.message());
+  }
+  if (stack && camera) {
+    fsd::app::RenderedCarCameraOptions co;
+    co.seed = static_cast<std::uint32_t>(seed);
+    co.image_scale = camera_scale;
+    co.latency_s = opt.sensors.cones.schedule.latency_s + 0.001;  // >= the simulator's (checked per frame)
+    auto c = fsd::app::RenderedCarCameras::create(scenario->track, co, record_dir);
+    if (!c) return bad_input("camera perception: " + c.error().message());
+    car_cameras.emplace(std::move(*c));
+  }
   fsd::car::RecordMeta record_meta;
   record_meta.mission = mission;
   record_meta.laps = stack_options.mission.laps;
   record_meta.track = track->name;
   record_meta.seed = seed;
-  auto recorder = record ? fsd::app::RecordingStackDriver::create(stack_options, opt.sensors, opt.control_rate_hz,
-                                                                  record_dbc, record_dir, record_meta)
+  auto recorder = car_loop ? fsd::app::RecordingStackDriver::create(stack_options, opt.sensors, opt.control_rate_hz,
+                                                                    record_dbc, record_dir, record_meta,
+                                                                    std::move(car_cameras))
                          : fsd::Expected<fsd::app::RecordingStackDriver>(fsd::Status(fsd::StatusCode::internal, "not used"));
-  if (record && !recorder) return bad_input("--record: " + recorder.error().message());
+  if (car_loop && !recorder) return bad_input("--record: " + recorder.error().message());
 
   const bool tty = isatty(fileno(stderr));
   int last_laps = -1;
@@ -256,10 +289,10 @@ int main(int argc, char** argv) {
   // The stack's pose beside the truth and its module failures, for the report.
   std::unique_ptr<fsd::app::StackObserver<fsd::app::StackDriver>> observed;
   std::unique_ptr<fsd::app::StackObserver<fsd::app::RecordingStackDriver>> observed_record;
-  if (record) observed_record = std::make_unique<fsd::app::StackObserver<fsd::app::RecordingStackDriver>>(*recorder);
+  if (car_loop) observed_record = std::make_unique<fsd::app::StackObserver<fsd::app::RecordingStackDriver>>(*recorder);
   else if (stack) observed = std::make_unique<fsd::app::StackObserver<fsd::app::StackDriver>>(*stack_driver);
   const auto t0 = std::chrono::steady_clock::now();
-  const fsd::sim::RunResult result = record      ? fsd::sim::run(*scenario, *observed_record, opt, progress)
+  const fsd::sim::RunResult result = car_loop    ? fsd::sim::run(*scenario, *observed_record, opt, progress)
                                      : stack     ? fsd::sim::run(*scenario, *observed, opt, progress)
                                      : camera    ? fsd::sim::run(*scenario, seeing, opt, progress)
                                      : slam      ? fsd::sim::run(*scenario, slamming, opt, progress)
@@ -285,13 +318,15 @@ int main(int argc, char** argv) {
     });
   }
   if (mpc) info.control = fsd::app::control_summary(mpc_driver->stats());
-  if (camera) info.perception = fsd::app::camera_perception_summary(seeing.stats());
-  const fsd::mission::AutonomousSystem* the_stack = record ? &observed_record->stack() : stack ? &observed->stack() : nullptr;
+  if (camera) info.perception = stack ? fsd::app::car_camera_summary(recorder->cameras()->counts())
+                                      : fsd::app::camera_perception_summary(seeing.stats());
+  const fsd::mission::AutonomousSystem* the_stack =
+      car_loop ? &observed_record->stack() : stack ? &observed->stack() : nullptr;
   const fsd::app::ModuleFailureLog* failures =
-      record ? &observed_record->failures() : stack ? &observed->failures() : nullptr;
+      car_loop ? &observed_record->failures() : stack ? &observed->failures() : nullptr;
   fsd::app::StackView stack_view;
   if (the_stack) {
-    stack_view.trace = record ? &observed_record->trace() : &observed->trace();
+    stack_view.trace = car_loop ? &observed_record->trace() : &observed->trace();
     stack_view.truth = fsd::sim::world_cones(scenario->track);
     fsd::app::score_stack_map(*the_stack, stack_view);
     stack_view.modules_text = "stack modules:\n" + fsd::app::stack_modules_text(*the_stack, failures);
@@ -306,17 +341,18 @@ int main(int argc, char** argv) {
                 fsd::app::SlamErrors::percentile(s.all_pose_errors(), 0.95), s.map_at_freeze.mapped,
                 s.map_at_freeze.duplicates, s.map_at_freeze.missed, s.map_at_freeze.false_cones);
   }
-  if (record) {
+  if (car_loop) {
     const auto& l = recorder->loop();
-    std::printf("stack (recorded through CAN): phase %s, fault %s (%s), %d laps counted, centerline %zu points, "
+    std::printf("stack (through the car's CAN loop): phase %s, fault %s (%s), %d laps counted, centerline %zu points, "
                 "MPC failures %d\n",
                 std::string(fsd::mission::to_string(l.last().phase)).c_str(),
                 std::string(fsd::mission::to_string(l.last().fault)).c_str(), l.last().reason, l.last().laps,
                 l.stack().centerline().size(), l.stack().mpc_failures());
     if (const auto st = recorder->finish(); !st.ok()) return bad_input("--record: " + st.to_string());
-    std::printf("record: %s (%lld ticks, %zu cone frames; rx %s)\n", record_dir.c_str(),
-                static_cast<long long>(recorder->meta().ticks), recorder->cone_frames(),
-                l.counts().summary().c_str());
+    if (record)
+      std::printf("record: %s (%lld ticks, %zu cone frames%s; rx %s)\n", record_dir.c_str(),
+                  static_cast<long long>(recorder->meta().ticks), recorder->cone_frames(),
+                  camera ? ", rendered frames in cameras/" : "", l.counts().summary().c_str());
   } else if (stack) {
     const auto& st = *stack_driver;
     std::printf("stack: phase %s, fault %s (%s), %d laps counted, centerline %zu points, MPC failures %d\n",
@@ -339,7 +375,12 @@ int main(int argc, char** argv) {
                 "%d failures, %d of %zu QPs stopped at the iteration limit\n",
                 c.median_ms(), c.max_ms(), c.failures, c.max_iteration_solves, c.solve_ms.size());
   }
-  if (camera) {
+  if (camera && stack) {
+    const auto& n = recorder->cameras()->counts();
+    std::printf("perception (the car's 2 mono cameras, colour detector + ConeFitter): %ld images, %ld cone frames, "
+                "%ld detections, %ld failed fits, %ld cones, processing max %.1f ms\n",
+                n.frames, n.cone_frames, n.detections, n.failed_fits, n.cones, n.max_processing_ms);
+  } else if (camera) {
     const auto& c = seeing.stats();
     std::printf("perception (2 rendered cameras, %s + ConeFitter): %ld frames, recall %.1f %%, "
                 "position error median %.2f m p95 %.2f m, %ld false, %ld colour errors, frame median %.1f ms\n",

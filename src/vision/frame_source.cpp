@@ -292,6 +292,14 @@ Expected<ImageDirectoryWriter> ImageDirectoryWriter::create(const fs::path& dir)
   return ImageDirectoryWriter(dir);
 }
 
+double ImageDirectoryWriter::stored_timestamp(double timestamp_s) {
+  char text[64];
+  const int n = std::snprintf(text, sizeof text, "%.9f", timestamp_s);
+  double back = timestamp_s;
+  std::from_chars(text, text + n, back);  // as the reader parses timestamps.csv
+  return back;
+}
+
 Status ImageDirectoryWriter::write(const cv::Mat& image, double timestamp_s) {
   if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3))
     return Status(StatusCode::invalid_argument, "ImageDirectoryWriter: need an 8-bit grey or BGR image");
@@ -314,20 +322,34 @@ Status ImageDirectoryWriter::write(const cv::Mat& image, double timestamp_s) {
 // ---------------------------------------------------------------------------------------
 // MemoryFrameSource
 
-MemoryFrameSource::MemoryFrameSource(std::vector<Frame> frames) : frames_(std::move(frames)) {
-  for (std::size_t i = 0; i < frames_.size(); ++i) {
-    frames_[i].sequence = i;
-    if (!std::isfinite(frames_[i].timestamp_s) || (i > 0 && !(frames_[i].timestamp_s > frames_[i - 1].timestamp_s))) {
-      status_ = Status(StatusCode::out_of_order, "memory frame " + std::to_string(i) + ": time stamp not after the previous");
-      return;
-    }
+MemoryFrameSource::MemoryFrameSource(std::vector<Frame> frames) {
+  for (Frame& f : frames)
+    if (!push(std::move(f)).ok()) return;
+  closed_ = true;
+}
+
+Status MemoryFrameSource::push(Frame frame) {
+  if (!status_.ok()) return status_;
+  if (closed_) return Status(StatusCode::invalid_argument, "memory frames: push after close()");
+  if (!std::isfinite(frame.timestamp_s) || (pushed_ > 0 && !(frame.timestamp_s > last_t_))) {
+    status_ = Status(StatusCode::out_of_order,
+                     "memory frame " + std::to_string(pushed_) + ": time stamp not after the previous");
+    return status_;
   }
+  last_t_ = frame.timestamp_s;
+  frame.sequence = pushed_++;
+  frames_.push_back(std::move(frame));
+  return Status::ok_status();
 }
 
 Status MemoryFrameSource::next(Frame& frame) {
   if (!status_.ok()) return status_;
-  if (index_ >= frames_.size()) return end_of_stream_status(describe());
-  frame = frames_[index_++];
+  if (frames_.empty()) {
+    if (closed_) return end_of_stream_status(describe());
+    return Status(StatusCode::unavailable, "memory frames: no frame pushed yet (ask frame_ready() first)");
+  }
+  frame = std::move(frames_.front());
+  frames_.pop_front();
   return Status::ok_status();
 }
 

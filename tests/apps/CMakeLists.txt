@@ -54,6 +54,14 @@ if(TARGET fsd_car_camera AND TARGET fsd-car)
   add_dependencies(car_camera_test fsd-car)
   fsd_warnings(car_camera_test PRIVATE)
   gtest_discover_tests(car_camera_test DISCOVERY_MODE PRE_TEST)
+  # Live (device) cameras: CarCameras over a LiveFrameSource, fsd-car --run with type: device.
+  add_executable(car_live_camera_test car_live_camera_test.cpp)
+  target_link_libraries(car_live_camera_test PRIVATE fsd_car_camera fsd_test_support GTest::gtest GTest::gtest_main)
+  target_compile_definitions(car_live_camera_test PRIVATE FSD_CAR_EXE="$<TARGET_FILE:fsd-car>"
+                             FSD_CAR_CAMERA_WORK="${CMAKE_CURRENT_BINARY_DIR}/car_live_camera")
+  add_dependencies(car_live_camera_test fsd-car)
+  fsd_warnings(car_live_camera_test PRIVATE)
+  gtest_discover_tests(car_live_camera_test DISCOVERY_MODE PRE_TEST)
 endif()
 if(TARGET fsd-car AND TARGET fsd-sim)
   # fsd-sim --driver stack --record, fsd-car --replay: the same commands.

@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -237,6 +238,76 @@ TEST(CarCameras, AFixedProcessingLatencyMakesArrivalsRepeatable) {
   EXPECT_FALSE(car::CarCameras::create(open_drive(dir), o));
 }
 
+std::vector<vision::Frame> read_all(const fs::path& dir) {
+  std::vector<vision::Frame> out;
+  auto src = vision::ImageDirectorySource::open(dir);
+  EXPECT_TRUE(src) << src.error().message();
+  if (!src) return out;
+  vision::Frame f;
+  while ((*src)->next(f).ok()) out.push_back(f);
+  return out;
+}
+
+TEST(CarCameras, PushedFramesWaitForTheOtherCameraOnlyWithinTheSyncWindow) {
+  // Sources fed while the loop runs (the simulator's renders, a live camera) are read only
+  // once frame_ready(); a group waits for a camera without a frame until the sync window
+  // of its earliest frame (5 ms) has passed, then goes without it.
+  const fs::path dir = fs::path(FSD_CAR_CAMERA_WORK) / "pushed";
+  render_drive(dir);
+  const auto left = read_all(dir / "left"), right = read_all(dir / "right");
+  ASSERT_EQ(left.size(), static_cast<std::size_t>(kFrames));
+  ASSERT_EQ(right.size(), static_cast<std::size_t>(kFrames));
+  std::vector<car::CarCamera> cams;
+  vision::MemoryFrameSource* src[2];
+  for (int k = 0; k < 2; ++k) {
+    auto m = std::make_unique<vision::MemoryFrameSource>();
+    src[k] = m.get();
+    cams.push_back({k == 0 ? "left" : "right", std::move(m), camera(k)});
+  }
+  car::CarPerceptionOptions o;
+  o.processing_latency_s = 0.03;
+  auto pushed = car::CarCameras::create(std::move(cams), o);
+  ASSERT_TRUE(pushed) << pushed.error().message();
+  auto ms = [](double t_s) { return static_cast<std::int64_t>(std::llround(t_s * 1e3)) * 1'000'000; };
+  std::vector<car::ConeFrameRecord> out;
+  ASSERT_TRUE(src[0]->push(left[0]).ok());
+  ASSERT_TRUE(pushed->poll(ms(10.004), out).ok());
+  EXPECT_EQ(pushed->counts().frames, 0) << "the group must wait for the right camera inside the sync window";
+  ASSERT_TRUE(src[1]->push(right[0]).ok());
+  ASSERT_TRUE(pushed->poll(ms(10.004), out).ok());
+  EXPECT_EQ(pushed->counts().frames, 2);
+  EXPECT_EQ(pushed->counts().cone_frames, 1);
+  EXPECT_TRUE(out.empty()) << "arrives at capture + 30 ms";
+  ASSERT_TRUE(pushed->poll(ms(10.030), out).ok());
+  ASSERT_EQ(out.size(), 1u);
+  // The same cones as the image directories give for that capture (same pixels, same pipeline).
+  auto recorded = car::CarCameras::create(open_drive(dir), o);
+  ASSERT_TRUE(recorded);
+  const auto reference = run_cameras(*recorded, 11.0);
+  ASSERT_EQ(reference.size(), static_cast<std::size_t>(kFrames));
+  ASSERT_EQ(out[0].cones.size(), reference[0].cones.size());
+  for (std::size_t i = 0; i < out[0].cones.size(); ++i) {
+    EXPECT_EQ(out[0].cones[i].position_m, reference[0].cones[i].position_m) << i;
+    EXPECT_EQ(out[0].cones[i].color, reference[0].cones[i].color) << i;
+  }
+  EXPECT_EQ(out[0].arrival_ns, reference[0].arrival_ns);
+  // Past the window the left frame goes alone; the late right frame is a group of its own.
+  ASSERT_TRUE(src[0]->push(left[1]).ok());
+  ASSERT_TRUE(pushed->poll(ms(10.056), out).ok());
+  EXPECT_EQ(pushed->counts().frames, 3);
+  EXPECT_EQ(pushed->counts().cone_frames, 2);
+  ASSERT_TRUE(src[1]->push(right[1]).ok());
+  ASSERT_TRUE(pushed->poll(ms(10.100), out).ok());
+  EXPECT_EQ(pushed->counts().frames, 4);
+  EXPECT_EQ(pushed->counts().cone_frames, 3);
+  EXPECT_EQ(out.size(), 3u);
+  EXPECT_FALSE(pushed->done()) << "open sources may still deliver";
+  src[0]->close();
+  src[1]->close();
+  ASSERT_TRUE(pushed->poll(ms(10.2), out).ok());
+  EXPECT_TRUE(pushed->done());
+}
+
 TEST(CarCameras, BadInputIsNamed) {
   const fs::path dir = fs::path(FSD_CAR_CAMERA_WORK) / "bad";
   render_drive(dir);
@@ -341,7 +412,8 @@ TEST(FsdCarRun, ImageDirectoryCamerasWriteTheTrueCones) {
   ASSERT_TRUE(states);
   EXPECT_GE(std::count(states->begin(), states->end(), '\n'), 40);
 
-  // A device camera is refused before anything is opened, naming the camera.
+  // A device camera beside the replayed log is refused before anything is opened, naming
+  // the camera (its steady-clock stamps are not the log's time; car_live_camera_test).
   std::ofstream dev(dir / "dev.yaml");
   dev << "can:\n  log: can.log\n  dbc: " << FSD_SOURCE_DIR << "/data/can/fsd.dbc\ncameras:\n"
       << "  - {name: front, source: {type: device, path: /dev/video0}}\n";
@@ -350,6 +422,8 @@ TEST(FsdCarRun, ImageDirectoryCamerasWriteTheTrueCones) {
                            (dir / "out2").string() + " > " + (dir / "stdout2.txt").string() + " 2>&1";
   EXPECT_EQ(WEXITSTATUS(std::system(cmd2.c_str())), 2);
   auto err = car::read_text_file(dir / "stdout2.txt");
-  EXPECT_NE(err->find("cameras[0] 'front': live device sources are not supported"), std::string::npos) << *err;
+  EXPECT_NE(err->find("cameras[0] 'front': a device camera stamps its frames with the host's steady clock"),
+            std::string::npos)
+      << *err;
 }
 #endif

@@ -12,7 +12,7 @@ execute_process(COMMAND ${SIM} --mission autocross --driver stack --seed 5 --rec
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "fsd-sim --record: exit ${rc}\n${o}\n${e}")
 endif()
-expect_contains("${o}" "stack (recorded through CAN): phase stopped, fault none")
+expect_contains("${o}" "stack (through the car's CAN loop): phase stopped, fault none")
 expect_contains("${o}" "record: ${WORK}/rec")
 foreach(f can.log cones.csv states.csv record.yaml fsd.dbc)
   if(NOT EXISTS ${WORK}/rec/${f})
@@ -72,6 +72,46 @@ file(REMOVE ${WORK}/bad/record.yaml)
 run(2 o e --replay ${WORK}/bad)
 expect_contains("${e}" "record.yaml")
 run(64 o e --replay ${WORK}/rec --frobnicate)
+
+# With the car's cameras (--perception camera): the stack's cones come from rendered
+# frames through the car's own pipeline; the record holds the frames (DIR/cameras/left,
+# right), and the replay makes the same cones from them (cones.csv byte for byte) and so
+# the same commands. Acceleration: a short run (quarter-size images keep the record small).
+execute_process(COMMAND ${SIM} --mission acceleration --perception camera --camera-scale 0.25 --record ${WORK}/rec_cam
+                        --out ${WORK}/sim_cam --quiet
+                RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "fsd-sim --perception camera --record: exit ${rc}\n${o}\n${e}")
+endif()
+expect_contains("${o}" "rendered frames in cameras/")
+expect_contains("${o}" "stopped inside the exit lane: yes")
+expect_contains("${o}" "perception (the car's 2 mono cameras")
+foreach(f cameras/left/timestamps.csv cameras/right/timestamps.csv cameras/left/frame_000010.png)
+  if(NOT EXISTS ${WORK}/rec_cam/${f})
+    message(FATAL_ERROR "fsd-sim --record with cameras did not write ${f}")
+  endif()
+endforeach()
+file(READ ${WORK}/rec_cam/record.yaml meta)
+expect_contains("${meta}" "camera_image_scale: 0.25")
+run(0 o e --replay ${WORK}/rec_cam --out ${WORK}/replay_cam)
+expect_contains("${o}" "from the recorded frames")
+message(STATUS "${o}")
+file(READ ${WORK}/rec_cam/cones.csv sim_cones)
+file(READ ${WORK}/replay_cam/cones.csv replay_cones)
+string(LENGTH "${sim_cones}" n)
+if(n LESS 5000 OR NOT sim_cones STREQUAL replay_cones)
+  message(FATAL_ERROR "the replay's cones differ from the simulator's (or there are hardly any: ${n} bytes)")
+endif()
+run(0 o e --compare-commands ${WORK}/rec_cam/fsd.dbc ${WORK}/rec_cam/can.log ${WORK}/replay_cam/can.log --tolerance 0)
+expect_contains("${o}" "commands match")
+message(STATUS "${o}")
+# A frame missing from the record: the replay names the image.
+file(COPY ${WORK}/rec_cam/ DESTINATION ${WORK}/bad_cam)
+file(REMOVE ${WORK}/bad_cam/cameras/right/frame_000003.png)
+run(2 o e --replay ${WORK}/bad_cam --out ${WORK}/replay_bad_cam)
+expect_contains("${e}" "camera 'right':")
+expect_contains("${e}" "frame_000003.png")
+file(REMOVE_RECURSE ${WORK}/rec_cam ${WORK}/bad_cam)  # ~70 MB of frames
 
 # --run on a candump log (the configuration's can.log, as fast as possible): the loop
 # ticks on the frames' stamps and logs rx + tx. Cameras are not wired into --run yet, so

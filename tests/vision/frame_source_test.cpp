@@ -329,6 +329,36 @@ TEST(MemoryFrameSource, HandsOutFramesInOrderAndChecksTimestamps) {
   EXPECT_EQ(bad.next(f).code(), StatusCode::out_of_order);
 }
 
+TEST(MemoryFrameSource, AnOpenSourceIsFedWhileItRunsAndEndsAtClose) {
+  MemoryFrameSource src;
+  Frame f;
+  EXPECT_FALSE(src.frame_ready());
+  EXPECT_EQ(src.next(f).code(), StatusCode::unavailable) << "empty and open: no frame yet, not the end";
+  Frame a;
+  a.image = indexed_frame(4);
+  a.timestamp_s = 1.0;
+  ASSERT_TRUE(src.push(a).ok());
+  EXPECT_TRUE(src.frame_ready());
+  ASSERT_TRUE(src.next(f).ok());
+  EXPECT_EQ(f.sequence, 0u);
+  EXPECT_EQ(cv::norm(f.image, indexed_frame(4), cv::NORM_INF), 0.0);
+  EXPECT_FALSE(src.frame_ready());
+  a.timestamp_s = 1.0;  // not after the previous: refused, and the source stays at the error
+  EXPECT_EQ(src.push(a).code(), StatusCode::out_of_order);
+  EXPECT_TRUE(src.frame_ready()) << "the error is ready to be read";
+  EXPECT_EQ(src.next(f).code(), StatusCode::out_of_order);
+  MemoryFrameSource ok;
+  a.timestamp_s = 2.0;
+  ASSERT_TRUE(ok.push(a).ok());
+  ok.close();
+  EXPECT_EQ(ok.push(a).code(), StatusCode::invalid_argument) << "push after close";
+  ASSERT_TRUE(ok.next(f).ok());
+  EXPECT_TRUE(ok.frame_ready());
+  EXPECT_TRUE(end_of_stream(ok.next(f)));
+  EXPECT_DOUBLE_EQ(ImageDirectoryWriter::stored_timestamp(10.0500000000000007), 10.05);
+  EXPECT_DOUBLE_EQ(ImageDirectoryWriter::stored_timestamp(1.23456789049), 1.23456789);
+}
+
 TEST(OpenFrameSource, DispatchesOnTheType) {
   FrameSourceConfig c;
   c.type = FrameSourceType::video;

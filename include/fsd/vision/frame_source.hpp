@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include <cstdint>
+#include <deque>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -39,6 +40,11 @@ class FrameSource {
   virtual Status next(Frame& frame) = 0;
   /// What the source reads, for messages ("video file drive.avi").
   virtual std::string describe() const = 0;
+  /// True when next() returns at once. Files and closed memory sources always are (next()
+  /// decodes or reports the end); a source fed while it runs (a live camera behind a
+  /// capture thread, a MemoryFrameSource still being pushed to) only once it holds a
+  /// frame not yet handed out. A loop that must not block asks before next().
+  virtual bool frame_ready() const { return true; }
 };
 
 // ---------------------------------------------------------------------------------------
@@ -163,6 +169,9 @@ class ImageDirectoryWriter {
   /// previous one; unavailable when the file cannot be written.
   Status write(const cv::Mat& image, double timestamp_s);
   std::size_t frames_written() const noexcept { return count_; }
+  /// The time stamp as timestamps.csv stores it (9 decimals), i.e. what a reader gets
+  /// back: a recorder that must repeat bit for bit uses this value itself.
+  static double stored_timestamp(double timestamp_s);
 
  private:
   explicit ImageDirectoryWriter(std::filesystem::path dir) : dir_(std::move(dir)) {}
@@ -172,19 +181,32 @@ class ImageDirectoryWriter {
 };
 
 /// Frames held in memory (tests, simulation): handed out in order, renumbered 0..n-1;
-/// time stamps must increase strictly (checked in the constructor -> status()). The
-/// frames handed out share their pixel buffers with the stored ones (cv::Mat semantics).
+/// time stamps must increase strictly (checked -> status(), which then sticks). Given at
+/// construction, the source is closed: after the last frame comes the end of stream.
+/// Default-constructed it is open: a simulation push()es frames as it renders them,
+/// frame_ready() says whether one is waiting, and close() ends the stream. A frame is
+/// released when handed out (a long simulation holds only the frames not yet read); the
+/// caller gets the pixel buffer it gave (cv::Mat semantics: clone a buffer you reuse).
 class MemoryFrameSource final : public FrameSource {
  public:
+  MemoryFrameSource() = default;
   explicit MemoryFrameSource(std::vector<Frame> frames);
   Status status() const { return status_; }
+  /// Appends a frame to an open source; out_of_order for a time stamp not after the
+  /// previous frame's (or not finite), invalid_argument after close().
+  Status push(Frame frame);
+  void close() noexcept { closed_ = true; }
+  /// unavailable when the source is open and has no frame waiting (ask frame_ready()).
   Status next(Frame& frame) override;
+  bool frame_ready() const override { return !status_.ok() || !frames_.empty() || closed_; }
   std::string describe() const override { return "memory frames"; }
 
  private:
-  std::vector<Frame> frames_;
-  std::size_t index_ = 0;
+  std::deque<Frame> frames_;  ///< pushed, not yet handed out
+  std::uint64_t pushed_ = 0;
+  double last_t_ = 0.0;
   Status status_;
+  bool closed_ = false;
 };
 
 // ---------------------------------------------------------------------------------------
