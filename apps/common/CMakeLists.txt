@@ -17,7 +17,9 @@ if(TARGET fsd_can AND TARGET fsd_mission AND TARGET fsd_estimation)
 endif()
 # The car's cameras: frame sources -> detector -> ConeFitter -> dedup -> cone frames.
 if(TARGET fsd_car_io AND TARGET fsd_vision AND TARGET fsd_perception)
-  add_library(fsd_car_camera STATIC car_camera.cpp)
-  target_link_libraries(fsd_car_camera PUBLIC fsd_car_io fsd::vision fsd::perception)
+  # perception_worker: CarCameras on its own thread (fsd-car --run with live cameras).
+  find_package(Threads REQUIRED)
+  add_library(fsd_car_camera STATIC car_camera.cpp perception_worker.cpp)
+  target_link_libraries(fsd_car_camera PUBLIC fsd_car_io fsd::vision fsd::perception Threads::Threads)
   fsd_warnings(fsd_car_camera PRIVATE)
 endif()

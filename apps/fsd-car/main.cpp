@@ -20,6 +20,7 @@
 #include "fsd/can/replay.hpp"
 #include "fsd/can/socketcan.hpp"
 #include "fsd/vision/live_frame_source.hpp"
+#include "perception_worker.hpp"
 
 namespace {
 
@@ -305,7 +306,9 @@ fsd::Expected<fsd::car::CarCameras> open_cameras(const fsd::car::FsdCarConfig& c
 /// (SocketCAN: the host's steady clock at receive; a candump replay: the log's time);
 /// before each tick the cameras' frames captured up to it are processed and the cone
 /// frames that have arrived handed to the loop (on this thread, car_camera.hpp; a device
-/// camera's grab() runs on its capture thread).
+/// camera's grab() runs on its capture thread). With a device camera the processing runs
+/// on a PerceptionWorker's thread instead (perception_worker.hpp) and each tick takes the
+/// cone frames it has finished, so a new frame does not make the tick late.
 int run(const std::string& config_file, const std::filesystem::path& out, double duration_s) {
   auto config = fsd::car::load_config(config_file);
   if (!config) return fail(config.error().message());
@@ -343,6 +346,11 @@ int run(const std::string& config_file, const std::filesystem::path& out, double
     if (!s) return fail("can.interface: " + s.error().message());
     bus = std::move(*s);
   }
+  // Live cameras: detect/fit/dedup (~28 ms for two 960x600 frames) on a worker's thread,
+  // not on the loop's (started at the bus's first frame, below); recorded cameras keep the
+  // deterministic poll on the loop's clock.
+  std::unique_ptr<fsd::car::PerceptionWorker> perception;
+  const std::size_t camera_count = cameras ? cameras->size() : 0;
   std::string cones_csv(fsd::car::cone_csv_header());
   std::vector<fsd::car::ConeFrameRecord> cone_frames;
   std::size_t cone_frames_in = 0;
@@ -357,11 +365,23 @@ int run(const std::string& config_file, const std::filesystem::path& out, double
     if (r == fsd::can::ReceiveStatus::closed) break;
     if (r == fsd::can::ReceiveStatus::error) return fail("can: " + bus->last_error().to_string());
     if (r == fsd::can::ReceiveStatus::timeout) continue;
-    if (next_tick < 0) next_tick = first_tick = (stamp / period + 1) * period;
+    if (next_tick < 0) {
+      next_tick = first_tick = (stamp / period + 1) * period;
+      // Only now: before the first tick the capture threads keep the newest frames only,
+      // as with the poll here, instead of the worker queueing cone frames of a silent bus.
+      if (cameras && !live_cameras.empty()) {
+        auto w = fsd::car::PerceptionWorker::start(std::move(*cameras));
+        cameras.reset();
+        if (!w) return fail(w.error().message());
+        perception = std::move(*w);
+      }
+    }
     while (stamp > next_tick) {  // the frames up to a tick are in: step
-      if (cameras) {
+      if (cameras || perception) {
         cone_frames.clear();
-        if (auto s = cameras->poll(next_tick, cone_frames); !s.ok()) return fail(s.message());
+        if (auto s = perception ? perception->take(cone_frames, next_tick) : cameras->poll(next_tick, cone_frames);
+            !s.ok())
+          return fail(s.message());
         for (auto& c : cone_frames) {
           fsd::car::append_cone_frame_csv(cone_frames_in++, c, cones_csv);
           loop->receive_cones(std::move(c));
@@ -386,12 +406,18 @@ int run(const std::string& config_file, const std::filesystem::path& out, double
       !write_file(out / "cones.csv", cones_csv))
     return fail("cannot write to " + out.string());
   std::printf("rx frames: %s\n", loop->counts().summary().c_str());
-  if (cameras) {
-    const auto& n = cameras->counts();
+  if (cameras || perception) {
+    const fsd::car::CarCameraCounts n = perception ? perception->counts().cameras : cameras->counts();
     std::printf("cameras: %zu, %ld images, %ld cone frames (%zu handed to the stack), %ld detections, %ld failed fits, "
                 "%ld cones; max %.1f ms per cone frame\n",
-                cameras->size(), n.frames, n.cone_frames, cone_frames_in, n.detections, n.failed_fits, n.cones,
+                camera_count, n.frames, n.cone_frames, cone_frames_in, n.detections, n.failed_fits, n.cones,
                 n.max_processing_ms);
+    if (perception) {
+      const auto w = perception->counts();
+      std::printf("perception thread: %ld polls, %ld cone frames made, at most %zu waiting for a tick; max %.1f ms "
+                  "per poll\n",
+                  w.polls, w.cone_frames, w.max_queue, w.max_poll_ms);
+    }
     for (const auto& l : live_cameras) {
       const auto k = l.source->counts();
       std::printf("camera '%s' (live): %llu frames captured, %llu taken by the loop, %llu dropped (a newer frame came "
@@ -399,7 +425,7 @@ int run(const std::string& config_file, const std::filesystem::path& out, double
                   l.name.c_str(), static_cast<unsigned long long>(k.captured),
                   static_cast<unsigned long long>(k.handed_out), static_cast<unsigned long long>(k.dropped));
     }
-    if (!cameras->done() && live_cameras.empty())
+    if (cameras && !cameras->done() && live_cameras.empty())
       std::printf("note: camera frames after the last tick were not used\n");
   }
   print_stack(loop->last());

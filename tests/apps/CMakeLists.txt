@@ -63,6 +63,14 @@ if(TARGET fsd_car_camera AND TARGET fsd-car)
   fsd_warnings(car_live_camera_test PRIVATE)
   gtest_discover_tests(car_live_camera_test DISCOVERY_MODE PRE_TEST)
 endif()
+if(TARGET fsd_car_camera)
+  # The cameras' perception on its own thread (fsd-car --run with live cameras): the same
+  # cone frames as the single-threaded CarCameras, errors, stopping.
+  add_executable(perception_worker_test perception_worker_test.cpp)
+  target_link_libraries(perception_worker_test PRIVATE fsd_car_camera fsd_test_support GTest::gtest GTest::gtest_main)
+  fsd_warnings(perception_worker_test PRIVATE)
+  gtest_discover_tests(perception_worker_test DISCOVERY_MODE PRE_TEST)
+endif()
 if(TARGET fsd-car AND TARGET fsd-sim)
   # fsd-sim --driver stack --record, fsd-car --replay: the same commands.
   add_test(NAME app.fsd_car_replay COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:fsd-sim> -DEXE=$<TARGET_FILE:fsd-car>

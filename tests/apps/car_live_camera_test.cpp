@@ -27,6 +27,7 @@
 #include "fsd/perception/reference_cameras.hpp"
 #include "fsd/vision/live_frame_source.hpp"
 #include "fsd/vision/synthetic_camera.hpp"
+#include "rendered_lane.hpp"
 
 namespace fs = std::filesystem;
 using namespace fsd;
@@ -39,25 +40,13 @@ constexpr int kFrames = 5;
 
 perception::PinholeCamera camera() { return perception::paper_near_camera(0.3, 0.5); }  // 960x600
 
-/// Blue/yellow lane cones ahead of a car driving along +x at 3 m/s, rendered per capture.
+/// The lane drive of rendered_lane.hpp, seen by camera().
 std::vector<vision::Frame> render_frames() {
-  vision::SyntheticCameraOptions so;
-  so.render_depth = false;
-  vision::SyntheticCamera cam(camera(), so);
-  EXPECT_TRUE(cam.status().ok()) << cam.status().message();
-  std::vector<vision::Frame> frames;
-  vision::SyntheticFrame f;
-  for (int i = 0; i < kFrames; ++i) {
-    const double car_x = 3.0 * kPeriod * i;
-    std::vector<vision::SceneCone> scene;
-    for (double x = 4.0; x <= 12.0; x += 2.0) {
-      scene.push_back({ConeColor::blue, Eigen::Vector3d(x - car_x, 1.6, 0.0)});
-      scene.push_back({ConeColor::yellow, Eigen::Vector3d(x - car_x, -1.6, 0.0)});
-    }
-    EXPECT_TRUE(cam.render(scene, f).ok());
-    frames.push_back({f.image.clone(), kT0 + kPeriod * i, static_cast<std::uint64_t>(i)});
-  }
-  return frames;
+  fsd::testing::LaneDrive d;
+  d.frames = kFrames;
+  d.t0_s = kT0;
+  d.period_s = kPeriod;
+  return fsd::testing::render_lane_drive(camera(), d);
 }
 
 /// A camera whose next() hands out its next frame (then the end) only when released.

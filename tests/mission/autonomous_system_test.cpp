@@ -28,6 +28,12 @@ TEST(AutonomousSystem, RejectsImpossibleOptionsWithTheReason) {
   ASSERT_FALSE(s);
   EXPECT_NE(s.error().message().find("speeds"), std::string::npos) << s.error().message();
   o = AutonomousSystemOptions{};
+  o.gnss_lost_slam_noise_scale = 0.5;
+  s = AutonomousSystem::create(o);
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message().find("gnss_lost_slam_noise_scale must be finite and >= 1"), std::string::npos)
+      << s.error().message();
+  o = AutonomousSystemOptions{};
   o.mpc.horizon = 1;
   s = AutonomousSystem::create(o);
   ASSERT_FALSE(s);

@@ -9,9 +9,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
+#include <span>
 #include <vector>
 
 #include "counted_step.hpp"
+#include "fsd/io/track_io.hpp"
 #include "fsd/mission/autonomous_system.hpp"
 #include "fsd/sim.hpp"
 #include "sanitizer_build.hpp"
@@ -69,6 +72,7 @@ void drive(const Track& track, sim::Discipline d, MissionKind kind, sim::RunOpti
   ASSERT_TRUE(sc) << sc.error().message();
   AutonomousSystemOptions o;
   o.mission = mission_spec(kind);
+  if (kind == MissionKind::trackdrive) o.mission.laps = opt.laps;
   o.vehicle = opt.vehicle;
   auto driver = app::StackDriver::create(o, opt.sensors);
   ASSERT_TRUE(driver) << driver.error().message();
@@ -255,6 +259,47 @@ TEST(StackMissions, InspectionSweepsSteeringSpinsAndFinishes) {
 }
 
 // Bad mission options are refused at create() with the reason.
+// Sensor faults in trackdrive on FSG19 (4 laps; lap 1 maps, laps 2-4 race on the frozen
+// map). GNSS outage 50-70 s (racing laps 3-4) and in the mapping lap (10-25 s), GSS
+// outage 50-70 s, ~14 % false-positive cones (1.5 per frame of ~11) and 30 % colour
+// confusion: every one finishes with no cone hit, the racing laps within 1.25 x the QSS
+// bound and lap 1 within 1.6 x. The GNSS outage in racing is what
+// AutonomousSystemOptions::gnss_lost_slam_noise_scale (10) is for: at 1 the pose drifted
+// 2-3 m and the car hit 9 cones (docs/missions.md). GNSS and GSS lost together is not met yet
+// (the EKF's speed drifts: the car leaves the track) and not asserted here.
+TEST(StackMissions, SensorFaultsFinishWithoutHittingCones) {
+  struct Case {
+    const char* name;
+    void (*apply)(sim::SensorSuiteOptions&);
+  };
+  const Case cases[] = {
+      {"GNSS outage 50-70 s (racing)", [](sim::SensorSuiteOptions& s) { s.gnss.schedule.outages.push_back({50.0, 70.0}); }},
+      {"GNSS outage 10-25 s (mapping)", [](sim::SensorSuiteOptions& s) { s.gnss.schedule.outages.push_back({10.0, 25.0}); }},
+      {"GSS outage 50-70 s", [](sim::SensorSuiteOptions& s) { s.gss.schedule.outages.push_back({50.0, 70.0}); }},
+      {"1.5 false positives per frame", [](sim::SensorSuiteOptions& s) { s.cones.false_positive_mean_per_frame = 1.5; }},
+      {"30 % colour confusion", [](sim::SensorSuiteOptions& s) { s.cones.color_confusion_probability = 0.3; }},
+  };
+  const Track fsg = *io::builtin_track("FSG19");
+  // Under the sanitizer only the first (the same code paths; figures: the release suite).
+  const int n = fsd::testing::full_or_sanitized(static_cast<int>(std::size(cases)), 1);
+  for (const Case& c : std::span(cases, static_cast<std::size_t>(n))) {
+    SCOPED_TRACE(c.name);
+    std::printf("  %s:\n", c.name);
+    sim::RunOptions opt;
+    opt.laps = 4;
+    c.apply(opt.sensors);
+    drive(fsg, sim::Discipline::trackdrive, MissionKind::trackdrive, opt, [&](const MissionRun& r) {
+      EXPECT_TRUE(r.run.finished) << r.run.dnf_reason;
+      EXPECT_EQ(r.run.doo_total, 0);
+      EXPECT_EQ(r.run.off_course_total, 0);
+      ASSERT_EQ(r.run.laps.size(), 4u);
+      EXPECT_LE(r.run.laps[0].ratio, 1.6);
+      for (std::size_t i = 1; i < r.run.laps.size(); ++i) EXPECT_LE(r.run.laps[i].ratio, 1.25) << "lap " << i + 1;
+      EXPECT_EQ(r.last.fault, StackFault::none);
+    });
+  }
+}
+
 TEST(StackMissions, ImpossibleMissionOptionsAreRefusedWithTheReason) {
   AutonomousSystemOptions o;
   o.mission = mission_spec(MissionKind::skidpad);

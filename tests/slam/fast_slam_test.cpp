@@ -66,6 +66,35 @@ TEST(FastSlam, EmptyMapAndEmptyObservations) {
   EXPECT_NEAR(e.pose.yaw, 0.3, 1e-12);
 }
 
+TEST(FastSlam, MotionNoiseScaleWidensTheSpreadByExactlyThatFactor) {
+  // Same seed, same draws: every particle's offset from the noiseless motion is k times
+  // as large, so the pose covariance grows by k^2 (the mean's offset by k).
+  auto spread = [](double k, double* mean_dx) {
+    FastSlamOptions o = quiet(50);
+    o.position_noise_m_per_sqrt_s = 0.01;
+    o.yaw_noise_rad_per_sqrt_s = 0.003;
+    FastSlam f(o);
+    EXPECT_TRUE(f.reset({0, 0, 0}).ok());
+    f.set_motion_noise_scale(k);
+    EXPECT_EQ(f.predict(1.0, 2.0, 0.0, 0.0), fsd::StatusCode::ok);
+    const auto e = f.mean_pose();
+    *mean_dx = e.pose.x - 2.0;
+    return e.covariance;
+  };
+  double m1 = 0, m10 = 0, m_bad = 0;
+  const Eigen::Matrix3d c1 = spread(1.0, &m1), c10 = spread(10.0, &m10);
+  ASSERT_GT(c1(0, 0), 0.0);
+  EXPECT_NEAR(c10(0, 0) / c1(0, 0), 100.0, 1e-6);
+  EXPECT_NEAR(c10(2, 2) / c1(2, 2), 100.0, 1e-6);
+  EXPECT_NEAR(m10, 10.0 * m1, 1e-9);
+  // Below 1 (and NaN) is 1: never narrower than the tuned noise.
+  const Eigen::Matrix3d c_bad = spread(std::nan(""), &m_bad);
+  EXPECT_NEAR(c_bad(0, 0), c1(0, 0), 1e-15);
+  FastSlam f(quiet(5));
+  f.set_motion_noise_scale(0.2);
+  EXPECT_EQ(f.motion_noise_scale(), 1.0);
+}
+
 TEST(FastSlam, ObservationTenSigmaFromEveryConeIsANewCone) {
   FastSlam f(quiet());
   ASSERT_TRUE(f.reset({}).ok());

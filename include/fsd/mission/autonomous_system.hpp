@@ -127,12 +127,19 @@ struct AutonomousSystemOptions {
   double stop_decel_mps2 = 6.0;
   // Degraded sensors (no GNSS pose / no GSS sample for these times): the stack slows
   // down instead of stopping (a straight-line stop from racing speed leaves the track).
-  // Without GNSS weights SLAM localises on the map alone; at racing speed that knocked
-  // 17 cones on FSG19 (20 s outage), and with the GSS lost as well the EKF's speed
-  // drifted and the car left the track (docs/missions.md).
+  // Racing laps localise on the frozen map, GNSS or not, so a GNSS loss alone slows the
+  // mapping lap only: the sudden limit of 10 m/s from 24 m/s in racing braked the car off
+  // the line (FSG19, 20 s outage: off course), while racing on at full speed finished with
+  // 0 DOO. With the GSS lost as well the EKF's speed drifts (docs/missions.md).
   double gnss_lost_after_s = 0.5;
   double gss_lost_after_s = 0.3;
-  double gnss_lost_speed_mps = 10.0;  ///< speed limit while the GNSS pose is missing
+  double gnss_lost_speed_mps = 10.0;  ///< speed limit in the mapping lap while the GNSS pose is missing
+  /// Racing without the GNSS pose: FastSLAM's motion noise times this
+  /// (FastSlam::set_motion_noise_scale), so the cones alone can pull the pose back (FSG19,
+  /// 20 s outage at racing speed: 2-3 m of drift and 9 cones hit at 1, <= 0.12 m and none
+  /// at 10). Only then: with the GNSS, 10 made localisation on comp_2021's map (64
+  /// duplicate cones) jump, and the car stopped in lap 6.
+  double gnss_lost_slam_noise_scale = 10.0;
   double both_lost_speed_mps = 5.0;   ///< while GNSS and GSS are both missing
   double path_timeout_s = 2.0;
   double lap_min_distance_m = 50.0;  ///< a start-line crossing counts after this much driving
@@ -190,6 +197,8 @@ struct AutonomousSystemOptions {
         !pos(lap_min_distance_m) || !pos(gnss_lost_after_s) || !pos(gss_lost_after_s) ||
         !pos(gnss_lost_speed_mps) || !pos(both_lost_speed_mps) || !pos(inspection_sweep_period_s) || !pos(start_average_s))
       return fail("periods, speeds, accelerations and distances must be finite and > 0");
+    if (!(std::isfinite(gnss_lost_slam_noise_scale) && gnss_lost_slam_noise_scale >= 1.0))
+      return fail("gnss_lost_slam_noise_scale must be finite and >= 1");
     if (max_cones < 16 || max_cones > 100000) return fail("max_cones must be in [16, 100000]");
     return true;
   }
@@ -278,11 +287,16 @@ class AutonomousSystem {
       else follow_mission(in.t_s, e, as.standstill);
       const bool gnss_lost = in.t_s - last_gnss_t_ > o_.gnss_lost_after_s;
       const bool gss_lost = in.t_s - last_gss_t_ > o_.gss_lost_after_s;
-      degraded_limit_ = gnss_lost && gss_lost ? o_.both_lost_speed_mps
-                        : gnss_lost           ? o_.gnss_lost_speed_mps
-                                              : kNoLimit;
-      if (fault_ == StackFault::none && (phase_ == StackPhase::mapping || phase_ == StackPhase::racing)) {
-        if (gnss_lost) reason_ = gss_lost ? "GNSS and GSS lost: slowed down" : "GNSS lost: slowed down";
+      const bool mapping = phase_ == StackPhase::mapping;
+      slam_->set_motion_noise_scale(gnss_lost && phase_ == StackPhase::racing ? o_.gnss_lost_slam_noise_scale : 1.0);
+      degraded_limit_ = gnss_lost && gss_lost  ? o_.both_lost_speed_mps
+                        : gnss_lost && mapping ? o_.gnss_lost_speed_mps
+                                               : kNoLimit;
+      if (fault_ == StackFault::none && (mapping || phase_ == StackPhase::racing)) {
+        if (gnss_lost)
+          reason_ = gss_lost  ? "GNSS and GSS lost: slowed down"
+                    : mapping ? "GNSS lost: slowed down"
+                              : "GNSS lost: localising on the map";
         else if (reason_is_degraded()) reason_ = phase_ == StackPhase::racing ? racing_reason() : "mapping lap";
       }
     }
@@ -813,6 +827,7 @@ class AutonomousSystem {
   double last_gnss_t_ = -1e9, last_gss_t_ = -1e9, degraded_limit_ = kNoLimit, mpc_limit_ = kNoLimit;
   bool reason_is_degraded() const noexcept {
     return std::string_view(reason_) == "GNSS lost: slowed down" ||
+           std::string_view(reason_) == "GNSS lost: localising on the map" ||
            std::string_view(reason_) == "GNSS and GSS lost: slowed down";
   }
 };

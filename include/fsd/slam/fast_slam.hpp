@@ -228,6 +228,14 @@ class BasicFastSlam {
     bad_updates_ = 0;
   }
 
+  /// Multiplies the four prediction noise densities from now on (>= 1; NaN and values
+  /// below 1 give 1). For localisation on a frozen map that lost its GNSS weights: the
+  /// map does not drift with the particles, and a narrow spread cannot follow the
+  /// estimator's velocity error (FSG19 racing laps, 20 s GNSS outage: 2-3 m of drift at
+  /// 1x, <= 0.12 m at 10x; docs/slam.md). While mapping keep 1: the map drifts with it.
+  void set_motion_noise_scale(double k) noexcept { noise_scale_ = k >= 1.0 ? k : 1.0; }
+  double motion_noise_scale() const noexcept { return noise_scale_; }
+
   /// Integrates the estimator's vehicle-frame velocities over dt with noise.
   StatusCode predict(double dt_s, double vx_mps, double vy_mps, double yaw_rate_radps) noexcept {
     if (!(std::isfinite(dt_s) && dt_s >= 0.0 && dt_s < 10.0) || !std::isfinite(vx_mps) || !std::isfinite(vy_mps) ||
@@ -235,9 +243,11 @@ class BasicFastSlam {
       return StatusCode::invalid_argument;
     if (dt_s == 0.0) return StatusCode::ok;
     const double sq = std::sqrt(dt_s);
+    const double k = noise_scale_;
     const double speed = std::hypot(vx_mps, vy_mps);
-    const double sp = (o_.position_noise_m_per_sqrt_s + o_.position_noise_per_speed_per_sqrt_s * speed) * sq;
-    const double sy = (o_.yaw_noise_rad_per_sqrt_s + o_.yaw_noise_per_yaw_rate_per_sqrt_s * std::abs(yaw_rate_radps)) * sq;
+    const double sp = (o_.position_noise_m_per_sqrt_s + o_.position_noise_per_speed_per_sqrt_s * speed) * sq * k;
+    const double sy =
+        (o_.yaw_noise_rad_per_sqrt_s + o_.yaw_noise_per_yaw_rate_per_sqrt_s * std::abs(yaw_rate_radps)) * sq * k;
     const double sw = o_.lane_width_noise_m_per_sqrt_s * sq;
     for (auto& p : particles_) {
       // Constant twist over dt (midpoint heading), then the sampled noise.
@@ -843,6 +853,7 @@ class BasicFastSlam {
   Map map_;
   SlamRandom rng_;
   SlamMode mode_ = SlamMode::mapping;
+  double noise_scale_ = 1.0;  ///< set_motion_noise_scale()
   SkidpadGeometry skidpad_{};
   std::vector<Particle> particles_, next_;
   std::vector<double> log_w_, w_;
