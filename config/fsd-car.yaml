@@ -367,6 +367,8 @@ estimation:
   wheelbase_m: 1.53
   # time constant pulling vy, r onto the kinematic values [s]; default 0.05
   kinematic_relaxation_s: 0.05
+  # the kinematic fallback predicts only below this speed [m/s]; default 10.0
+  kinematic_max_speed_mps: 10.0
   # heading std at a GNSS initialisation [rad]; default 3.0
   init_yaw_std_rad: 3.0
   # vx, vy std at a GNSS initialisation [m/s]; default 2.0

@@ -474,6 +474,7 @@ void describe(Builder& b, estimation::VehicleEkfOptions& o) {
   FSD_OPT(b, o, lr_m, "CG to rear axle for the kinematic fallback [m] (must equal vehicle.lr_m)");
   FSD_OPT(b, o, wheelbase_m, "wheelbase for the kinematic fallback [m] (must equal vehicle.lf_m + lr_m)");
   FSD_OPT(b, o, kinematic_relaxation_s, "time constant pulling vy, r onto the kinematic values [s]");
+  FSD_OPT(b, o, kinematic_max_speed_mps, "the kinematic fallback predicts only below this speed [m/s]");
   FSD_OPT(b, o, init_yaw_std_rad, "heading std at a GNSS initialisation [rad]");
   FSD_OPT(b, o, init_speed_std_mps, "vx, vy std at a GNSS initialisation [m/s]");
   FSD_OPT(b, o, init_yaw_rate_std_radps, "yaw-rate std at initialisation [rad/s]");

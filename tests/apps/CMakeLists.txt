@@ -45,31 +45,30 @@ if(TARGET fsd_car_io)
   fsd_warnings(car_can_io_test PRIVATE)
   gtest_discover_tests(car_can_io_test DISCOVERY_MODE PRE_TEST)
 endif()
+# A gtest of the car's camera code (tests/apps/NAME.cpp); CAR_WORK given: the test also
+# runs fsd-car, in that work directory.
+function(fsd_car_camera_gtest name)
+  cmake_parse_arguments(ARG "" "CAR_WORK" "" ${ARGN})
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE fsd_car_camera fsd_test_support GTest::gtest GTest::gtest_main)
+  if(ARG_CAR_WORK)
+    target_compile_definitions(${name} PRIVATE FSD_CAR_EXE="$<TARGET_FILE:fsd-car>"
+                               FSD_CAR_CAMERA_WORK="${CMAKE_CURRENT_BINARY_DIR}/${ARG_CAR_WORK}")
+    add_dependencies(${name} fsd-car)
+  endif()
+  fsd_warnings(${name} PRIVATE)
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST)
+endfunction()
 if(TARGET fsd_car_camera AND TARGET fsd-car)
   # The car's cameras: rendered image directories through CarCameras and fsd-car --run.
-  add_executable(car_camera_test car_camera_test.cpp)
-  target_link_libraries(car_camera_test PRIVATE fsd_car_camera fsd_test_support GTest::gtest GTest::gtest_main)
-  target_compile_definitions(car_camera_test PRIVATE FSD_CAR_EXE="$<TARGET_FILE:fsd-car>"
-                             FSD_CAR_CAMERA_WORK="${CMAKE_CURRENT_BINARY_DIR}/car_camera")
-  add_dependencies(car_camera_test fsd-car)
-  fsd_warnings(car_camera_test PRIVATE)
-  gtest_discover_tests(car_camera_test DISCOVERY_MODE PRE_TEST)
+  fsd_car_camera_gtest(car_camera_test CAR_WORK car_camera)
   # Live (device) cameras: CarCameras over a LiveFrameSource, fsd-car --run with type: device.
-  add_executable(car_live_camera_test car_live_camera_test.cpp)
-  target_link_libraries(car_live_camera_test PRIVATE fsd_car_camera fsd_test_support GTest::gtest GTest::gtest_main)
-  target_compile_definitions(car_live_camera_test PRIVATE FSD_CAR_EXE="$<TARGET_FILE:fsd-car>"
-                             FSD_CAR_CAMERA_WORK="${CMAKE_CURRENT_BINARY_DIR}/car_live_camera")
-  add_dependencies(car_live_camera_test fsd-car)
-  fsd_warnings(car_live_camera_test PRIVATE)
-  gtest_discover_tests(car_live_camera_test DISCOVERY_MODE PRE_TEST)
+  fsd_car_camera_gtest(car_live_camera_test CAR_WORK car_live_camera)
 endif()
 if(TARGET fsd_car_camera)
   # The cameras' perception on its own thread (fsd-car --run with live cameras): the same
   # cone frames as the single-threaded CarCameras, errors, stopping.
-  add_executable(perception_worker_test perception_worker_test.cpp)
-  target_link_libraries(perception_worker_test PRIVATE fsd_car_camera fsd_test_support GTest::gtest GTest::gtest_main)
-  fsd_warnings(perception_worker_test PRIVATE)
-  gtest_discover_tests(perception_worker_test DISCOVERY_MODE PRE_TEST)
+  fsd_car_camera_gtest(perception_worker_test)
 endif()
 if(TARGET fsd-car AND TARGET fsd-sim)
   # fsd-sim --driver stack --record, fsd-car --replay: the same commands.

@@ -88,6 +88,7 @@ TEST(EstimationVehicleEkf, OptionsValidation) {
   bad([](auto& o) { o.rigid_body_noise.accel_m2ps5 = -1.0; }, "process noise");
   bad([](auto& o) { o.lr_m = 2.0; }, "lr_m");
   bad([](auto& o) { o.max_predict_step_s = 0.1; }, "max_predict_step_s");
+  bad([](auto& o) { o.kinematic_max_speed_mps = kNaN; }, "kinematic_max_speed_mps");
   bad([](auto& o) { o.init_speed_std_mps = 0.0; }, "init_");
   EXPECT_TRUE(fe::VehicleEkf::create(fe::VehicleEkfOptions{}).has_value());
 }
@@ -342,6 +343,43 @@ TEST(EstimationVehicleEkf, StuckGssIsDetectedAndGssDropped) {
   EXPECT_LT(std::abs(truth_dv), 2.5);
   EXPECT_GT(ekf.health(SensorId::gss)->rejected_unhealthy, 10u);
   EXPECT_EQ(ekf.mode(), fe::FallbackMode::gss_lost);
+}
+
+// GNSS and GSS lost on a gentle curve (steering 0.02 rad) with IMU and steering only:
+// a_x = 0, a_y = v r, yaw rate r = slip_factor v tan(d) / L, vy = 0 (what the rigid
+// body integrates exactly). Returns the largest |vx error| over 2 s.
+double vx_error_on_curve(const fe::VehicleEkfOptions& o, double v, double slip_factor, bool* kinematic) {
+  const double steer = 0.02, r = slip_factor * v * std::tan(steer) / o.wheelbase_m;
+  fe::VehicleEkf ekf(o);
+  EXPECT_TRUE(ekf.initialize({0.0, 0.0, 0.0}, 0.0, v).ok());
+  *kinematic = false;
+  double worst = 0.0;
+  for (int k = 1; k <= 400; ++k) {  // 200 Hz
+    const double t = 0.005 * k;
+    (void)ekf.process(fe::ImuAccelSample{t, Eigen::Vector2d(0.0, v * r), Eigen::Matrix2d::Identity() * 0.01});
+    (void)ekf.process(fe::ImuYawRateSample{t, r, 0.005 * 0.005});
+    (void)ekf.process(fe::SteeringSample{t, steer});
+    *kinematic = *kinematic || ekf.estimate().kinematic_model;
+    worst = std::max(worst, std::abs(ekf.estimate().vx_mps() - v));
+  }
+  EXPECT_EQ(ekf.mode(), fe::FallbackMode::gnss_and_gss_lost);
+  return worst;
+}
+
+// The kinematic fallback ties r to vx tan(d) / L, true for rolling tyres, not for
+// slipping ones at speed: in the stack (FSG19, both lost at 24 m/s, hard braking) it
+// drove vx to hundreds of m/s within 1 s. Above kinematic_max_speed_mps the rigid
+// body integrates the IMU instead.
+TEST(EstimationVehicleEkf, KinematicFallbackOnlyBelowItsSpeed) {
+  fe::VehicleEkfOptions o;
+  bool kinematic = true;
+  EXPECT_LT(vx_error_on_curve(o, 24.0, 0.8, &kinematic), 0.01);  // 20 % less yaw than the bicycle
+  EXPECT_FALSE(kinematic);
+  (void)vx_error_on_curve(o, 5.0, 1.0, &kinematic);
+  EXPECT_TRUE(kinematic);
+  o.kinematic_max_speed_mps = 1e9;  // the model's bias at speed
+  EXPECT_GT(vx_error_on_curve(o, 24.0, 0.8, &kinematic), 0.03);
+  EXPECT_TRUE(kinematic);
 }
 
 TEST(EstimationVehicleEkf, HotPathAllocatesNothing) {

@@ -271,6 +271,7 @@ TEST(StackMissions, SensorFaultsFinishWithoutHittingCones) {
   struct Case {
     const char* name;
     void (*apply)(sim::SensorSuiteOptions&);
+    std::size_t slowed_lap = 0;  ///< 1-based lap the stack slows down in (0: none)
   };
   const Case cases[] = {
       {"GNSS outage 50-70 s (racing)", [](sim::SensorSuiteOptions& s) { s.gnss.schedule.outages.push_back({50.0, 70.0}); }},
@@ -278,6 +279,19 @@ TEST(StackMissions, SensorFaultsFinishWithoutHittingCones) {
       {"GSS outage 50-70 s", [](sim::SensorSuiteOptions& s) { s.gss.schedule.outages.push_back({50.0, 70.0}); }},
       {"1.5 false positives per frame", [](sim::SensorSuiteOptions& s) { s.cones.false_positive_mean_per_frame = 1.5; }},
       {"30 % colour confusion", [](sim::SensorSuiteOptions& s) { s.cones.color_confusion_probability = 0.3; }},
+      // GNSS and GSS gone: 5 m/s, reached at degraded_decel_mps2, until they return.
+      {"GNSS + GSS outage 50-70 s (racing)",
+       [](sim::SensorSuiteOptions& s) {
+         s.gnss.schedule.outages.push_back({50.0, 70.0});
+         s.gss.schedule.outages.push_back({50.0, 70.0});
+       },
+       3},
+      {"GNSS + GSS outage 10-25 s (mapping)",
+       [](sim::SensorSuiteOptions& s) {
+         s.gnss.schedule.outages.push_back({10.0, 25.0});
+         s.gss.schedule.outages.push_back({10.0, 25.0});
+       },
+       1},
   };
   const Track fsg = *io::builtin_track("FSG19");
   // Under the sanitizer only the first (the same code paths; figures: the release suite).
@@ -293,8 +307,15 @@ TEST(StackMissions, SensorFaultsFinishWithoutHittingCones) {
       EXPECT_EQ(r.run.doo_total, 0);
       EXPECT_EQ(r.run.off_course_total, 0);
       ASSERT_EQ(r.run.laps.size(), 4u);
-      EXPECT_LE(r.run.laps[0].ratio, 1.6);
-      for (std::size_t i = 1; i < r.run.laps.size(); ++i) EXPECT_LE(r.run.laps[i].ratio, 1.25) << "lap " << i + 1;
+      for (std::size_t i = 0; i < r.run.laps.size(); ++i) {
+        const double ratio = r.run.laps[i].ratio;
+        if (i + 1 == c.slowed_lap) {
+          EXPECT_GT(ratio, i == 0 ? 1.6 : 1.25) << "lap " << i + 1 << " should be slowed down";
+          EXPECT_LE(ratio, 2.0) << "lap " << i + 1;
+        } else {
+          EXPECT_LE(ratio, i == 0 ? 1.6 : 1.25) << "lap " << i + 1;
+        }
+      }
       EXPECT_EQ(r.last.fault, StackFault::none);
     });
   }

@@ -342,7 +342,8 @@ class VehicleEkf {
     return t - c.health[index(id)].last_accepted_t_s <= options_.timeout_s[index(id)];
   }
   bool use_kinematic(const Core& c, double t) const noexcept {
-    return c.mode == FallbackMode::gnss_and_gss_lost && available(c, SensorId::steering, t);
+    return c.mode == FallbackMode::gnss_and_gss_lost && available(c, SensorId::steering, t) &&
+           std::abs(c.ekf.x()[kRbVx]) < options_.kinematic_max_speed_mps;
   }
   void update_mode(Core& c, double t) const noexcept {
     for (int i = 0; i < kSensorCount; ++i)

@@ -66,6 +66,11 @@ struct VehicleEkfOptions {
   double lr_m = 0.73;               ///< CG (vehicle origin) to rear axle, kinematic fallback
   double wheelbase_m = 1.53;        ///< wheelbase, kinematic fallback
   double kinematic_relaxation_s = 0.05;  ///< time constant pulling vy, r onto the kinematic values
+  /// The kinematic fallback predicts only below this speed. Above it the tyres slip,
+  /// the yaw rate is no longer vx tan(d) / L, and fusing the IMU yaw rate through that
+  /// model drives vx away (at 24 m/s it reached hundreds of m/s within 1 s); the
+  /// rigid body then integrates the IMU until the car is slow again.
+  double kinematic_max_speed_mps = 10.0;
 
   double init_yaw_std_rad = 3.0;          ///< heading std at a GNSS initialisation (unknown)
   double init_speed_std_mps = 2.0;        ///< vx, vy std at a GNSS initialisation
@@ -104,6 +109,7 @@ struct VehicleEkfOptions {
     if (!pos(lr_m) || !pos(wheelbase_m) || lr_m >= wheelbase_m)
       return fail("need 0 < lr_m < wheelbase_m");
     if (!pos(kinematic_relaxation_s)) return fail("kinematic_relaxation_s must be finite and > 0");
+    if (!pos(kinematic_max_speed_mps)) return fail("kinematic_max_speed_mps must be finite and > 0");
     if (max_predict_step_s > kinematic_relaxation_s)
       return fail("max_predict_step_s must be <= kinematic_relaxation_s (stable fallback model)");
     if (!pos(init_yaw_std_rad) || !pos(init_speed_std_mps) || !pos(init_yaw_rate_std_radps) ||

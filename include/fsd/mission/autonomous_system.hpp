@@ -141,6 +141,12 @@ struct AutonomousSystemOptions {
   /// duplicate cones) jump, and the car stopped in lap 6.
   double gnss_lost_slam_noise_scale = 10.0;
   double both_lost_speed_mps = 5.0;   ///< while GNSS and GSS are both missing
+  /// The both-lost limit is approached at this deceleration, from the speed the car
+  /// had when the sensors went: a step from 24 to 5 m/s made the MPC brake at the
+  /// friction limit, the tyres slid and (no GSS) the speed estimate went with them.
+  /// (The mapping lap's GNSS limit stays a step from at most 16 m/s: ramped, the car
+  /// stayed faster while its map drifted, 2 DOO.)
+  double degraded_decel_mps2 = 4.0;
   double path_timeout_s = 2.0;
   double lap_min_distance_m = 50.0;  ///< a start-line crossing counts after this much driving
   // Hard-coded mission paths; their `origin` is ignored (set from the start pose). 2 m
@@ -195,7 +201,8 @@ struct AutonomousSystemOptions {
     if (!pos(planning_period_s) || !pos(local_view_m) || !pos(mapping_max_speed_mps) ||
         !pos(mapping_lateral_accel_mps2) || !pos(mapping_path_decel_mps2) || !pos(stop_decel_mps2) || !pos(path_timeout_s) ||
         !pos(lap_min_distance_m) || !pos(gnss_lost_after_s) || !pos(gss_lost_after_s) ||
-        !pos(gnss_lost_speed_mps) || !pos(both_lost_speed_mps) || !pos(inspection_sweep_period_s) || !pos(start_average_s))
+        !pos(gnss_lost_speed_mps) || !pos(both_lost_speed_mps) || !pos(degraded_decel_mps2) ||
+        !pos(inspection_sweep_period_s) || !pos(start_average_s))
       return fail("periods, speeds, accelerations and distances must be finite and > 0");
     if (!(std::isfinite(gnss_lost_slam_noise_scale) && gnss_lost_slam_noise_scale >= 1.0))
       return fail("gnss_lost_slam_noise_scale must be finite and >= 1");
@@ -288,8 +295,13 @@ class AutonomousSystem {
       const bool gnss_lost = in.t_s - last_gnss_t_ > o_.gnss_lost_after_s;
       const bool gss_lost = in.t_s - last_gss_t_ > o_.gss_lost_after_s;
       const bool mapping = phase_ == StackPhase::mapping;
-      slam_->set_motion_noise_scale(gnss_lost && phase_ == StackPhase::racing ? o_.gnss_lost_slam_noise_scale : 1.0);
-      degraded_limit_ = gnss_lost && gss_lost  ? o_.both_lost_speed_mps
+      // Without the GNSS pose the cones must correct FastSLAM's pose: wider motion
+      // noise in racing, and in mapping when the GSS is gone too (the EKF's odometry
+      // then drifts; with the GSS the mapping lap's own noise measured better).
+      slam_->set_motion_noise_scale(gnss_lost && (phase_ == StackPhase::racing || (mapping && gss_lost))
+                                        ? o_.gnss_lost_slam_noise_scale
+                                        : 1.0);
+      degraded_limit_ = gnss_lost && gss_lost ? ramp_down(o_.both_lost_speed_mps, e.vx_mps(), in.t_s - t_last_step_)
                         : gnss_lost && mapping ? o_.gnss_lost_speed_mps
                                                : kNoLimit;
       if (fault_ == StackFault::none && (mapping || phase_ == StackPhase::racing)) {
@@ -339,6 +351,7 @@ class AutonomousSystem {
     out.reason = reason_;
     out.pose = pose_;
     out.laps = laps_;
+    t_last_step_ = in.t_s;
     return out;
   }
 
@@ -734,6 +747,12 @@ class AutonomousSystem {
     const double v_stop = std::sqrt(2.0 * o_.mapping_path_decel_mps2 * std::max(0.0, path_len - 1.0));
     force = speed_force(std::min({o_.mapping_max_speed_mps, degraded_limit_, v_curve, std::max(v_stop, 2.0)}), v);
   }
+  /// The degraded limit dt later: at once when raised; otherwise down from the current
+  /// limit (or from the car's speed when a limit starts) at degraded_decel_mps2.
+  double ramp_down(double target, double v, double dt) const noexcept {
+    const double from = degraded_limit_ >= kNoLimit ? std::max(v, target) : degraded_limit_;
+    return std::max(target, from - o_.degraded_decel_mps2 * std::max(dt, 0.0));
+  }
   static double menger_curvature(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
     const double ab = (b - a).norm(), bc = (c - b).norm(), ca = (a - c).norm();
     const double cross = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
@@ -825,6 +844,7 @@ class AutonomousSystem {
   StackTimings timings_{};
   static constexpr double kNoLimit = 1e9;
   double last_gnss_t_ = -1e9, last_gss_t_ = -1e9, degraded_limit_ = kNoLimit, mpc_limit_ = kNoLimit;
+  double t_last_step_ = 0.0;  ///< time of the previous step (the degraded limit's ramp)
   bool reason_is_degraded() const noexcept {
     return std::string_view(reason_) == "GNSS lost: slowed down" ||
            std::string_view(reason_) == "GNSS lost: localising on the map" ||
