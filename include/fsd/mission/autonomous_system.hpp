@@ -750,7 +750,9 @@ class AutonomousSystem {
   /// The degraded limit dt later: at once when raised; otherwise down from the current
   /// limit (or from the car's speed when a limit starts) at degraded_decel_mps2.
   double ramp_down(double target, double v, double dt) const noexcept {
-    const double from = degraded_limit_ >= kNoLimit ? std::max(v, target) : degraded_limit_;
+    // A speed that is not finite (the step that raises estimator_invalid) starts at the target.
+    const double start = std::isfinite(v) ? std::max(v, target) : target;
+    const double from = degraded_limit_ >= kNoLimit ? start : degraded_limit_;
     return std::max(target, from - o_.degraded_decel_mps2 * std::max(dt, 0.0));
   }
   static double menger_curvature(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
