@@ -293,10 +293,10 @@ estimation:
     yaw_rad2ps: 2e-06
     # velocity vx, vy [m^2/s^3]; default 0.001
     velocity_m2ps3: 0.001
-    # yaw rate (random walk) [rad^2/s^3]; default 0.2
-    yaw_rate_rad2ps3: 0.2
-    # acceleration (jerk random walk) [m^2/s^5]; default 20.0
-    accel_m2ps5: 20.0
+    # yaw rate (random walk) [rad^2/s^3]; default 20.0
+    yaw_rate_rad2ps3: 20.0
+    # acceleration (jerk random walk) [m^2/s^5]; default 2000.0
+    accel_m2ps5: 2000.0
   # process noise of the kinematic fallback (GNSS and GSS lost)
   kinematic_noise:
     # position X, Y white-noise density [m^2/s]; default 2e-05
@@ -386,8 +386,8 @@ estimation:
 
 # FastSLAM (fsd::slam::FastSlamOptions)
 slam:
-  # number of particles N; default 200
-  particles: 200
+  # number of particles N; default 60
+  particles: 60
   # prediction: position random walk per axis at standstill [m/sqrt(s)]; default 0.005
   position_noise_m_per_sqrt_s: 0.005
   # added per m/s of speed [m/sqrt(s) per m/s]; default 0.002
@@ -440,8 +440,8 @@ slam:
   exploration_position_sigma_m: 0.01
   # re-spread heading sigma [rad]; default 0.001
   exploration_yaw_sigma_rad: 0.001
-  # localisation: detect a kidnapped pose and search globally; default true
-  detect_kidnap: true
+  # localisation: detect a kidnapped pose and search globally; default false
+  detect_kidnap: false
   # kidnap alarm when fewer observations than this fraction match [0..1]; default 0.3
   kidnap_match_fraction: 0.3
   # ... for this many consecutive updates; default 2
@@ -616,8 +616,8 @@ control:
   q_slack_linear: 200.0
   # damping per (rad/s)^2 of yaw rate; default 0.05
   q_yaw_rate: 0.05
-  # |lateral offset| <= this + slack [m]; default 0.5
-  lane_half_width_m: 0.5
+  # |lateral offset| <= this + slack [m]; default 0.35
+  lane_half_width_m: 0.35
   # friction-ellipse radius as a fraction of the grip; default 0.92
   grip_margin: 0.92
   # speed limit [m/s]; default 30.0
@@ -636,6 +636,8 @@ control:
   kinematic_relaxation_s: 0.05
   # SQP iterations per control step (RTI: 1); default 1
   sqp_iterations: 1
+  # SQP iterations of the first solve, from the initial guess; default 30
+  cold_start_sqp_iterations: 30
   # stop when the step is this small (scaled units); default 1e-06
   sqp_tolerance: 1e-06
   # interior-point iterations per QP; default 40

@@ -647,6 +647,7 @@ void describe(Builder& b, control::MpcOptions& o) {
   });
   FSD_OPT(b, o, kinematic_relaxation_s, "kinematic model: relaxation of vy, r [s]");
   FSD_OPT(b, o, sqp_iterations, "SQP iterations per control step (RTI: 1)");
+  FSD_OPT(b, o, cold_start_sqp_iterations, "SQP iterations of the first solve, from the initial guess");
   FSD_OPT(b, o, sqp_tolerance, "stop when the step is this small (scaled units)");
   FSD_OPT(b, o, qp_max_iterations, "interior-point iterations per QP");
   FSD_OPT(b, o, qp_tolerance, "interior point: complementarity and residual tolerance");

@@ -19,6 +19,7 @@
 #include "fsd/estimation/vehicle_ekf_options.hpp"
 #include "fsd/mission/as_state_machine.hpp"
 #include "fsd/mission/mission.hpp"
+#include "fsd/mission/stack_defaults.hpp"
 #include "fsd/models/vehicle_params.hpp"
 #include "fsd/perception/camera_model.hpp"
 #include "fsd/perception/cone_fitter.hpp"
@@ -143,10 +144,11 @@ struct FsdCarConfig {
   CanConfig can;
   std::vector<CameraConfig> cameras;
   MissionConfig mission;
-  estimation::VehicleEkfOptions estimation;
-  slam::FastSlamOptions slam;
+  // The stack's tunings, as the simulator measured them (fsd/mission/stack_defaults.hpp).
+  estimation::VehicleEkfOptions estimation = mission::stack_ekf_options();
+  slam::FastSlamOptions slam = mission::stack_slam_options();
   PlanningConfig planning;
-  control::MpcOptions control;
+  control::MpcOptions control = mission::stack_mpc_options();
   EbsConfig ebs;
   PerceptionConfig perception;
 };

@@ -3,3 +3,4 @@
 #include "fsd/mission/as_state_machine.hpp"
 #include "fsd/mission/mission.hpp"
 #include "fsd/mission/autonomous_system.hpp"
+#include "fsd/mission/stack_defaults.hpp"

@@ -128,9 +128,14 @@ TEST(FsdCarConfig, ShippedFileLoadsAndEqualsTheDefaults) {
   const auto got = values_of(c), want = values_of(defaults);
   ASSERT_EQ(got.size(), want.size());
   for (const auto& [path, value] : want) EXPECT_EQ(got.at(path), value) << path;
-  // Spot checks straight on the structs (not through the schema).
+  // Spot checks straight on the structs (not through the schema): estimation, slam and
+  // control start from the full stack's tunings, which differ from the modules' defaults.
   EXPECT_EQ(c.control.horizon, control::MpcOptions{}.horizon);
-  EXPECT_EQ(c.slam.particles, slam::FastSlamOptions{}.particles);
+  EXPECT_EQ(c.control.lane_half_width_m, mission::stack_mpc_options().lane_half_width_m);
+  EXPECT_NE(c.control.lane_half_width_m, control::MpcOptions{}.lane_half_width_m);
+  EXPECT_EQ(c.slam.particles, mission::stack_slam_options().particles);
+  EXPECT_NE(c.slam.particles, slam::FastSlamOptions{}.particles);
+  EXPECT_EQ(c.estimation.rigid_body_noise.accel_m2ps5, mission::stack_ekf_options().rigid_body_noise.accel_m2ps5);
   EXPECT_EQ(c.estimation.gate_probability, estimation::VehicleEkfOptions{}.gate_probability);
   EXPECT_EQ(c.mission.spec.kind, mission::MissionKind::trackdrive);
   EXPECT_EQ(c.mission.spec.laps, 10);

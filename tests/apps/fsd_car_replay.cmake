@@ -12,7 +12,10 @@ execute_process(COMMAND ${SIM} --mission autocross --driver stack --seed 5 --rec
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "fsd-sim --record: exit ${rc}\n${o}\n${e}")
 endif()
-expect_contains("${o}" "stack (through the car's CAN loop): phase stopped, fault none")
+# The run ends when the true speed is below 0.05 m/s; the stack says "stopped" when its
+# estimate is, which can be one step later: either phase after the mission, no fault.
+expect_contains("${o}" "stack (through the car's CAN loop): phase stopp")
+expect_contains("${o}" ", fault none (mission ")
 expect_contains("${o}" "record: ${WORK}/rec")
 foreach(f can.log cones.csv states.csv record.yaml fsd.dbc)
   if(NOT EXISTS ${WORK}/rec/${f})
@@ -22,7 +25,8 @@ endforeach()
 
 # The replay, as fast as possible on the log's clock.
 run(0 o e --replay ${WORK}/rec --out ${WORK}/replay)
-expect_contains("${o}" "stack: phase stopped, fault none")
+expect_contains("${o}" "stack: phase stopp")
+expect_contains("${o}" ", fault none (mission ")
 expect_contains("${o}" " 0 unknown_id")
 message(STATUS "${o}")
 

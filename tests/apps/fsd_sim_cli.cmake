@@ -119,7 +119,10 @@ endforeach()
 # --driver stack: fsd::mission::AutonomousSystem on the simulated sensors (autocross: the
 # mapping lap with the gate tree on the SLAM map).
 run(0 o e --driver stack --mission autocross --out ${WORK}/stack --quiet)
-expect_contains("${o}" "stack: phase stopped, fault none (mission finished: at standstill), 1 laps counted")
+# "stopping" or "stopped": the run ends on the true speed, the stack's phase on its estimate.
+expect_contains("${o}" "stack: phase stopp")
+expect_contains("${o}" ", fault none (mission ")
+expect_contains("${o}" "1 laps counted")
 # Skidpad and acceleration (no --driver: the stack): the hard-coded path + MPC, the
 # sequence and the exit-lane stop scored by the simulator.
 run(0 o e --mission acceleration --out ${WORK}/stack-accel --quiet)

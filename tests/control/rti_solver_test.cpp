@@ -20,6 +20,32 @@ TEST(RtiSolver, RejectsImpossibleOptions) {
   EXPECT_FALSE(RtiMpcSolver::create(VehicleParams{}, MpcOptions{}, planning::CenterlineSpline{}).has_value());
 }
 
+// The first solve runs cold_start_sqp_iterations (the same as sqp_iterations = 30 would),
+// the following ones sqp_iterations; one iteration from the initial guess leaves a plan
+// that breaks the constraints more.
+TEST(RtiSolver, ColdStartIteratesOnlyTheFirstSolve) {
+  const auto sp = test::oval();
+  MpcOptions plain, cold = plain, converging = plain;
+  cold.cold_start_sqp_iterations = 30;
+  converging.sqp_iterations = 30;
+  auto a = RtiMpcSolver::create(VehicleParams{}, plain, sp);
+  auto b = RtiMpcSolver::create(VehicleParams{}, cold, sp);
+  auto c = RtiMpcSolver::create(VehicleParams{}, converging, sp);
+  ASSERT_TRUE(a && b && c);
+  const MpcMeasurement m = test::state_on(sp, 70.0, 0.4, 0.1, 12.0);  // in the first half circle
+  const MpcSolution sa = a->solve(m), sb = b->solve(m), sc = c->solve(m);
+  EXPECT_EQ(sa.iterations, 1);
+  EXPECT_GT(sb.iterations, 1);
+  EXPECT_EQ(sb.iterations, sc.iterations);
+  EXPECT_DOUBLE_EQ(sb.steer_cmd_rad, sc.steer_cmd_rad);
+  EXPECT_DOUBLE_EQ(sb.force_cmd_N, sc.force_cmd_N);
+  EXPECT_TRUE(sb.usable());
+  EXPECT_LT(sb.constraint_violation, sa.constraint_violation);
+  EXPECT_EQ(b->solve(m).iterations, 1);  // warm from here on
+  cold.cold_start_sqp_iterations = 0;
+  EXPECT_FALSE(RtiMpcSolver::create(VehicleParams{}, cold, sp).has_value());
+}
+
 TEST(RtiSolver, ConvergesOnStraightAndAccelerates) {
   const auto sp = test::oval();
   MpcOptions o;

@@ -3,8 +3,11 @@
 // the truth is only used by the simulator to score the run).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <utility>
 
+#include "data_path.hpp"
 #include "fsd/io/track_io.hpp"
 #include "fsd/mission/autonomous_system.hpp"
 #include "fsd/sim.hpp"
@@ -33,6 +36,15 @@ TEST(AutonomousSystem, RejectsImpossibleOptionsWithTheReason) {
   ASSERT_FALSE(s);
   EXPECT_NE(s.error().message().find("gnss_lost_slam_noise_scale must be finite and >= 1"), std::string::npos)
       << s.error().message();
+  for (const auto& [decel, lag] : {std::pair{-1.0, 0.5}, std::pair{2.0, std::nan("")}}) {
+    o = AutonomousSystemOptions{};
+    o.mapping_curve_decel_mps2 = decel;
+    o.mapping_curve_lag_s = lag;
+    s = AutonomousSystem::create(o);
+    ASSERT_FALSE(s);
+    EXPECT_NE(s.error().message().find("mapping_curve_decel_mps2 and mapping_curve_lag_s"), std::string::npos)
+        << s.error().message();
+  }
   o = AutonomousSystemOptions{};
   o.mpc.horizon = 1;
   s = AutonomousSystem::create(o);
@@ -144,6 +156,23 @@ TEST(AutonomousSystemClosedLoop, AutocrossFinishesWithoutHittingCones) {
     ASSERT_EQ(r.run.laps.size(), 1u) << t.name;
     EXPECT_LE(r.run.laps[0].ratio, 1.6) << t.name;  // the mapping-lap bound
   }
+}
+
+// EUFS comp_2021's 3 m lanes round ~1 m inner-radius hairpins: the front corner of the
+// car passes the exit rows with about 0.1 m to spare. Pure pursuit aimed at the first gate
+// point beyond its lookahead (gate points 2-6 m apart), turned in late and ran wide out of
+// the hairpins: 19 cones. With the lookahead point interpolated on the path 1, and with
+// the curve braking (mapping_curve_decel_mps2) as well 0 (docs/missions.md).
+TEST(AutonomousSystemClosedLoop, AutocrossOnEufsHairpinsFinishesWithoutHittingCones) {
+  auto t = io::read_track(fsd::testing::data_path("tracks/eufs_sim/comp_2021.csv").string());
+  ASSERT_TRUE(t) << t.error().message();
+  const StackRun r = drive(*t, sim::Discipline::autocross, 1);
+  EXPECT_TRUE(r.run.finished) << r.run.dnf_reason;
+  EXPECT_EQ(r.run.doo_total, 0);
+  EXPECT_EQ(r.run.off_course_total, 0);
+  EXPECT_EQ(r.last.fault, StackFault::none) << r.last.reason;
+  ASSERT_EQ(r.run.laps.size(), 1u);
+  EXPECT_LE(r.run.laps[0].ratio, 1.6);
 }
 
 Track generated(std::uint64_t seed) {

@@ -40,6 +40,10 @@ struct MpcOptions {
 
   // Solver.
   int sqp_iterations = 1;      ///< RTI: 1 (or 2) per control step; tests use more to converge
+  /// The first solve (after create, reset or a solver failure) starts from initial_guess,
+  /// far from a solution: it runs max(this, sqp_iterations) iterations. With one, the
+  /// stack's racing plans broke the friction rows for ~8 s after the MPC took over.
+  int cold_start_sqp_iterations = 1;
   double sqp_tolerance = 1e-6; ///< stop when the step is this small (scaled units)
   int qp_max_iterations = 40;
   double qp_tolerance = 1e-5;  ///< interior point: complementarity and residuals (max norm)
@@ -65,6 +69,8 @@ struct MpcOptions {
     if (!blend.valid()) return fail("blend options invalid");
     if (!pos(kinematic_relaxation_s)) return fail("kinematic_relaxation_s must be > 0");
     if (sqp_iterations < 1 || sqp_iterations > 200) return fail("sqp_iterations must be in [1, 200]");
+    if (cold_start_sqp_iterations < 1 || cold_start_sqp_iterations > 200)
+      return fail("cold_start_sqp_iterations must be in [1, 200]");
     if (qp_max_iterations < 1 || qp_max_iterations > 500) return fail("qp_max_iterations must be in [1, 500]");
     if (!pos(sqp_tolerance) || !pos(qp_tolerance) || !nonneg(regularisation))
       return fail("tolerances must be > 0 and regularisation >= 0");

@@ -4,6 +4,7 @@
 // Jacobians, Gauss-Newton cost) and one convex QP is solved by the Riccati interior point;
 // sqp_iterations > 1 repeats linearise + QP (the tests run it to convergence to compare
 // with the NLopt reference). No allocation after construction; solve() is noexcept.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -64,12 +65,13 @@ class RtiMpcSolver {
     ocp_.set_origin(pos);
     const double p0 = measured_progress(ocp_.spline(), pos, initialised_, traj_.x[0][sP]);
     const OcpX<double> x0 = ocp_start(ocp_, m, p0);
+    const MpcOptions& o = ocp_.options();
+    const int iterations = initialised_ ? o.sqp_iterations : std::max(o.sqp_iterations, o.cold_start_sqp_iterations);
     if (!initialised_) initial_guess(ocp_, x0, traj_);
     sol.progress_m = p0;
-    const MpcOptions& o = ocp_.options();
     const int H = o.horizon;
     bool converged = false;
-    for (int it = 0; it < o.sqp_iterations; ++it) {
+    for (int it = 0; it < iterations; ++it) {
       linearise();
       const QpResult qr = qp_.solve(H, x0 - traj_.x[0], o.qp_max_iterations, o.qp_tolerance);
       sol.qp_iterations += qr.iterations;
@@ -106,7 +108,7 @@ class RtiMpcSolver {
       sol.solve_time_ms = elapsed_ms(t0);
       return sol;
     }
-    sol.status = (converged || o.sqp_iterations <= 2) ? MpcStatus::solved : MpcStatus::max_iterations;
+    sol.status = (converged || iterations <= 2) ? MpcStatus::solved : MpcStatus::max_iterations;
     last_steer_ = sol.steer_cmd_rad = traj_.x[1][sSteer];
     last_force_ = sol.force_cmd_N = 1000.0 * traj_.x[1][sForce];
     sol.solve_time_ms = elapsed_ms(t0);

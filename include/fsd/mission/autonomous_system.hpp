@@ -40,6 +40,7 @@
 #include <string_view>
 #include <vector>
 
+#include "fsd/control/lookahead_point.hpp"
 #include "fsd/control/rti_solver.hpp"
 #include "fsd/core/angle.hpp"
 #include "fsd/core/pose2.hpp"
@@ -47,6 +48,7 @@
 #include "fsd/mission/as_state_machine.hpp"
 #include "fsd/mission/mission.hpp"
 #include "fsd/mission/module_timing.hpp"
+#include "fsd/mission/stack_defaults.hpp"
 #include "fsd/models/resistance.hpp"
 #include "fsd/planning/centerline_spline.hpp"
 #include "fsd/planning/gate_tree.hpp"
@@ -93,29 +95,12 @@ constexpr std::string_view to_string(StackPhase p) noexcept {
 struct AutonomousSystemOptions {
   MissionSpec mission = mission_spec(MissionKind::trackdrive);
   VehicleParams vehicle{};
-  estimation::VehicleEkfOptions ekf = [] {
-    estimation::VehicleEkfOptions e;
-    // The stack's controllers change the force by up to 40 kN/s (the MPC's rate
-    // limit; the mapping lap's speed loop steps it) and the steering by up to the
-    // actuator's rate: the default jerk and yaw-acceleration densities (20, 0.2) are
-    // tuned for a human-like driver and made the EKF's gate reject every IMU and GSS
-    // sample after a braking step at 25 m/s, after which it diverged (generated
-    // track 2, lap 2: 5 m off within 0.6 s, the car left the track). docs/missions.md.
-    e.rigid_body_noise.accel_m2ps5 = 2000.0;
-    e.rigid_body_noise.yaw_rate_rad2ps3 = 20.0;
-    return e;
-  }();
-  slam::FastSlamOptions slam = [] {
-    slam::FastSlamOptions o;
-    o.particles = 60;  // as the closed-loop SLAM tests (docs/slam.md)
-    // The kidnap search re-seeded the particles at a wrong pose near the start/finish
-    // area in closed loop (generated track 1, lap 3: a 5.7 m jump, then a 180° flip)
-    // and the car left the track; off in the stack until that is understood.
-    o.detect_kidnap = false;
-    return o;
-  }();
+  // The stack's tunings of the modules (stack_defaults.hpp; fsd-car's config starts from
+  // the same).
+  estimation::VehicleEkfOptions ekf = stack_ekf_options();
+  slam::FastSlamOptions slam = stack_slam_options();
   planning::GateTreeOptions planner{};
-  control::MpcOptions mpc{};
+  control::MpcOptions mpc = stack_mpc_options();
   AsStateMachineOptions as{};
   double planning_period_s = 0.1;
   double local_view_m = 25.0;        ///< mapped cones within this of the car go to the local planner
@@ -124,6 +109,16 @@ struct AutonomousSystemOptions {
   double mapping_max_speed_mps = 16.0;
   double mapping_lateral_accel_mps2 = 11.0;  ///< curvature speed limit on the local path
   double mapping_path_decel_mps2 = 10.0;     ///< the car can stop within the local path at this
+  /// Braking for each corner: every corner of the local path limits the speed to its
+  /// curvature limit plus what braking at this over the path before it takes off (0: the
+  /// tightest corner in view limits at once). 2 m/s^2 with the lag below and the
+  /// interpolated lookahead point: autocross 0 DOO on all 23 tracks of the issue set, lap 1
+  /// 1.41-1.62 x (1.43-1.75 x before); 3-4 m/s^2 knocked cones on comp_2021 (docs/missions.md).
+  double mapping_curve_decel_mps2 = 2.0;
+  /// The distance covered in this time is taken off each corner's braking distance: the
+  /// P speed controller reaches its target about this late (without it, 4 m/s^2 knocked
+  /// cones at corner entries on 3 of 23 tracks).
+  double mapping_curve_lag_s = 0.5;
   double stop_decel_mps2 = 6.0;
   // Degraded sensors (no GNSS pose / no GSS sample for these times): the stack slows
   // down instead of stopping (a straight-line stop from racing speed leaves the track).
@@ -204,6 +199,9 @@ struct AutonomousSystemOptions {
         !pos(gnss_lost_speed_mps) || !pos(both_lost_speed_mps) || !pos(degraded_decel_mps2) ||
         !pos(inspection_sweep_period_s) || !pos(start_average_s))
       return fail("periods, speeds, accelerations and distances must be finite and > 0");
+    if (!(std::isfinite(mapping_curve_decel_mps2) && mapping_curve_decel_mps2 >= 0.0) ||
+        !(std::isfinite(mapping_curve_lag_s) && mapping_curve_lag_s >= 0.0))
+      return fail("mapping_curve_decel_mps2 and mapping_curve_lag_s must be finite and >= 0");
     if (!(std::isfinite(gnss_lost_slam_noise_scale) && gnss_lost_slam_noise_scale >= 1.0))
       return fail("gnss_lost_slam_noise_scale must be finite and >= 1");
     if (max_cones < 16 || max_cones > 100000) return fail("max_cones must be in [16, 100000]");
@@ -728,22 +726,25 @@ class AutonomousSystem {
     // Pure pursuit from the rear axle; lookahead grows with speed.
     const double c = std::cos(pose_.yaw), s = std::sin(pose_.yaw);
     const Eigen::Vector2d rear(pose_.x - c * vehicle().lr_m, pose_.y - s * vehicle().lr_m);
-    const double look = std::clamp(0.3 * v, 2.5, 8.0);
-    Eigen::Vector2d target = path_.back();
-    double kappa_max = 0.0;
-    for (std::size_t i = 1; i < path_.size(); ++i) {
-      if ((path_[i] - rear).norm() >= look && target == path_.back()) target = path_[i];
-      if (i + 1 < path_.size()) kappa_max = std::max(kappa_max, menger_curvature(path_[i - 1], path_[i], path_[i + 1]));
-    }
+    const Eigen::Vector2d target = control::lookahead_point(path_, rear, std::clamp(0.3 * v, 2.5, 8.0));
     const Eigen::Vector2d d = target - rear;
     const double alpha = angle_diff(std::atan2(d.y(), d.x()), pose_.yaw);
     steer = std::clamp(std::atan(2.0 * vehicle().wheelbase_m() * std::sin(alpha) / std::max(d.norm(), 1e-3)),
                        -vehicle().max_steer_rad, vehicle().max_steer_rad);
-    // Speed: curvature limit over the visible path, and a stop within the path's length.
-    const double v_curve = kappa_max > 1e-6 ? std::sqrt(o_.mapping_lateral_accel_mps2 / kappa_max) : 1e9;
-    double path_len = 0.0;
-    for (std::size_t i = 1; i < path_.size(); ++i) path_len += (path_[i] - path_[i - 1]).norm();
-    // The path ends where the mapped cones end; the car must be able to stop there.
+    // Speed: each corner's curvature limit plus what braking before it takes off, and a
+    // stop within the path's length (the path ends where the mapped cones end).
+    double v_curve = kNoLimit, path_len = 0.0;
+    for (std::size_t i = 1; i < path_.size(); ++i) {
+      path_len += (path_[i] - path_[i - 1]).norm();  // to corner i
+      if (i + 1 < path_.size()) {
+        const double kappa = menger_curvature(path_[i - 1], path_[i], path_[i + 1]);
+        const double braking_m =
+            o_.mapping_curve_decel_mps2 > 0.0 ? std::max(0.0, path_len - o_.mapping_curve_lag_s * v) : 0.0;
+        if (kappa > 1e-6)
+          v_curve = std::min(v_curve, std::sqrt(o_.mapping_lateral_accel_mps2 / kappa +
+                                                2.0 * o_.mapping_curve_decel_mps2 * braking_m));
+      }
+    }
     const double v_stop = std::sqrt(2.0 * o_.mapping_path_decel_mps2 * std::max(0.0, path_len - 1.0));
     force = speed_force(std::min({o_.mapping_max_speed_mps, degraded_limit_, v_curve, std::max(v_stop, 2.0)}), v);
   }

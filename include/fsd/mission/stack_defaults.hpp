@@ -1,0 +1,48 @@
+#pragma once
+// The full stack's tunings of its modules, measured in closed loop (docs/missions.md):
+// AutonomousSystemOptions starts from these, and so does fsd-car's configuration, so the
+// car runs what the simulator measured.
+#include "fsd/control/mpc_options.hpp"
+#include "fsd/estimation/vehicle_ekf_options.hpp"
+#include "fsd/slam/fast_slam_options.hpp"
+
+namespace fsd::mission {
+
+inline estimation::VehicleEkfOptions stack_ekf_options() {
+  estimation::VehicleEkfOptions e;
+  // The stack's controllers change the force by up to 40 kN/s (the MPC's rate
+  // limit; the mapping lap's speed loop steps it) and the steering by up to the
+  // actuator's rate: the default jerk and yaw-acceleration densities (20, 0.2) are
+  // tuned for a human-like driver and made the EKF's gate reject every IMU and GSS
+  // sample after a braking step at 25 m/s, after which it diverged (generated
+  // track 2, lap 2: 5 m off within 0.6 s, the car left the track). docs/missions.md.
+  e.rigid_body_noise.accel_m2ps5 = 2000.0;
+  e.rigid_body_noise.yaw_rate_rad2ps3 = 20.0;
+  return e;
+}
+
+inline slam::FastSlamOptions stack_slam_options() {
+  slam::FastSlamOptions o;
+  o.particles = 60;  // as the closed-loop SLAM tests (docs/slam.md)
+  // The kidnap search re-seeded the particles at a wrong pose near the start/finish
+  // area in closed loop (generated track 1, lap 3: a 5.7 m jump, then a 180° flip)
+  // and the car left the track; off in the stack until that is understood.
+  o.detect_kidnap = false;
+  return o;
+}
+
+inline control::MpcOptions stack_mpc_options() {
+  control::MpcOptions m;
+  // Racing laps on the 23-track set, 10 laps at 3 sensor seeds (69 runs; docs/missions.md):
+  // at 0.5 m the car's corners passed the apex cones with ~0.16 m to spare and the SLAM
+  // pose error (up to 0.3 m) took that; 0.35 m costs ~2 % of lap time (racing laps
+  // stay <= 1.03 x the QSS bound off comp_2021).
+  m.lane_half_width_m = 0.35;
+  // The MPC takes over at the end of lap 1 from its initial guess: a converged first plan
+  // instead of seconds of plans that break the friction rows (random 13's lap 2: 1.03 x
+  // with one iteration, 0.93 x; one solve of ~30 iterations, once).
+  m.cold_start_sqp_iterations = 30;
+  return m;
+}
+
+}  // namespace fsd::mission
