@@ -3,9 +3,12 @@
 // the truth is only used by the simulator to score the run).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <utility>
+#include <vector>
 
 #include "data_path.hpp"
 #include "fsd/io/track_io.hpp"
@@ -45,6 +48,11 @@ TEST(AutonomousSystem, RejectsImpossibleOptionsWithTheReason) {
     EXPECT_NE(s.error().message().find("mapping_curve_decel_mps2 and mapping_curve_lag_s"), std::string::npos)
         << s.error().message();
   }
+  o = AutonomousSystemOptions{};
+  o.stall_timeout_s = 0.0;
+  s = AutonomousSystem::create(o);
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message().find("must be finite and > 0"), std::string::npos) << s.error().message();
   o = AutonomousSystemOptions{};
   o.mpc.horizon = 1;
   s = AutonomousSystem::create(o);
@@ -106,6 +114,53 @@ TEST(AutonomousSystem, NonFiniteSamplesAreRejectedWithoutAFault) {
   ASSERT_TRUE(s->ekf().extrapolate(0.01, e));
   EXPECT_TRUE(e.x.allFinite());
   EXPECT_NEAR(e.pose().yaw, 0.3, 1e-6);
+}
+
+// A car that does not move although the stack drives it (a blocked drivetrain, or the
+// MPC holding it at standstill): the sensors say "at rest" on a straight lane of cones,
+// the stack commands a drive force, and after stall_timeout_s of no progress the
+// supervisor stops it and triggers the EBS, naming the reason.
+TEST(AutonomousSystem, ACarThatDoesNotMoveIsStoppedForNoProgress) {
+  AutonomousSystemOptions o;
+  auto s = AutonomousSystem::create(o);
+  ASSERT_TRUE(s) << s.error().message();
+  std::vector<slam::ConeObservation> lane;
+  for (double x = 2.0; x < 20.0; x += 4.0)
+    for (const auto& [y, c] : {std::pair{1.5, ConeColor::blue}, std::pair{-1.5, ConeColor::yellow}}) {
+      slam::ConeObservation ob;
+      ob.position_m = Eigen::Vector2d(x, y);
+      ob.color = c;
+      lane.push_back(ob);
+    }
+  StackInput in;
+  in.as = go();
+  double t_move = -1.0, t_fault = -1.0, max_force = 0.0;
+  StackOutput out;
+  for (int k = 0; k <= 2000; ++k) {  // 10 ms steps: Go at 5 s, may move at 8 s
+    const double t = 0.01 * k;
+    in.t_s = t;
+    in.as.go = t >= 5.0;
+    const std::array<estimation::SensorSample, 5> at_rest{
+        estimation::GnssPositionSample{t, Eigen::Vector2d::Zero(), Eigen::Matrix2d::Identity() * 4e-4},
+        estimation::GnssHeadingSample{t, 0.0, 1e-4}, estimation::ImuAccelSample{t, Eigen::Vector2d::Zero()},
+        estimation::ImuYawRateSample{t, 0.0, 1e-4}, estimation::GssSample{t, Eigen::Vector2d::Zero()}};
+    in.samples = at_rest;
+    const std::array<ConeFrame, 1> frame{ConeFrame{t, lane}};
+    in.cone_frames = k % 10 == 0 ? std::span<const ConeFrame>(frame) : std::span<const ConeFrame>();
+    out = s->step(in);
+    if (out.phase == StackPhase::mapping && t_move < 0.0) t_move = t;
+    if (out.fault == StackFault::none) max_force = std::max(max_force, out.force_N);
+    if (out.fault != StackFault::none && t_fault < 0.0) t_fault = t;
+  }
+  ASSERT_GE(t_move, 8.0);
+  EXPECT_GT(max_force, 100.0);  // the stack did try to drive
+  EXPECT_EQ(out.fault, StackFault::no_progress);
+  EXPECT_STREQ(out.reason, "no progress: the car covered less than stall_distance_m in stall_timeout_s");
+  EXPECT_NEAR(t_fault - t_move, o.stall_timeout_s, 0.02);
+  EXPECT_EQ(out.phase, StackPhase::stopped);
+  EXPECT_EQ(out.as.state, AsState::emergency);
+  EXPECT_TRUE(out.as.trigger_ebs);
+  EXPECT_LT(out.force_N, 0.0);
 }
 
 struct StackRun {

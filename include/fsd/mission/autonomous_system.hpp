@@ -29,7 +29,8 @@
 // then the EBS is triggered (AS Emergency); the fault and its reason are reported):
 // estimator not initialised 1 s after the car may move, or non-finite; SLAM divergence (kidnap alarm in
 // localisation or a non-finite pose); no local path for 2 s; MPC failing twice in a row;
-// the full-map centerline not closing at the end of lap 1.
+// the full-map centerline not closing at the end of lap 1; no progress (the car covers
+// less than 1 m in 5 s while it should drive: stuck, or held at standstill).
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -64,6 +65,7 @@ enum class StackFault : std::uint8_t {
   no_path,             ///< the local planner found no path for path_timeout_s (or no mission path)
   map_not_closed,      ///< after lap 1 the full-map centerline did not close
   mpc_failed,          ///< the MPC failed twice in a row
+  no_progress,         ///< driving (mapping lap, racing) but not moving for stall_timeout_s
 };
 
 constexpr std::string_view to_string(StackFault f) noexcept {
@@ -74,6 +76,7 @@ constexpr std::string_view to_string(StackFault f) noexcept {
     case StackFault::no_path: return "no_path";
     case StackFault::map_not_closed: return "map_not_closed";
     case StackFault::mpc_failed: return "mpc_failed";
+    case StackFault::no_progress: return "no_progress";
   }
   return "invalid";
 }
@@ -143,6 +146,12 @@ struct AutonomousSystemOptions {
   /// stayed faster while its map drifted, 2 DOO.)
   double degraded_decel_mps2 = 4.0;
   double path_timeout_s = 2.0;
+  /// No progress: in the mapping lap and racing the car must cover stall_distance_m
+  /// (the EKF's pose) within stall_timeout_s. Without this rule a car held at standstill
+  /// waited for ever (comp_2021 at two sensor seeds: the racing MPC at full lock at a
+  /// hairpin tip; docs/missions.md); a blocked drivetrain is the other case.
+  double stall_timeout_s = 5.0;
+  double stall_distance_m = 1.0;
   double lap_min_distance_m = 50.0;  ///< a start-line crossing counts after this much driving
   // Hard-coded mission paths; their `origin` is ignored (set from the start pose). 2 m
   // point spacing, as the centerline the MPC is tested on (tests/control).
@@ -197,7 +206,7 @@ struct AutonomousSystemOptions {
         !pos(mapping_lateral_accel_mps2) || !pos(mapping_path_decel_mps2) || !pos(stop_decel_mps2) || !pos(path_timeout_s) ||
         !pos(lap_min_distance_m) || !pos(gnss_lost_after_s) || !pos(gss_lost_after_s) ||
         !pos(gnss_lost_speed_mps) || !pos(both_lost_speed_mps) || !pos(degraded_decel_mps2) ||
-        !pos(inspection_sweep_period_s) || !pos(start_average_s))
+        !pos(inspection_sweep_period_s) || !pos(start_average_s) || !pos(stall_timeout_s) || !pos(stall_distance_m))
       return fail("periods, speeds, accelerations and distances must be finite and > 0");
     if (!(std::isfinite(mapping_curve_decel_mps2) && mapping_curve_decel_mps2 >= 0.0) ||
         !(std::isfinite(mapping_curve_lag_s) && mapping_curve_lag_s >= 0.0))
@@ -290,6 +299,7 @@ class AutonomousSystem {
         fault(StackFault::slam_diverged, "the SLAM pose is not finite");
       if (o_.mission.path == PathSource::gate_tree) count_laps(e);
       else follow_mission(in.t_s, e, as.standstill);
+      watch_progress(in.t_s, e);
       const bool gnss_lost = in.t_s - last_gnss_t_ > o_.gnss_lost_after_s;
       const bool gss_lost = in.t_s - last_gss_t_ > o_.gss_lost_after_s;
       const bool mapping = phase_ == StackPhase::mapping;
@@ -410,6 +420,19 @@ class AutonomousSystem {
     }
   }
 
+  /// Supervisor: while the car should drive (mapping lap, racing) it must cover
+  /// stall_distance_m within stall_timeout_s; the clock restarts whenever it has, and
+  /// in any other phase.
+  void watch_progress(double t, const estimation::VehicleEstimate& e) noexcept {
+    const Eigen::Vector2d p(e.pose().x, e.pose().y);
+    if ((phase_ != StackPhase::mapping && phase_ != StackPhase::racing) || (p - progress_at_).norm() >= o_.stall_distance_m) {
+      progress_at_ = p;
+      progress_t_ = t;
+    } else if (t - progress_t_ > o_.stall_timeout_s) {
+      fault(StackFault::no_progress, "no progress: the car covered less than stall_distance_m in stall_timeout_s");
+    }
+  }
+
   void fault(StackFault f, const char* why) noexcept {
     if (fault_ != StackFault::none) return;  // the first fault is the cause
     fault_ = f;
@@ -424,6 +447,8 @@ class AutonomousSystem {
     t_start_ = t;
     start_pose_ = e.pose();
     last_pos_ = {start_pose_.x, start_pose_.y};
+    progress_at_ = last_pos_;  // the no-progress clock starts with the mission
+    progress_t_ = t;
     phase_ = StackPhase::mapping;
     reason_ = "mapping lap";
     last_path_t_ = t;
@@ -738,8 +763,7 @@ class AutonomousSystem {
       path_len += (path_[i] - path_[i - 1]).norm();  // to corner i
       if (i + 1 < path_.size()) {
         const double kappa = menger_curvature(path_[i - 1], path_[i], path_[i + 1]);
-        const double braking_m =
-            o_.mapping_curve_decel_mps2 > 0.0 ? std::max(0.0, path_len - o_.mapping_curve_lag_s * v) : 0.0;
+        const double braking_m = std::max(0.0, path_len - o_.mapping_curve_lag_s * v);
         if (kappa > 1e-6)
           v_curve = std::min(v_curve, std::sqrt(o_.mapping_lateral_accel_mps2 / kappa +
                                                 2.0 * o_.mapping_curve_decel_mps2 * braking_m));
@@ -832,6 +856,8 @@ class AutonomousSystem {
   double t_go_ = -1.0, t_slam_ = 0.0, t_start_ = 0.0, next_plan_t_ = 0.0, last_path_t_ = 0.0, next_mpc_t_ = -1.0;
   Pose2d pose_{}, start_pose_{};
   Eigen::Vector2d last_pos_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d progress_at_ = Eigen::Vector2d::Zero();  ///< where the no-progress clock restarted
+  double progress_t_ = 0.0;
   double distance_since_lap_ = 0.0;
   int laps_ = 0;
   std::array<Velocity, kVelocities> vel_{};
