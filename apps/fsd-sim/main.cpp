@@ -77,6 +77,15 @@ bool write_file(const std::filesystem::path& p, const std::string& content) {
   return static_cast<bool>(f);
 }
 
+// The stack's end state: phase, fault, laps, map and the MPC's failures and restarts.
+void print_stack_line(const char* label, const fsd::mission::StackOutput& last,
+                      const fsd::mission::AutonomousSystem& stack) {
+  std::printf("%s: phase %s, fault %s (%s), %d laps counted, centerline %zu points, MPC failures %d, restarts %d\n",
+              label, std::string(fsd::mission::to_string(last.phase)).c_str(),
+              std::string(fsd::mission::to_string(last.fault)).c_str(), last.reason, last.laps,
+              stack.centerline().size(), stack.mpc_failures(), stack.mpc_restarts());
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -343,11 +352,7 @@ int main(int argc, char** argv) {
   }
   if (car_loop) {
     const auto& l = recorder->loop();
-    std::printf("stack (through the car's CAN loop): phase %s, fault %s (%s), %d laps counted, centerline %zu points, "
-                "MPC failures %d\n",
-                std::string(fsd::mission::to_string(l.last().phase)).c_str(),
-                std::string(fsd::mission::to_string(l.last().fault)).c_str(), l.last().reason, l.last().laps,
-                l.stack().centerline().size(), l.stack().mpc_failures());
+    print_stack_line("stack (through the car's CAN loop)", l.last(), l.stack());
     if (const auto st = recorder->finish(); !st.ok()) return bad_input("--record: " + st.to_string());
     if (record)
       std::printf("record: %s (%lld ticks, %zu cone frames%s; rx %s)\n", record_dir.c_str(),
@@ -355,10 +360,7 @@ int main(int argc, char** argv) {
                   camera ? ", rendered frames in cameras/" : "", l.counts().summary().c_str());
   } else if (stack) {
     const auto& st = *stack_driver;
-    std::printf("stack: phase %s, fault %s (%s), %d laps counted, centerline %zu points, MPC failures %d\n",
-                std::string(fsd::mission::to_string(st.last().phase)).c_str(),
-                std::string(fsd::mission::to_string(st.last().fault)).c_str(),
-                st.last().reason, st.last().laps, st.stack().centerline().size(), st.stack().mpc_failures());
+    print_stack_line("stack", st.last(), st.stack());
   }
   if (the_stack) {
     fsd::app::print_stack_modules(*the_stack, failures);

@@ -53,6 +53,14 @@ TEST(AutonomousSystem, RejectsImpossibleOptionsWithTheReason) {
   s = AutonomousSystem::create(o);
   ASSERT_FALSE(s);
   EXPECT_NE(s.error().message().find("must be finite and > 0"), std::string::npos) << s.error().message();
+  for (const double restart : {-1.0, std::nan("")}) {
+    o = AutonomousSystemOptions{};
+    o.mpc_restart_after_s = restart;
+    s = AutonomousSystem::create(o);
+    ASSERT_FALSE(s);
+    EXPECT_NE(s.error().message().find("mpc_restart_after_s must be finite and >= 0"), std::string::npos)
+        << s.error().message();
+  }
   o = AutonomousSystemOptions{};
   o.mpc.horizon = 1;
   s = AutonomousSystem::create(o);
@@ -166,11 +174,14 @@ TEST(AutonomousSystem, ACarThatDoesNotMoveIsStoppedForNoProgress) {
 struct StackRun {
   sim::RunResult run;
   StackOutput last;
+  int mpc_restarts = 0;
 };
 
-StackRun drive(const Track& track, sim::Discipline d, int laps) {
+StackRun drive(const Track& track, sim::Discipline d, int laps, std::uint64_t seed = 1,
+               double mpc_restart_after_s = AutonomousSystemOptions{}.mpc_restart_after_s) {
   sim::RunOptions opt;
   opt.laps = laps;
+  opt.seed = seed;
   StackRun r;
   auto sc = sim::make_scenario(track, d, opt.vehicle);
   EXPECT_TRUE(sc) << sc.error().message();
@@ -179,11 +190,13 @@ StackRun drive(const Track& track, sim::Discipline d, int laps) {
   o.mission = mission_spec(d == sim::Discipline::autocross ? MissionKind::autocross : MissionKind::trackdrive);
   if (d == sim::Discipline::trackdrive) o.mission.laps = laps;
   o.vehicle = opt.vehicle;
+  o.mpc_restart_after_s = mpc_restart_after_s;
   auto driver = app::StackDriver::create(o, opt.sensors);
   EXPECT_TRUE(driver) << driver.error().message();
   if (!driver) return r;
   r.run = sim::run(*sc, *driver, opt);
   r.last = driver->last();
+  r.mpc_restarts = driver->stack().mpc_restarts();
   std::printf("  %s: %s, laps %zu, lap 1 ratio %.3f, DOO %d, off-course %d, max |e| %.2f m, stack: %s (%s)\n",
               track.name.c_str(), r.run.finished ? "finished" : r.run.dnf_reason.c_str(), r.run.laps.size(),
               r.run.laps.empty() ? 0.0 : r.run.laps[0].ratio, r.run.doo_total, r.run.off_course_total,
@@ -228,6 +241,24 @@ TEST(AutonomousSystemClosedLoop, AutocrossOnEufsHairpinsFinishesWithoutHittingCo
   EXPECT_EQ(r.last.fault, StackFault::none) << r.last.reason;
   ASSERT_EQ(r.run.laps.size(), 1u);
   EXPECT_LE(r.run.laps[0].ratio, 1.6);
+}
+
+// comp_2021 at sensor seed 901: the racing MPC brakes the car to a standstill at the
+// east hairpin's tip in lap 2 and its warm-started solves keep it there (full lock, ~0 N)
+// until the no-progress stop. A cold-started MPC (mpc_restart_after_s) drives on.
+TEST(AutonomousSystemClosedLoop, AStalledRacingMpcIsColdStartedAndDrivesOn) {
+  auto t = io::read_track(fsd::testing::data_path("tracks/eufs_sim/comp_2021.csv").string());
+  ASSERT_TRUE(t) << t.error().message();
+  const StackRun held = drive(*t, sim::Discipline::trackdrive, 2, 901, 0.0);
+  EXPECT_FALSE(held.run.finished);
+  EXPECT_EQ(held.last.fault, StackFault::no_progress) << held.last.reason;
+  EXPECT_EQ(held.mpc_restarts, 0);
+  const StackRun restarted = drive(*t, sim::Discipline::trackdrive, 2, 901);
+  EXPECT_TRUE(restarted.run.finished) << restarted.run.dnf_reason;
+  EXPECT_EQ(restarted.last.fault, StackFault::none) << restarted.last.reason;
+  EXPECT_EQ(restarted.run.laps.size(), 2u);
+  EXPECT_EQ(restarted.mpc_restarts, 1);
+  EXPECT_EQ(restarted.run.off_course_total, 0);
 }
 
 Track generated(std::uint64_t seed) {

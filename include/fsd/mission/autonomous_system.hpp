@@ -152,6 +152,13 @@ struct AutonomousSystemOptions {
   /// hairpin tip; docs/missions.md); a blocked drivetrain is the other case.
   double stall_timeout_s = 5.0;
   double stall_distance_m = 1.0;
+  /// Racing: a car below 0.2 m/s that has not covered stall_distance_m for this long gets
+  /// a cold-started MPC (cold_start_sqp_iterations from the initial guess, whose progress
+  /// runs on at >= 1 m/s), again every this long while it stands; 0: never. The
+  /// warm-started one-iteration solves kept the standstill plan (full lock, ~0 N) at a
+  /// hairpin tip for as long as the car stood: comp_2021 stopped at 6 of 10 sensor seeds,
+  /// with one restart each all 10 drove on and finished (docs/missions.md).
+  double mpc_restart_after_s = 1.0;
   double lap_min_distance_m = 50.0;  ///< a start-line crossing counts after this much driving
   // Hard-coded mission paths; their `origin` is ignored (set from the start pose). 2 m
   // point spacing, as the centerline the MPC is tested on (tests/control).
@@ -213,6 +220,8 @@ struct AutonomousSystemOptions {
       return fail("mapping_curve_decel_mps2 and mapping_curve_lag_s must be finite and >= 0");
     if (!(std::isfinite(gnss_lost_slam_noise_scale) && gnss_lost_slam_noise_scale >= 1.0))
       return fail("gnss_lost_slam_noise_scale must be finite and >= 1");
+    if (!(std::isfinite(mpc_restart_after_s) && mpc_restart_after_s >= 0.0))
+      return fail("mpc_restart_after_s must be finite and >= 0 (0: never)");
     if (max_cones < 16 || max_cones > 100000) return fail("max_cones must be in [16, 100000]");
     return true;
   }
@@ -371,6 +380,8 @@ class AutonomousSystem {
   const std::vector<Eigen::Vector2d>& centerline() const noexcept { return centerline_; }
   const std::optional<control::RtiMpcSolver>& mpc() const noexcept { return mpc_; }
   int mpc_failures() const noexcept { return mpc_failures_total_; }
+  /// Cold starts of the racing MPC for a car held at a standstill (mpc_restart_after_s).
+  int mpc_restarts() const noexcept { return mpc_restarts_; }
   /// The hard-coded mission path (acceleration, skidpad, EBS test) once started, else null.
   const planning::MissionPath* mission_path() const noexcept { return mission_path_.get(); }
   /// The mission path's phase at the stack's progress (finished without a mission path).
@@ -805,6 +816,11 @@ class AutonomousSystem {
       }
       m.steer_rad = in.steer_rad;
       m.force_N = force_cmd_;
+      if (mpc_restart_due(in.t_s, e)) {
+        mpc_->reset();
+        ++mpc_restarts_;
+        last_mpc_restart_t_ = in.t_s;
+      }
       const Clock::time_point t0 = Clock::now();
       const control::MpcSolution sol = mpc_->solve(m);
       timings_.control.record(seconds_since(t0), !sol.usable());
@@ -819,6 +835,14 @@ class AutonomousSystem {
     }
     steer = steer_cmd_;
     force = force_cmd_;
+  }
+
+  /// See mpc_restart_after_s: racing, at a standstill and without progress for that long
+  /// (the no-progress clock), and no restart within that long either.
+  bool mpc_restart_due(double t, const estimation::VehicleEstimate& e) const noexcept {
+    const double after = o_.mpc_restart_after_s;
+    return phase_ == StackPhase::racing && after > 0.0 && e.vx_mps() < 0.2 && t - progress_t_ >= after &&
+           t - last_mpc_restart_t_ >= after;
   }
 
   void brake(const estimation::VehicleEstimate& e, double& steer, double& force) noexcept {
@@ -869,7 +893,8 @@ class AutonomousSystem {
   std::vector<Coned> map_, local_;
   std::vector<Eigen::Vector2d> path_, centerline_;
   double steer_cmd_ = 0.0, force_cmd_ = 0.0;
-  int mpc_failures_in_row_ = 0, mpc_failures_total_ = 0;
+  int mpc_failures_in_row_ = 0, mpc_failures_total_ = 0, mpc_restarts_ = 0;
+  double last_mpc_restart_t_ = -1e9;
   StackTimings timings_{};
   static constexpr double kNoLimit = 1e9;
   double last_gnss_t_ = -1e9, last_gss_t_ = -1e9, degraded_limit_ = kNoLimit, mpc_limit_ = kNoLimit;
