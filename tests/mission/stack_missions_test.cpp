@@ -265,8 +265,8 @@ TEST(StackMissions, InspectionSweepsSteeringSpinsAndFinishes) {
 // confusion: every one finishes with no cone hit, the racing laps within 1.25 x the QSS
 // bound and lap 1 within 1.6 x. The GNSS outage in racing is what
 // AutonomousSystemOptions::gnss_lost_slam_noise_scale (10) is for: at 1 the pose drifted
-// 2-3 m and the car hit 9 cones (docs/missions.md). GNSS and GSS lost together is not met yet
-// (the EKF's speed drifts: the car leaves the track) and not asserted here.
+// 2-3 m and the car hit 9 cones (docs/missions.md). GNSS and GSS lost together: the stack
+// slows to both_lost_speed_mps (the lap with the outage is the slowed one), no cone hit.
 TEST(StackMissions, SensorFaultsFinishWithoutHittingCones) {
   struct Case {
     const char* name;
