@@ -249,10 +249,12 @@ TEST(AutonomousSystemClosedLoop, AutocrossOnEufsHairpinsFinishesWithoutHittingCo
 TEST(AutonomousSystemClosedLoop, AStalledRacingMpcIsColdStartedAndDrivesOn) {
   auto t = io::read_track(fsd::testing::data_path("tracks/eufs_sim/comp_2021.csv").string());
   ASSERT_TRUE(t) << t.error().message();
-  const StackRun held = drive(*t, sim::Discipline::trackdrive, 2, 901, 0.0);
-  EXPECT_FALSE(held.run.finished);
-  EXPECT_EQ(held.last.fault, StackFault::no_progress) << held.last.reason;
-  EXPECT_EQ(held.mpc_restarts, 0);
+  if (!testing::kSanitizerBuild) {  // the reference run (release suite only: time)
+    const StackRun held = drive(*t, sim::Discipline::trackdrive, 2, 901, 0.0);
+    EXPECT_FALSE(held.run.finished);
+    EXPECT_EQ(held.last.fault, StackFault::no_progress) << held.last.reason;
+    EXPECT_EQ(held.mpc_restarts, 0);
+  }
   const StackRun restarted = drive(*t, sim::Discipline::trackdrive, 2, 901);
   EXPECT_TRUE(restarted.run.finished) << restarted.run.dnf_reason;
   EXPECT_EQ(restarted.last.fault, StackFault::none) << restarted.last.reason;
