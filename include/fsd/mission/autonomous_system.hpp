@@ -156,8 +156,8 @@ struct AutonomousSystemOptions {
   /// a cold-started MPC (cold_start_sqp_iterations from the initial guess, whose progress
   /// runs on at >= 1 m/s), again every this long while it stands; 0: never. The
   /// warm-started one-iteration solves kept the standstill plan (full lock, ~0 N) at a
-  /// hairpin tip for as long as the car stood: comp_2021 stopped at 6 of 10 sensor seeds,
-  /// with one restart each all 10 drove on and finished (docs/missions.md).
+  /// hairpin tip for as long as the car stood: comp_2021 stopped at 6 of 10 sensor seeds;
+  /// with 1 or 2 restarts each all 10 drove on and finished (docs/missions.md).
   double mpc_restart_after_s = 1.0;
   double lap_min_distance_m = 50.0;  ///< a start-line crossing counts after this much driving
   // Hard-coded mission paths; their `origin` is ignored (set from the start pose). 2 m
