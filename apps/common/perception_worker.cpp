@@ -20,6 +20,7 @@ std::int64_t steady_now_ns() {
 Expected<std::unique_ptr<PerceptionWorker>> PerceptionWorker::start(CarCameras cameras,
                                                                     PerceptionWorkerOptions options) {
   if (!(options.idle_wait.count() > 0)) return Status(StatusCode::invalid_argument, "idle_wait must be > 0");
+  if (options.queue_capacity < 1) return Status(StatusCode::invalid_argument, "queue_capacity must be >= 1");
   if (!options.clock) options.clock = steady_now_ns;
   std::unique_ptr<PerceptionWorker> w(new PerceptionWorker(std::move(cameras), std::move(options)));
   try {
@@ -79,6 +80,11 @@ void PerceptionWorker::loop() {
       const auto at = std::upper_bound(queue_.begin(), queue_.end(), r.arrival_ns,
                                        [](std::int64_t a, const ConeFrameRecord& q) { return a < q.arrival_ns; });
       queue_.insert(at, std::move(r));
+    }
+    if (queue_.size() > options_.queue_capacity) {
+      const std::size_t excess = queue_.size() - options_.queue_capacity;
+      queue_.erase(queue_.begin(), queue_.begin() + static_cast<std::ptrdiff_t>(excess));
+      counts_.dropped += static_cast<long>(excess);
     }
     counts_.max_queue = std::max(counts_.max_queue, queue_.size());
     if (!st.ok()) error_ = std::move(st);

@@ -20,6 +20,9 @@
 //    holds it only to publish a poll's results, never while processing; take(), done(),
 //    stopped() and counts() hold it for a few moves/copies only, so the loop never waits
 //    for perception.
+//  - Bounded queue: at most queue_capacity cone frames wait for take(); when a poll's
+//    frames would exceed it the oldest waiting ones are dropped (counted in `dropped`), so
+//    a loop that stops taking costs bounded memory and, when it resumes, gets the newest.
 //  - Idle wait: when a poll processed no frame and handed out nothing, the worker waits
 //    `idle_wait` (default 1 ms) on a condition variable (woken at once by the destructor)
 //    before it polls again. It cannot wait on the cameras themselves (CarCameras hides its
@@ -57,20 +60,26 @@ struct PerceptionWorkerOptions {
   std::function<std::int64_t()> clock;
   /// How long the worker waits after a poll that found nothing to do (> 0).
   std::chrono::microseconds idle_wait{1000};
+  /// Cone frames kept for take() (>= 1). A loop that stops taking (stalled, or stepped far
+  /// behind) would otherwise let the queue grow without bound; past this many the oldest
+  /// are dropped and counted (PerceptionWorkerCounts::dropped). 64 is 1.6 s of two cameras
+  /// at 20 Hz: far more than a tick ever leaves waiting (the queue holds one or two).
+  std::size_t queue_capacity = 64;
 };
 
 struct PerceptionWorkerCounts {
   long polls = 0;                 ///< CarCameras::poll() calls
   long cone_frames = 0;           ///< cone frames the worker produced (queued)
   std::size_t max_queue = 0;      ///< the most cone frames waiting for take() at once
+  long dropped = 0;               ///< the oldest cone frames dropped with queue_capacity waiting
   double max_poll_ms = 0.0;       ///< the longest poll() (steady_clock, whatever the clock)
   CarCameraCounts cameras;        ///< CarCameras's counts after the latest poll
 };
 
 class PerceptionWorker {
  public:
-  /// Starts the thread on `cameras`: invalid_argument for a non-positive idle_wait,
-  /// unavailable when the thread cannot be started.
+  /// Starts the thread on `cameras`: invalid_argument for a non-positive idle_wait or a
+  /// zero queue_capacity, unavailable when the thread cannot be started.
   static Expected<std::unique_ptr<PerceptionWorker>> start(CarCameras cameras, PerceptionWorkerOptions options = {});
 
   /// Sets the stop flag, wakes the thread and joins it (see above).

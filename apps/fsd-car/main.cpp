@@ -414,9 +414,10 @@ int run(const std::string& config_file, const std::filesystem::path& out, double
                 n.max_processing_ms);
     if (perception) {
       const auto w = perception->counts();
-      std::printf("perception thread: %ld polls, %ld cone frames made, at most %zu waiting for a tick; max %.1f ms "
-                  "per poll\n",
-                  w.polls, w.cone_frames, w.max_queue, w.max_poll_ms);
+      std::printf("perception thread: %ld polls, %ld cone frames made, at most %zu waiting for a tick, %ld dropped "
+                  "(the loop left %zu waiting); max %.1f ms per poll\n",
+                  w.polls, w.cone_frames, w.max_queue, w.dropped, fsd::car::PerceptionWorkerOptions{}.queue_capacity,
+                  w.max_poll_ms);
     }
     for (const auto& l : live_cameras) {
       const auto k = l.source->counts();

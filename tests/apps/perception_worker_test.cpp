@@ -82,9 +82,11 @@ struct TestClock {
   }
 };
 
-std::unique_ptr<car::PerceptionWorker> start(car::CarCameras cameras, TestClock& clock) {
+std::unique_ptr<car::PerceptionWorker> start(car::CarCameras cameras, TestClock& clock,
+                                             std::size_t queue_capacity = car::PerceptionWorkerOptions{}.queue_capacity) {
   car::PerceptionWorkerOptions o;
   o.clock = clock.function();
+  o.queue_capacity = queue_capacity;
   auto w = car::PerceptionWorker::start(std::move(cameras), o);
   EXPECT_TRUE(w) << w.error().message();
   return w ? std::move(*w) : nullptr;
@@ -294,6 +296,39 @@ TEST_F(PerceptionWorkerTest, TheDefaultClockIsTheSteadyClock) {
   ASSERT_TRUE(wait_until([&] { return (*w)->take(got).ok() && got.size() == 2u; }));
   EXPECT_TRUE((*w)->done());
   EXPECT_GT(got[0].arrival_ns, static_cast<std::int64_t>((now_s - 1.0) * 1e9)) << "capture + the measured time";
+}
+
+TEST_F(PerceptionWorkerTest, AFullQueueDropsTheOldestConeFramesAndCountsThem) {
+  // A loop that takes nothing while all five cone frames arrive: with room for two, the
+  // three oldest are dropped and counted, and the next take gets the two newest.
+  TestClock clock;
+  clock.now = 20'000'000'000;  // after every arrival
+  auto w = start(make_cameras(frames_), clock, 2);
+  ASSERT_TRUE(w);
+  ASSERT_TRUE(wait_until([&] { return w->stopped(); })) << "the worker stops at the end of its sources";
+  const car::PerceptionWorkerCounts n = w->counts();
+  EXPECT_EQ(n.cone_frames, kFrames);
+  EXPECT_EQ(n.dropped, kFrames - 2);
+  EXPECT_EQ(n.max_queue, 2u);
+  std::vector<car::ConeFrameRecord> got;
+  ASSERT_TRUE(w->take(got).ok());
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].capture_s, kT0 + (kFrames - 2) * kPeriod);
+  EXPECT_EQ(got[1].capture_s, kT0 + (kFrames - 1) * kPeriod);
+  EXPECT_TRUE(w->done());
+}
+
+TEST(PerceptionWorker, RefusesAZeroQueueCapacity) {
+  std::vector<car::CarCamera> cams;
+  cams.push_back({"front", std::make_unique<vision::MemoryFrameSource>(std::vector<vision::Frame>{}), camera(0)});
+  auto c = car::CarCameras::create(std::move(cams), {});
+  ASSERT_TRUE(c) << c.error().message();
+  car::PerceptionWorkerOptions o;
+  o.queue_capacity = 0;
+  auto w = car::PerceptionWorker::start(std::move(*c), o);
+  ASSERT_FALSE(w);
+  EXPECT_EQ(w.error().code(), StatusCode::invalid_argument);
+  EXPECT_NE(w.error().message().find("queue_capacity"), std::string::npos) << w.error().message();
 }
 
 TEST(PerceptionWorker, RefusesANonPositiveIdleWait) {
