@@ -272,7 +272,9 @@ std::string summary_json(const sim::Scenario& sc, const sim::RunResult& r, const
   for (std::size_t i = 0; i < r.laps.size(); ++i) {
     const auto& l = r.laps[i];
     JsonObject lap;
-    lap.add("time_s", l.time_s).add("bound_s", l.bound_s).add("ratio", l.ratio).add("doo", l.doo).add("off_course", l.off_course);
+    lap.add("time_s", l.time_s).add("bound_s", l.bound_s).add("ratio", l.ratio);
+    if (l.standing_bound_s > 0.0) lap.add("standing_bound_s", l.standing_bound_s).add("standing_ratio", l.standing_ratio);
+    lap.add("doo", l.doo).add("off_course", l.off_course);
     laps += (i ? ", " : "") + lap.str();
   }
   o.raw("laps", laps + "]");
@@ -343,6 +345,13 @@ std::string results_table(const sim::RunResult& r, const RunInfo& info) {
     std::snprintf(buf, sizeof buf, "%3zu  %9.3f  %9.3f  %5.3f  %4d  %2d\n", i + 1, l.time_s, l.bound_s, l.ratio,
                   l.doo, l.off_course);
     t += buf;
+  }
+  if (!r.laps.empty() && r.laps[0].standing_bound_s > 0.0) {
+    char line[160];
+    std::snprintf(line, sizeof line,
+                  "lap 1 from the standing start: bound %.3f s, ratio %.3f (the bound column is the flying lap's)\n",
+                  r.laps[0].standing_bound_s, r.laps[0].standing_ratio);
+    t += line;
   }
   char buf[512];
   std::snprintf(buf, sizeof buf,

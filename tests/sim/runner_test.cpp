@@ -36,6 +36,15 @@ TEST_P(ClosedLayout, OracleFinishesTenLapsWithoutHittingACone) {
     EXPECT_GT(lap.ratio, 1.3);
     EXPECT_LT(lap.ratio, 1.6);
   }
+  // Lap 1 starts at rest 1 m before the line: its standing-start bound is longer than the
+  // flying lap (by a few per cent), and the oracle, which starts at rest too, is slower
+  // than it. The later laps have none.
+  const auto& first = r.laps[0];
+  EXPECT_GT(first.standing_bound_s, 1.01 * first.bound_s);
+  EXPECT_LT(first.standing_bound_s, 1.10 * first.bound_s);
+  EXPECT_GT(first.standing_ratio, 1.0);
+  EXPECT_DOUBLE_EQ(first.standing_ratio, first.time_s / first.standing_bound_s);
+  for (std::size_t i = 1; i < r.laps.size(); ++i) EXPECT_EQ(r.laps[i].standing_bound_s, 0.0) << "lap " << i + 1;
   EXPECT_LT(r.max_lateral_error_m, 0.5);
 }
 

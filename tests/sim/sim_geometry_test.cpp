@@ -85,6 +85,34 @@ TEST(QssProfile, StandingStartOnAStraightIsConstantAcceleration) {
   EXPECT_DOUBLE_EQ(prof.speed_mps[50], 1000.0);
 }
 
+TEST(QssProfile, TimeFromRestOnAWideCircleIsConstantAccelerationThenTopSpeed) {
+  // A 2 km circle (no cornering limit below 20 m/s), no drag, no power limit: from rest the
+  // car accelerates at F/m up to the 20 m/s cap. Timed from 1 m after the rest point over
+  // one lap L: (v/a - sqrt(2 * 1 m / a)) + (1 m + L - v^2 / 2a) / v.
+  fsd::VehicleParams p = simple_car();
+  p.max_power_W = 1e9;
+  const double r = 2000.0;
+  const auto path = ReferencePath::create(circle(r, 4000), true, 0.25);
+  ASSERT_TRUE(path);
+  fsd::sim::QssOptions o;
+  o.max_speed_mps = 20.0;
+  const auto prof = fsd::sim::qss_profile(*path, p, o);
+  const double a = p.max_drive_force_N / p.mass_kg, v = 20.0, lap = path->length_m();
+  const double expected = (v / a - std::sqrt(2.0 * 1.0 / a)) + (1.0 + lap - v * v / (2.0 * a)) / v;
+  EXPECT_NEAR(fsd::sim::qss_time_from_rest(*path, prof, p, 100.0, 101.0, lap), expected, 0.02);
+  // Across s = 0 (rest 0.5 m before the end of the path) and with s beyond one lap: the same.
+  EXPECT_NEAR(fsd::sim::qss_time_from_rest(*path, prof, p, lap - 0.5, 0.5, lap), expected, 0.02);
+  EXPECT_NEAR(fsd::sim::qss_time_from_rest(*path, prof, p, lap + 100.0, 101.0, lap), expected, 0.02);
+  // Longer than the flying lap by the acceleration: L / v + v / 2a - (the first metre's share).
+  EXPECT_GT(fsd::sim::qss_time_from_rest(*path, prof, p, 100.0, 101.0, lap), prof.flying_lap_s + 0.5);
+  // An open path has no such lap.
+  std::vector<CenterlinePoint> line;
+  for (int i = 0; i <= 100; ++i) line.push_back({i * 1.0, 0.0, 1.5, 1.5});
+  const auto open = ReferencePath::create(line, false, 0.1);
+  ASSERT_TRUE(open);
+  EXPECT_EQ(fsd::sim::qss_time_from_rest(*open, fsd::sim::qss_profile(*open, p, o), p, 0.0, 1.0, 50.0), 0.0);
+}
+
 TEST(Actuators, SteeringLockToLockTakesAtLeastTheConfiguredTime) {
   fsd::VehicleParams p;
   p.steer_time_constant_s = 0.0;  // pure rate limit

@@ -122,4 +122,33 @@ inline QssProfile qss_profile(const ReferencePath& path, const VehicleParams& p,
   return out;
 }
 
+/// Closed paths: the QSS time over [s_from, s_from + length] of a car that was at rest at
+/// s_rest, at most one lap before s_from: the flying profile capped by full acceleration
+/// from 0 m/s at s_rest (the braking limits stay those of the flying profile). This is the
+/// bound of a first lap from a standing start, which the flying lap is not: a trackdrive's
+/// timing line is 1 m ahead of the car at rest. 0 for an open path or a profile that does
+/// not match the path.
+inline double qss_time_from_rest(const ReferencePath& path, const QssProfile& profile, const VehicleParams& p,
+                                 double s_rest, double s_from, double length) {
+  const std::vector<double>& fly = profile.speed_mps;
+  const std::size_t n = path.size();
+  if (!path.closed() || fly.size() != n || n == 0 || !(length >= 0.0)) return 0.0;
+  const double ds = path.spacing_m(), lap = static_cast<double>(n) * ds;
+  const auto samples = [&](double s) { return static_cast<std::size_t>(std::lround(s / ds)); };
+  const double wrapped_rest = std::fmod(std::fmod(s_rest, lap) + lap, lap);
+  const double ahead = std::fmod(std::fmod(s_from - s_rest, lap) + lap, lap);
+  const std::size_t i_rest = samples(wrapped_rest) % n, k_from = samples(ahead), k_len = samples(length);
+  const detail::GripModel m{p};
+  std::vector<double> v(k_from + k_len + 1);
+  v[0] = 0.0;
+  for (std::size_t k = 1; k < v.size(); ++k) {
+    const std::size_t i = (i_rest + k) % n, im = (i_rest + k - 1) % n;
+    const double a = std::max(0.0, m.drive(v[k - 1], path.curvature(im)));
+    v[k] = std::min(fly[i], std::sqrt(v[k - 1] * v[k - 1] + 2.0 * a * ds));
+  }
+  double t = 0.0;
+  for (std::size_t k = k_from; k < k_from + k_len; ++k) t += 2.0 * ds / std::max(v[k] + v[k + 1], 1e-3);
+  return t;
+}
+
 }  // namespace fsd::sim

@@ -58,6 +58,11 @@ struct LapResult {
   double time_s = 0.0;
   double bound_s = 0.0;
   double ratio = 0.0;  ///< time / bound
+  /// Lap 1 of a trackdrive or autocross only (0 otherwise): the QSS bound of this lap for a
+  /// car that starts at rest at the start pose (qss_time_from_rest), and time / that bound.
+  /// `bound_s` stays the flying lap, which a lap from a standing start cannot reach.
+  double standing_bound_s = 0.0;
+  double standing_ratio = 0.0;
   int doo = 0;
   int off_course = 0;
 };
@@ -133,6 +138,7 @@ RunResult run(const Scenario& sc, D& driver, const RunOptions& opt,
   SensorFrame frame;
   VehicleCommand cmd;
   double s_hint = path.project(sc.track.start.translation()).s_m;
+  const double s_start = s_hint;  // the car starts at rest here
   double lap_start_t = -1.0, lap_start_s = 0.0, run_start_t = -1.0;
   int doo_lap = 0, oc_lap = 0, laps_done = 0;
   bool off_course = false, racing_done = false;
@@ -156,6 +162,10 @@ RunResult run(const Scenario& sc, D& driver, const RunOptions& opt,
     lap.time_s = t - lap_start_t;
     lap.bound_s = lap_bound(lap_start_s, s);
     lap.ratio = lap.bound_s > 0.0 ? lap.time_s / lap.bound_s : 0.0;
+    if (lap_event && res.laps.empty()) {
+      lap.standing_bound_s = qss_time_from_rest(path, sc.profile, opt.vehicle, s_start, lap_start_s, path.length_m());
+      lap.standing_ratio = lap.standing_bound_s > 0.0 ? lap.time_s / lap.standing_bound_s : 0.0;
+    }
     lap.doo = doo_lap;
     lap.off_course = oc_lap;
     res.laps.push_back(lap);
