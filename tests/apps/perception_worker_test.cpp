@@ -318,27 +318,29 @@ TEST_F(PerceptionWorkerTest, AFullQueueDropsTheOldestConeFramesAndCountsThem) {
   EXPECT_TRUE(w->done());
 }
 
-TEST(PerceptionWorker, RefusesAZeroQueueCapacity) {
+/// Starts a worker on one camera with no frames: for options the worker must refuse.
+Expected<std::unique_ptr<car::PerceptionWorker>> start_on_an_empty_rig(const car::PerceptionWorkerOptions& o) {
   std::vector<car::CarCamera> cams;
   cams.push_back({"front", std::make_unique<vision::MemoryFrameSource>(std::vector<vision::Frame>{}), camera(0)});
   auto c = car::CarCameras::create(std::move(cams), {});
-  ASSERT_TRUE(c) << c.error().message();
+  if (!c) return c.error();
+  return car::PerceptionWorker::start(std::move(*c), o);
+}
+
+TEST(PerceptionWorker, RefusesAZeroQueueCapacity) {
   car::PerceptionWorkerOptions o;
   o.queue_capacity = 0;
-  auto w = car::PerceptionWorker::start(std::move(*c), o);
+  auto w = start_on_an_empty_rig(o);
   ASSERT_FALSE(w);
   EXPECT_EQ(w.error().code(), StatusCode::invalid_argument);
   EXPECT_NE(w.error().message().find("queue_capacity"), std::string::npos) << w.error().message();
 }
 
 TEST(PerceptionWorker, RefusesANonPositiveIdleWait) {
-  std::vector<car::CarCamera> cams;
-  cams.push_back({"front", std::make_unique<vision::MemoryFrameSource>(std::vector<vision::Frame>{}), camera(0)});
-  auto c = car::CarCameras::create(std::move(cams), {});
-  ASSERT_TRUE(c) << c.error().message();
   car::PerceptionWorkerOptions o;
   o.idle_wait = 0us;
-  auto w = car::PerceptionWorker::start(std::move(*c), o);
+  auto w = start_on_an_empty_rig(o);
   ASSERT_FALSE(w);
   EXPECT_EQ(w.error().code(), StatusCode::invalid_argument);
+  EXPECT_NE(w.error().message().find("idle_wait"), std::string::npos) << w.error().message();
 }

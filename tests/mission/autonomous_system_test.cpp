@@ -7,6 +7,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -39,6 +41,20 @@ TEST(AutonomousSystem, RejectsImpossibleOptionsWithTheReason) {
   ASSERT_FALSE(s);
   EXPECT_NE(s.error().message().find("gnss_lost_slam_noise_scale must be finite and >= 1"), std::string::npos)
       << s.error().message();
+  // One bad option at a time: refused with a message naming it.
+  const auto expect_refused = [](const std::function<void(AutonomousSystemOptions&)>& set, const std::string& why) {
+    AutonomousSystemOptions bad;
+    set(bad);
+    auto r = AutonomousSystem::create(bad);
+    ASSERT_FALSE(r) << why;
+    EXPECT_NE(r.error().message().find(why), std::string::npos) << r.error().message();
+  };
+  for (double f : {-0.1, 1.5, std::nan("")})
+    expect_refused([f](AutonomousSystemOptions& b) { b.mapping_swept_path_fraction = f; },
+                   "mapping_swept_path_fraction must be in [0, 1]");
+  for (double k : {0.5, std::nan("")})
+    expect_refused([k](AutonomousSystemOptions& b) { b.racing_slam_noise_scale = k; },
+                   "racing_slam_noise_scale must be finite and >= 1");
   for (const auto& [decel, lag] : {std::pair{-1.0, 0.5}, std::pair{2.0, std::nan("")}}) {
     o = AutonomousSystemOptions{};
     o.mapping_curve_decel_mps2 = decel;
@@ -178,7 +194,7 @@ struct StackRun {
 };
 
 StackRun drive(const Track& track, sim::Discipline d, int laps, std::uint64_t seed = 1,
-               double mpc_restart_after_s = AutonomousSystemOptions{}.mpc_restart_after_s) {
+               const std::function<void(AutonomousSystemOptions&)>& tweak = {}) {
   sim::RunOptions opt;
   opt.laps = laps;
   opt.seed = seed;
@@ -190,7 +206,7 @@ StackRun drive(const Track& track, sim::Discipline d, int laps, std::uint64_t se
   o.mission = mission_spec(d == sim::Discipline::autocross ? MissionKind::autocross : MissionKind::trackdrive);
   if (d == sim::Discipline::trackdrive) o.mission.laps = laps;
   o.vehicle = opt.vehicle;
-  o.mpc_restart_after_s = mpc_restart_after_s;
+  if (tweak) tweak(o);
   auto driver = app::StackDriver::create(o, opt.sensors);
   EXPECT_TRUE(driver) << driver.error().message();
   if (!driver) return r;
@@ -243,19 +259,29 @@ TEST(AutonomousSystemClosedLoop, AutocrossOnEufsHairpinsFinishesWithoutHittingCo
   EXPECT_LE(r.run.laps[0].ratio, 1.6);
 }
 
-// comp_2021 at sensor seed 901: the racing MPC brakes the car to a standstill at the
-// east hairpin's tip in lap 2 and its warm-started solves keep it there (full lock, ~0 N)
-// until the no-progress stop. A cold-started MPC (mpc_restart_after_s) drives on.
+// comp_2021 at sensor seed 901, with the mapping lap's pure pursuit on the gate midpoints
+// and the racing SLAM's motion noise at 1x (the stack's defaults when this was found; the
+// swept path and 3x change the laps so that this seed no longer stalls): the racing MPC
+// brakes the car to a standstill at the east hairpin's tip in lap 2 and its warm-started
+// solves keep it there (full lock, ~0 N) until the no-progress stop. A cold-started MPC
+// (mpc_restart_after_s) drives on.
 TEST(AutonomousSystemClosedLoop, AStalledRacingMpcIsColdStartedAndDrivesOn) {
   auto t = io::read_track(fsd::testing::data_path("tracks/eufs_sim/comp_2021.csv").string());
   ASSERT_TRUE(t) << t.error().message();
+  const auto as_found = [](AutonomousSystemOptions& o) {
+    o.mapping_swept_path_fraction = 0.0;
+    o.racing_slam_noise_scale = 1.0;
+  };
   if (!testing::kSanitizerBuild) {  // the reference run (release suite only: time)
-    const StackRun held = drive(*t, sim::Discipline::trackdrive, 2, 901, 0.0);
+    const StackRun held = drive(*t, sim::Discipline::trackdrive, 2, 901, [&](AutonomousSystemOptions& o) {
+      as_found(o);
+      o.mpc_restart_after_s = 0.0;
+    });
     EXPECT_FALSE(held.run.finished);
     EXPECT_EQ(held.last.fault, StackFault::no_progress) << held.last.reason;
     EXPECT_EQ(held.mpc_restarts, 0);
   }
-  const StackRun restarted = drive(*t, sim::Discipline::trackdrive, 2, 901);
+  const StackRun restarted = drive(*t, sim::Discipline::trackdrive, 2, 901, as_found);
   EXPECT_TRUE(restarted.run.finished) << restarted.run.dnf_reason;
   EXPECT_EQ(restarted.last.fault, StackFault::none) << restarted.last.reason;
   EXPECT_EQ(restarted.run.laps.size(), 2u);

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "fsd/sim/actuators.hpp"
@@ -105,6 +106,12 @@ TEST(QssProfile, TimeFromRestOnAWideCircleIsConstantAccelerationThenTopSpeed) {
   EXPECT_NEAR(fsd::sim::qss_time_from_rest(*path, prof, p, lap + 100.0, 101.0, lap), expected, 0.02);
   // Longer than the flying lap by the acceleration: L / v + v / 2a - (the first metre's share).
   EXPECT_GT(fsd::sim::qss_time_from_rest(*path, prof, p, 100.0, 101.0, lap), prof.flying_lap_s + 0.5);
+  // Positions or lengths that are not finite give 0, not a lap of garbage.
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(fsd::sim::qss_time_from_rest(*path, prof, p, nan, 101.0, lap), 0.0);
+  EXPECT_EQ(fsd::sim::qss_time_from_rest(*path, prof, p, 100.0, inf, lap), 0.0);
+  EXPECT_EQ(fsd::sim::qss_time_from_rest(*path, prof, p, 100.0, 101.0, inf), 0.0);
+  EXPECT_EQ(fsd::sim::qss_time_from_rest(*path, prof, p, 100.0, 101.0, -1.0), 0.0);
   // An open path has no such lap.
   std::vector<CenterlinePoint> line;
   for (int i = 0; i <= 100; ++i) line.push_back({i * 1.0, 0.0, 1.5, 1.5});

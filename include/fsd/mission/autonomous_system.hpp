@@ -42,6 +42,7 @@
 #include <vector>
 
 #include "fsd/control/lookahead_point.hpp"
+#include "fsd/control/swept_path.hpp"
 #include "fsd/control/rti_solver.hpp"
 #include "fsd/core/angle.hpp"
 #include "fsd/core/pose2.hpp"
@@ -122,6 +123,12 @@ struct AutonomousSystemOptions {
   /// P speed controller reaches its target about this late (without it, 4 m/s^2 knocked
   /// cones at corner entries on 3 of 23 tracks).
   double mapping_curve_lag_s = 0.5;
+  /// Pure pursuit steers the rear axle onto control::swept_path of the local path, moved
+  /// inward by this fraction of the inset that centres the car's swept band between the
+  /// cones (the full inset is 0.32 m in comp_2021's hairpins). 0: the rear axle on the gate
+  /// midpoints. comp_2021 autocross over 10 sensor seeds: 0 DOO at 0.5 and 0.7, 5 at 1
+  /// (pure pursuit cuts the corner too: the apex cones), and ~30 at 0 (docs/missions.md).
+  double mapping_swept_path_fraction = 0.7;
   double stop_decel_mps2 = 6.0;
   // Degraded sensors (no GNSS pose / no GSS sample for these times): the stack slows
   // down instead of stopping (a straight-line stop from racing speed leaves the track).
@@ -138,6 +145,12 @@ struct AutonomousSystemOptions {
   /// at 10). Only then: with the GNSS, 10 made localisation on comp_2021's map (64
   /// duplicate cones) jump, and the car stopped in lap 6.
   double gnss_lost_slam_noise_scale = 10.0;
+  /// Racing with the GNSS pose: FastSLAM's motion noise times this. At 1 the particle
+  /// cloud is narrower than one step of the estimator's velocity error: it cannot follow
+  /// the 2 cm RTK pose, the weights collapse (n_eff ~ 1) and the cones of the frozen map
+  /// hold the pose (comp_2021, sensor seed 101, lap 3: 0.4-0.8 m from the GNSS pose for
+  /// 15 s, 30 cones hit). See docs/missions.md for the sweep that chose 3.
+  double racing_slam_noise_scale = 3.0;
   double both_lost_speed_mps = 5.0;   ///< while GNSS and GSS are both missing
   /// The both-lost limit is approached at this deceleration, from the speed the car
   /// had when the sensors went: a step from 24 to 5 m/s made the MPC brake at the
@@ -220,6 +233,11 @@ struct AutonomousSystemOptions {
       return fail("mapping_curve_decel_mps2 and mapping_curve_lag_s must be finite and >= 0");
     if (!(std::isfinite(gnss_lost_slam_noise_scale) && gnss_lost_slam_noise_scale >= 1.0))
       return fail("gnss_lost_slam_noise_scale must be finite and >= 1");
+    if (!(std::isfinite(racing_slam_noise_scale) && racing_slam_noise_scale >= 1.0))
+      return fail("racing_slam_noise_scale must be finite and >= 1");
+    if (!(std::isfinite(mapping_swept_path_fraction) && mapping_swept_path_fraction >= 0.0 &&
+          mapping_swept_path_fraction <= 1.0))
+      return fail("mapping_swept_path_fraction must be in [0, 1]");
     if (!(std::isfinite(mpc_restart_after_s) && mpc_restart_after_s >= 0.0))
       return fail("mpc_restart_after_s must be finite and >= 0 (0: never)");
     if (max_cones < 16 || max_cones > 100000) return fail("max_cones must be in [16, 100000]");
@@ -317,7 +335,8 @@ class AutonomousSystem {
       // then drifts; with the GSS the mapping lap's own noise measured better).
       slam_->set_motion_noise_scale(gnss_lost && (phase_ == StackPhase::racing || (mapping && gss_lost))
                                         ? o_.gnss_lost_slam_noise_scale
-                                        : 1.0);
+                                    : phase_ == StackPhase::racing ? o_.racing_slam_noise_scale
+                                                                   : 1.0);
       degraded_limit_ = gnss_lost && gss_lost ? ramp_down(o_.both_lost_speed_mps, e.vx_mps(), in.t_s - t_last_step_)
                         : gnss_lost && mapping ? o_.gnss_lost_speed_mps
                                                : kNoLimit;
@@ -412,6 +431,7 @@ class AutonomousSystem {
     map_.reserve(o.max_cones);
     local_.reserve(o.max_cones);
     path_.reserve(o.planner.max_path_gates + 2);
+    steer_path_.reserve(o.planner.max_path_gates + 2);
     centerline_.reserve(o.max_cones);
   }
 
@@ -735,6 +755,8 @@ class AutonomousSystem {
     if (found) {
       path_.clear();
       for (const auto& pp : r.path) path_.push_back(pp.position);
+      steer_path_.resize(path_.size());  // within the reserve: no allocation
+      control::swept_path(path_, steer_path_, vehicle(), o_.mapping_swept_path_fraction);
       last_path_t_ = t;
     }
     timings_.planning.record(seconds_since(t0), !found);
@@ -759,10 +781,12 @@ class AutonomousSystem {
       force = speed_force(std::min(2.0, o_.mapping_max_speed_mps), v);
       return;
     }
-    // Pure pursuit from the rear axle; lookahead grows with speed.
+    // Pure pursuit from the rear axle on the swept path (the car's swept band, not its
+    // rear axle, centred on the gate midpoints; control/swept_path.hpp); lookahead grows
+    // with speed. The speed limits below stay on the gate midpoints.
     const double c = std::cos(pose_.yaw), s = std::sin(pose_.yaw);
     const Eigen::Vector2d rear(pose_.x - c * vehicle().lr_m, pose_.y - s * vehicle().lr_m);
-    const Eigen::Vector2d target = control::lookahead_point(path_, rear, std::clamp(0.3 * v, 2.5, 8.0));
+    const Eigen::Vector2d target = control::lookahead_point(steer_path_, rear, std::clamp(0.3 * v, 2.5, 8.0));
     const Eigen::Vector2d d = target - rear;
     const double alpha = angle_diff(std::atan2(d.y(), d.x()), pose_.yaw);
     steer = std::clamp(std::atan(2.0 * vehicle().wheelbase_m() * std::sin(alpha) / std::max(d.norm(), 1e-3)),
@@ -892,6 +916,7 @@ class AutonomousSystem {
   bool have_pos_ = false;
   std::vector<Coned> map_, local_;
   std::vector<Eigen::Vector2d> path_, centerline_;
+  std::vector<Eigen::Vector2d> steer_path_;  // path_ for the rear axle (swept_path)
   double steer_cmd_ = 0.0, force_cmd_ = 0.0;
   int mpc_failures_in_row_ = 0, mpc_failures_total_ = 0, mpc_restarts_ = 0;
   double last_mpc_restart_t_ = -1e9;

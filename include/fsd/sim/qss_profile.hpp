@@ -126,13 +126,15 @@ inline QssProfile qss_profile(const ReferencePath& path, const VehicleParams& p,
 /// s_rest, at most one lap before s_from: the flying profile capped by full acceleration
 /// from 0 m/s at s_rest (the braking limits stay those of the flying profile). This is the
 /// bound of a first lap from a standing start, which the flying lap is not: a trackdrive's
-/// timing line is 1 m ahead of the car at rest. 0 for an open path or a profile that does
-/// not match the path.
+/// timing line is 1 m ahead of the car at rest. 0 for an open path, a profile that does
+/// not match the path, or a position or length that is not finite (or a negative length).
 inline double qss_time_from_rest(const ReferencePath& path, const QssProfile& profile, const VehicleParams& p,
                                  double s_rest, double s_from, double length) {
   const std::vector<double>& fly = profile.speed_mps;
   const std::size_t n = path.size();
-  if (!path.closed() || fly.size() != n || n == 0 || !(length >= 0.0)) return 0.0;
+  if (!path.closed() || fly.size() != n || n == 0 || !(length >= 0.0) || !std::isfinite(length) ||
+      !std::isfinite(s_rest) || !std::isfinite(s_from))
+    return 0.0;
   const double ds = path.spacing_m(), lap = static_cast<double>(n) * ds;
   const auto samples = [&](double s) { return static_cast<std::size_t>(std::lround(s / ds)); };
   const double wrapped_rest = std::fmod(std::fmod(s_rest, lap) + lap, lap);
