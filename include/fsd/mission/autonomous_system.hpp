@@ -148,8 +148,9 @@ struct AutonomousSystemOptions {
   /// Racing with the GNSS pose: FastSLAM's motion noise times this. At 1 the particle
   /// cloud is narrower than one step of the estimator's velocity error: it cannot follow
   /// the 2 cm RTK pose, the weights collapse (n_eff ~ 1) and the cones of the frozen map
-  /// hold the pose (comp_2021, sensor seed 101, lap 3: 0.4-0.8 m from the GNSS pose for
-  /// 15 s, 30 cones hit). See docs/missions.md for the sweep that chose 3.
+  /// hold the pose (comp_2021, sensor seed 101 with the full swept path, lap 3: 0.4-0.8 m
+  /// from the GNSS pose for 15 s, 26 cones hit). See docs/missions.md for the sweep that
+  /// chose 3.
   double racing_slam_noise_scale = 3.0;
   double both_lost_speed_mps = 5.0;   ///< while GNSS and GSS are both missing
   /// The both-lost limit is approached at this deceleration, from the speed the car
