@@ -42,8 +42,8 @@
 #include <vector>
 
 #include "fsd/control/lookahead_point.hpp"
-#include "fsd/control/swept_path.hpp"
 #include "fsd/control/rti_solver.hpp"
+#include "fsd/control/swept_path.hpp"
 #include "fsd/core/angle.hpp"
 #include "fsd/core/pose2.hpp"
 #include "fsd/estimation/vehicle_ekf.hpp"
