@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,6 +19,7 @@
 #include "fsd/sim.hpp"
 #include "counted_step.hpp"
 #include "sanitizer_build.hpp"
+#include "sim_slam.hpp"
 #include "sim_stack.hpp"
 
 namespace fsd::mission {
@@ -55,6 +57,9 @@ TEST(AutonomousSystem, RejectsImpossibleOptionsWithTheReason) {
   for (double k : {0.5, std::nan("")})
     expect_refused([k](AutonomousSystemOptions& b) { b.racing_slam_noise_scale = k; },
                    "racing_slam_noise_scale must be finite and >= 1");
+  for (double k : {0.5, std::numeric_limits<double>::infinity()})
+    expect_refused([k](AutonomousSystemOptions& b) { b.mapping_slam_noise_scale = k; },
+                   "mapping_slam_noise_scale must be finite and >= 1");
   for (const auto& [decel, lag] : {std::pair{-1.0, 0.5}, std::pair{2.0, std::nan("")}}) {
     o = AutonomousSystemOptions{};
     o.mapping_curve_decel_mps2 = decel;
@@ -191,6 +196,7 @@ struct StackRun {
   sim::RunResult run;
   StackOutput last;
   int mpc_restarts = 0;
+  app::SlamMapErrors map;  ///< the stack's final map (best particle) against the true cones
 };
 
 StackRun drive(const Track& track, sim::Discipline d, int laps, std::uint64_t seed = 1,
@@ -213,6 +219,9 @@ StackRun drive(const Track& track, sim::Discipline d, int laps, std::uint64_t se
   r.run = sim::run(*sc, *driver, opt);
   r.last = driver->last();
   r.mpc_restarts = driver->stack().mpc_restarts();
+  std::vector<Coned> map;
+  driver->stack().slam().copy_best_map(map);
+  r.map = app::score_map(map, sim::world_cones(track), 1.0);
   std::printf("  %s: %s, laps %zu, lap 1 ratio %.3f, DOO %d, off-course %d, max |e| %.2f m, stack: %s (%s)\n",
               track.name.c_str(), r.run.finished ? "finished" : r.run.dnf_reason.c_str(), r.run.laps.size(),
               r.run.laps.empty() ? 0.0 : r.run.laps[0].ratio, r.run.doo_total, r.run.off_course_total,
@@ -259,9 +268,33 @@ TEST(AutonomousSystemClosedLoop, AutocrossOnEufsHairpinsFinishesWithoutHittingCo
   EXPECT_LE(r.run.laps[0].ratio, 1.6);
 }
 
-// comp_2021 at sensor seed 901, with the mapping lap's pure pursuit on the gate midpoints
-// and the racing SLAM's motion noise at 1x (the stack's defaults when this was found; the
-// swept path and 3x change the laps so that this seed no longer stalls): the racing MPC
+// The mapping lap's map with the GNSS pose: each cone once, within the detector's noise.
+// With FastSLAM's motion noise at 1x the cloud could not follow the RTK pose through
+// comp_2021's corners at the mapping lap's speed: pose offsets of 0.1-0.25 m were mapped
+// as second rows of cones (mapping_slam_noise_scale; docs/missions.md).
+TEST(AutonomousSystemClosedLoop, MappingLapMapsEachConeOnceWithTheGnssPose) {
+  auto t = io::read_track(fsd::testing::data_path("tracks/eufs_sim/comp_2021.csv").string());
+  ASSERT_TRUE(t) << t.error().message();
+  const StackRun r = drive(*t, sim::Discipline::autocross, 1);
+  std::printf("  map: RMSE %.3f m, %zu mapped, %zu duplicates, %zu missed, %zu false\n", r.map.rmse_m, r.map.mapped,
+              r.map.duplicates, r.map.missed, r.map.false_cones);
+  EXPECT_TRUE(r.run.finished) << r.run.dnf_reason;
+  EXPECT_LE(r.map.rmse_m, 0.1);
+  EXPECT_LE(r.map.duplicates, 5u);
+  EXPECT_LE(r.map.missed, 3u);
+  EXPECT_EQ(r.map.false_cones, 0u);
+  if (testing::kSanitizerBuild) return;  // the contrast run: release suite only (time)
+  const StackRun narrow = drive(*t, sim::Discipline::autocross, 1, 1,
+                                [](AutonomousSystemOptions& o) { o.mapping_slam_noise_scale = 1.0; });
+  std::printf("  1x: map RMSE %.3f m, %zu duplicates\n", narrow.map.rmse_m, narrow.map.duplicates);
+  EXPECT_GT(narrow.map.rmse_m, 2.0 * r.map.rmse_m);
+  EXPECT_GT(narrow.map.duplicates, 20u);
+}
+
+// comp_2021 at sensor seed 901, with the mapping lap's pure pursuit on the gate midpoints,
+// FastSLAM's motion noise at 1x in mapping and racing and the 10 m/s^2 sight stop (the
+// stack's defaults when this was found; today's change the laps so that this seed no
+// longer stalls): the racing MPC
 // brakes the car to a standstill at the east hairpin's tip in lap 2 and its warm-started
 // solves keep it there (full lock, ~0 N) until the no-progress stop. A cold-started MPC
 // (mpc_restart_after_s) drives on.
@@ -271,6 +304,8 @@ TEST(AutonomousSystemClosedLoop, AStalledRacingMpcIsColdStartedAndDrivesOn) {
   const auto as_found = [](AutonomousSystemOptions& o) {
     o.mapping_swept_path_fraction = 0.0;
     o.racing_slam_noise_scale = 1.0;
+    o.mapping_slam_noise_scale = 1.0;
+    o.mapping_path_decel_mps2 = 10.0;
   };
   if (!testing::kSanitizerBuild) {  // the reference run (release suite only: time)
     const StackRun held = drive(*t, sim::Discipline::trackdrive, 2, 901, [&](AutonomousSystemOptions& o) {

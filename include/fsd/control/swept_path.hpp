@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <span>
 
+#include "fsd/core/menger_curvature.hpp"
 #include "fsd/models/vehicle_params.hpp"
 
 namespace fsd::control {
@@ -39,14 +40,11 @@ inline void swept_path(std::span<const Eigen::Vector2d> lane, std::span<Eigen::V
   if (out.size() != lane.size()) return;
   std::copy(lane.begin(), lane.end(), out.begin());
   for (std::size_t i = 1; i + 1 < lane.size(); ++i) {
-    const Eigen::Vector2d a = lane[i - 1], b = lane[i], c = lane[i + 1];
-    const double cross = (b - a).x() * (c - b).y() - (b - a).y() * (c - b).x();  // > 0: turning left
-    const double den = (b - a).norm() * (c - b).norm() * (c - a).norm();
-    const Eigen::Vector2d chord = c - a;
-    if (!(den > 1e-12) || !(chord.norm() > 1e-9) || cross == 0.0) continue;
-    const double radius = den / (2.0 * std::abs(cross));
+    const double kappa = menger_curvature(lane[i - 1], lane[i], lane[i + 1]);  // > 0: turning left
+    const Eigen::Vector2d chord = lane[i + 1] - lane[i - 1];
+    if (kappa == 0.0 || !(chord.norm() > 1e-9)) continue;
     const Eigen::Vector2d left = Eigen::Vector2d(-chord.y(), chord.x()) / chord.norm();
-    out[i] = b + (cross > 0.0 ? fraction : -fraction) * swept_path_inset_m(radius, car) * left;
+    out[i] = lane[i] + (kappa > 0.0 ? fraction : -fraction) * swept_path_inset_m(1.0 / std::abs(kappa), car) * left;
   }
 }
 

@@ -45,6 +45,7 @@
 #include "fsd/control/rti_solver.hpp"
 #include "fsd/control/swept_path.hpp"
 #include "fsd/core/angle.hpp"
+#include "fsd/core/menger_curvature.hpp"
 #include "fsd/core/pose2.hpp"
 #include "fsd/estimation/vehicle_ekf.hpp"
 #include "fsd/mission/as_state_machine.hpp"
@@ -112,7 +113,11 @@ struct AutonomousSystemOptions {
   // gave 1.9-2.0 x; FSG19 and generated 1-5 at 1.48-1.57 x, 0 DOO; docs/missions.md).
   double mapping_max_speed_mps = 16.0;
   double mapping_lateral_accel_mps2 = 11.0;  ///< curvature speed limit on the local path
-  double mapping_path_decel_mps2 = 10.0;     ///< the car can stop within the local path at this
+  /// The car can stop within the local path at this (the path ends where the mapped cones
+  /// end: on long straights this limits the mapping lap). 12 m/s^2 is ~0.8 of the tyres'
+  /// braking limit; 10 left random 20's lap 1 at 1.60-1.63 x (230 runs: 1.55 x at most
+  /// with 12, no cone more; docs/missions.md).
+  double mapping_path_decel_mps2 = 12.0;
   /// Braking for each corner: every corner of the local path limits the speed to its
   /// curvature limit plus what braking at this over the path before it takes off (0: the
   /// tightest corner in view limits at once). 2 m/s^2 with the lag below and the
@@ -152,6 +157,15 @@ struct AutonomousSystemOptions {
   /// from the GNSS pose for 15 s, 26 cones hit). See docs/missions.md for the sweep that
   /// chose 3.
   double racing_slam_noise_scale = 3.0;
+  /// The mapping lap with the GNSS pose (autocross, trackdrive lap 1): FastSLAM's motion
+  /// noise times this, for the reason above. At 1 the mapping lap's pure pursuit at ~1.4 x
+  /// the QSS bound outran the cloud too: on comp_2021 the pose was 0.1-0.25 m off the RTK
+  /// pose in the corners, and each offset was mapped as a second row of cones (411 mapped
+  /// for 316 true, 99 duplicates, map RMSE 0.28 m; 0.06 m and none at 3). The racing MPC
+  /// then drove on that map and hit the true cones. With the GNSS lost in the mapping lap
+  /// the noise stays at 1 (the cones are all that corrects it, and the GSS keeps the EKF's
+  /// speed). See docs/missions.md.
+  double mapping_slam_noise_scale = 3.0;
   double both_lost_speed_mps = 5.0;   ///< while GNSS and GSS are both missing
   /// The both-lost limit is approached at this deceleration, from the speed the car
   /// had when the sensors went: a step from 24 to 5 m/s made the MPC brake at the
@@ -236,6 +250,8 @@ struct AutonomousSystemOptions {
       return fail("gnss_lost_slam_noise_scale must be finite and >= 1");
     if (!(std::isfinite(racing_slam_noise_scale) && racing_slam_noise_scale >= 1.0))
       return fail("racing_slam_noise_scale must be finite and >= 1");
+    if (!(std::isfinite(mapping_slam_noise_scale) && mapping_slam_noise_scale >= 1.0))
+      return fail("mapping_slam_noise_scale must be finite and >= 1");
     if (!(std::isfinite(mapping_swept_path_fraction) && mapping_swept_path_fraction >= 0.0 &&
           mapping_swept_path_fraction <= 1.0))
       return fail("mapping_swept_path_fraction must be in [0, 1]");
@@ -331,13 +347,7 @@ class AutonomousSystem {
       const bool gnss_lost = in.t_s - last_gnss_t_ > o_.gnss_lost_after_s;
       const bool gss_lost = in.t_s - last_gss_t_ > o_.gss_lost_after_s;
       const bool mapping = phase_ == StackPhase::mapping;
-      // Without the GNSS pose the cones must correct FastSLAM's pose: wider motion
-      // noise in racing, and in mapping when the GSS is gone too (the EKF's odometry
-      // then drifts; with the GSS the mapping lap's own noise measured better).
-      slam_->set_motion_noise_scale(gnss_lost && (phase_ == StackPhase::racing || (mapping && gss_lost))
-                                        ? o_.gnss_lost_slam_noise_scale
-                                    : phase_ == StackPhase::racing ? o_.racing_slam_noise_scale
-                                                                   : 1.0);
+      slam_->set_motion_noise_scale(slam_noise_scale(gnss_lost, gss_lost));
       degraded_limit_ = gnss_lost && gss_lost ? ramp_down(o_.both_lost_speed_mps, e.vx_mps(), in.t_s - t_last_step_)
                         : gnss_lost && mapping ? o_.gnss_lost_speed_mps
                                                : kNoLimit;
@@ -798,7 +808,7 @@ class AutonomousSystem {
     for (std::size_t i = 1; i < path_.size(); ++i) {
       path_len += (path_[i] - path_[i - 1]).norm();  // to corner i
       if (i + 1 < path_.size()) {
-        const double kappa = menger_curvature(path_[i - 1], path_[i], path_[i + 1]);
+        const double kappa = std::abs(menger_curvature(path_[i - 1], path_[i], path_[i + 1]));
         const double braking_m = std::max(0.0, path_len - o_.mapping_curve_lag_s * v);
         if (kappa > 1e-6)
           v_curve = std::min(v_curve, std::sqrt(o_.mapping_lateral_accel_mps2 / kappa +
@@ -808,6 +818,17 @@ class AutonomousSystem {
     const double v_stop = std::sqrt(2.0 * o_.mapping_path_decel_mps2 * std::max(0.0, path_len - 1.0));
     force = speed_force(std::min({o_.mapping_max_speed_mps, degraded_limit_, v_curve, std::max(v_stop, 2.0)}), v);
   }
+  /// FastSLAM's motion-noise scale. Without the GNSS pose the cones must correct the pose:
+  /// wider noise in racing, and in mapping when the GSS is gone too (the EKF's odometry
+  /// then drifts; with the GSS the mapping lap's own noise measured better). With it, the
+  /// cloud must be wide enough to follow the RTK pose (racing, and the map-building lap).
+  double slam_noise_scale(bool gnss_lost, bool gss_lost) const noexcept {
+    const bool racing = phase_ == StackPhase::racing, mapping = phase_ == StackPhase::mapping;
+    if (gnss_lost) return racing || (mapping && gss_lost) ? o_.gnss_lost_slam_noise_scale : 1.0;
+    const bool building_map =
+        mapping && (o_.mission.slam == SlamMode::mapping || o_.mission.slam == SlamMode::mapping_then_localisation);
+    return racing ? o_.racing_slam_noise_scale : building_map ? o_.mapping_slam_noise_scale : 1.0;
+  }
   /// The degraded limit dt later: at once when raised; otherwise down from the current
   /// limit (or from the car's speed when a limit starts) at degraded_decel_mps2.
   double ramp_down(double target, double v, double dt) const noexcept {
@@ -815,12 +836,6 @@ class AutonomousSystem {
     const double start = std::isfinite(v) ? std::max(v, target) : target;
     const double from = degraded_limit_ >= kNoLimit ? start : degraded_limit_;
     return std::max(target, from - o_.degraded_decel_mps2 * std::max(dt, 0.0));
-  }
-  static double menger_curvature(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
-    const double ab = (b - a).norm(), bc = (c - b).norm(), ca = (a - c).norm();
-    const double cross = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
-    const double den = ab * bc * ca;
-    return den > 1e-9 ? 2.0 * std::abs(cross) / den : 0.0;
   }
   double speed_force(double v_target, double v) const noexcept {
     const double f = vehicle().mass_kg * 2.0 * (v_target - v) + resistance_force(vehicle(), v);

@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "fsd/core/menger_curvature.hpp"
+
 namespace fsd::sim::detail {
 
 struct P2 {
@@ -83,12 +85,9 @@ inline P2 segment_intersection_point(P2 a, P2 b, P2 c, P2 d) noexcept {
   return a + t * r;
 }
 
-/// Signed Menger curvature of the circle through a, b, c (positive = left turn).
+/// fsd::menger_curvature on P2 points (positive = left turn).
 inline double menger_curvature(P2 a, P2 b, P2 c) noexcept {
-  const double la = dist(a, b), lb = dist(b, c), lc = dist(a, c);
-  const double den = la * lb * lc;
-  if (den <= 0.0) return 0.0;
-  return 2.0 * cross(b - a, c - b) / den;
+  return fsd::menger_curvature(Eigen::Vector2d(a.x, a.y), Eigen::Vector2d(b.x, b.y), Eigen::Vector2d(c.x, c.y));
 }
 
 /// Cumulative arc length at each vertex (s[0] = 0).
