@@ -161,7 +161,7 @@ struct AutonomousSystemOptions {
   /// noise times this, for the reason above. At 1 the mapping lap's pure pursuit at ~1.4 x
   /// the QSS bound outran the cloud too: on comp_2021 the pose was 0.1-0.25 m off the RTK
   /// pose in the corners, and each offset was mapped as a second row of cones (411 mapped
-  /// for 316 true, 99 duplicates, map RMSE 0.28 m; 0.06 m and none at 3). The racing MPC
+  /// for 316 true, 99 duplicates, map RMSE 0.28 m; 0.06 m and 1 duplicate at 3). The racing MPC
   /// then drove on that map and hit the true cones. With the GNSS lost in the mapping lap
   /// the noise stays at 1 (the cones are all that corrects it, and the GSS keeps the EKF's
   /// speed). See docs/missions.md.
