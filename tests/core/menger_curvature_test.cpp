@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <random>
 
 namespace fsd {
@@ -12,7 +13,7 @@ namespace {
 // they lie on it and however far apart.
 TEST(MengerCurvature, ThreePointsOnACircleGiveOneOverTheRadius) {
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> radius(0.5, 200.0), angle(0.0, 2.0 * M_PI), step(0.01, 1.5),
+  std::uniform_real_distribution<double> radius(0.5, 200.0), angle(0.0, 2.0 * std::numbers::pi), step(0.01, 1.5),
       centre(-100.0, 100.0);
   for (int k = 0; k < 1000; ++k) {
     const double r = radius(rng), a0 = angle(rng), d1 = step(rng), d2 = step(rng);
