@@ -622,6 +622,8 @@ control:
   grip_margin: 0.92
   # speed limit [m/s]; default 30.0
   max_speed_mps: 30.0
+  # steering bound of the plan from stage 2, fraction of the lock; default 0.95
+  planned_steer_fraction: 0.95
   # upper bound of the progress per stage [m]; default 2.0
   max_progress_step_m: 2.0
   # force rate limit [kN/s]; default 40.0

@@ -639,6 +639,7 @@ void describe(Builder& b, control::MpcOptions& o) {
   FSD_OPT(b, o, lane_half_width_m, "|lateral offset| <= this + slack [m]");
   FSD_OPT(b, o, grip_margin, "friction-ellipse radius as a fraction of the grip");
   FSD_OPT(b, o, max_speed_mps, "speed limit [m/s]");
+  FSD_OPT(b, o, planned_steer_fraction, "steering bound of the plan from stage 2, fraction of the lock");
   FSD_OPT(b, o, max_progress_step_m, "upper bound of the progress per stage [m]");
   FSD_OPT(b, o, max_force_rate_kNps, "force rate limit [kN/s]");
   b.group("blend", "kinematic/dynamic model blend", [&] {

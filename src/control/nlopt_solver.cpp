@@ -65,7 +65,7 @@ struct NloptMpcSolver::Impl {
       Eigen::Map<Eigen::RowVectorXd> g(grad.data(), N);
       g += c.v.head<kNx>().transpose() * Phi;
       g.segment<kNu>(kNu * k) += c.v.tail<kNu>().transpose();
-      const OcpC<Jz> cc = ocp.constraints<Jz>(xj, uj, k == 0);
+      const OcpC<Jz> cc = ocp.constraints<Jz>(xj, uj, k);
       // Rows 0-6 are bounds on u (NLopt box bounds); 7-10 exist from stage 1.
       for (int i = (k == 0 ? 11 : 7); i < kNc; ++i, ++row) {
         cons[row] = cc[i].a;

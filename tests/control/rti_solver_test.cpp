@@ -2,6 +2,8 @@
 // is below its tolerance, bad input and impossible options are reported, no allocation.
 #include <gtest/gtest.h>
 
+#include <string>
+
 #include "alloc_counter.hpp"
 #include "fsd/core/angle.hpp"
 #include "test_problems.hpp"
@@ -18,6 +20,47 @@ TEST(RtiSolver, RejectsImpossibleOptions) {
   o.dt_s = std::nan("");
   EXPECT_FALSE(RtiMpcSolver::create(VehicleParams{}, o, sp).has_value());
   EXPECT_FALSE(RtiMpcSolver::create(VehicleParams{}, MpcOptions{}, planning::CenterlineSpline{}).has_value());
+  for (double f : {0.0, -0.5, 1.01, std::nan("")}) {
+    o = {};
+    o.planned_steer_fraction = f;
+    std::string why;
+    EXPECT_FALSE(o.valid(&why)) << f;
+    EXPECT_NE(why.find("planned_steer_fraction"), std::string::npos) << why;
+    EXPECT_FALSE(RtiMpcSolver::create(VehicleParams{}, o, sp).has_value()) << f;
+  }
+}
+
+// A hairpin of 2.6 m radius needs atan(L / R) = 0.53 rad of the 0.6 rad lock at walking
+// pace. With the whole lock the converged plan uses more than 0.8 of it; with
+// planned_steer_fraction 0.8 no stage from 2 on steers more than 0.48 rad (a hard bound
+// of the QP), while the command (stage 1) may still go beyond it.
+TEST(RtiSolver, PlannedSteerFractionBoundsThePlanFromStageTwo) {
+  const auto sp = test::oval(30.0, 2.6, 0.5);
+  const VehicleParams p;
+  auto max_planned_steer = [&](double fraction, double* command) {
+    MpcOptions o;
+    o.sqp_iterations = 30;
+    o.planned_steer_fraction = fraction;
+    auto s = RtiMpcSolver::create(p, o, sp);
+    EXPECT_TRUE(s.has_value());
+    if (!s) return 0.0;
+    // 2 m before the half circle, at 4 m/s, already steering in at 0.5 rad.
+    const MpcSolution sol = s->solve(test::state_on(sp, 28.0, 0.0, 0.0, 4.0, 0.5));
+    EXPECT_TRUE(sol.usable()) << fraction;
+    *command = sol.steer_cmd_rad;
+    double m = 0.0;
+    const Trajectory& t = s->trajectory();
+    for (int k = 2; k <= t.horizon(); ++k) m = std::max(m, std::abs(t.x[k][sSteer]));
+    return m;
+  };
+  double cmd_full = 0.0, cmd_limited = 0.0;
+  const double full = max_planned_steer(1.0, &cmd_full);
+  const double limited = max_planned_steer(0.8, &cmd_limited);
+  EXPECT_GT(full, 0.8 * p.max_steer_rad + 0.01);
+  EXPECT_LE(full, p.max_steer_rad + 1e-6);
+  EXPECT_LE(limited, 0.8 * p.max_steer_rad + 1e-5);
+  EXPECT_GT(limited, 0.8 * p.max_steer_rad - 0.01);  // the bound is active: it needs more
+  EXPECT_LE(std::abs(cmd_limited), p.max_steer_rad + 1e-6);
 }
 
 // The first solve runs cold_start_sqp_iterations (the same as sqp_iterations = 30 would),

@@ -292,9 +292,9 @@ TEST(AutonomousSystemClosedLoop, MappingLapMapsEachConeOnceWithTheGnssPose) {
 }
 
 // comp_2021 at sensor seed 901, with the mapping lap's pure pursuit on the gate midpoints,
-// FastSLAM's motion noise at 1x in mapping and racing and the 10 m/s^2 sight stop (the
-// stack's defaults when this was found; today's defaults change the laps so that this
-// seed no longer stalls): the racing MPC brakes the car to a standstill at the east
+// FastSLAM's motion noise at 1x in mapping and racing, the 10 m/s^2 sight stop and the
+// racing plan at full lock (the stack's defaults when this was found; today's defaults
+// change the laps so that this seed no longer stalls): the racing MPC brakes the car to a standstill at the east
 // hairpin's tip in lap 2 and its warm-started solves keep it there (full lock, ~0 N) until
 // the no-progress stop. A cold-started MPC (mpc_restart_after_s) drives on.
 TEST(AutonomousSystemClosedLoop, AStalledRacingMpcIsColdStartedAndDrivesOn) {
@@ -305,6 +305,7 @@ TEST(AutonomousSystemClosedLoop, AStalledRacingMpcIsColdStartedAndDrivesOn) {
     o.racing_slam_noise_scale = 1.0;
     o.mapping_slam_noise_scale = 1.0;
     o.mapping_path_decel_mps2 = 10.0;
+    o.mpc.planned_steer_fraction = 1.0;
   };
   if (!testing::kSanitizerBuild) {  // the reference run (release suite only: time)
     const StackRun held = drive(*t, sim::Discipline::trackdrive, 2, 901, [&](AutonomousSystemOptions& o) {
@@ -321,6 +322,32 @@ TEST(AutonomousSystemClosedLoop, AStalledRacingMpcIsColdStartedAndDrivesOn) {
   EXPECT_EQ(restarted.run.laps.size(), 2u);
   EXPECT_EQ(restarted.mpc_restarts, 1);
   EXPECT_EQ(restarted.run.off_course_total, 0);
+}
+
+// comp_2021's ~2.5 m centre-radius hairpins need 0.92 of the steering lock. Planned at
+// full lock, the car slid wide at ~5 m/s and its front corner hit the outer cone in the
+// racing laps (sensor seeds 2, 3, 4: once each, in laps 4, 7 and 7). With the stack's 5 %
+// steering reserve in the plan (stack_mpc_options) the same runs hit nothing.
+TEST(AutonomousSystemClosedLoop, SteeringReserveKeepsComp2021HairpinsClean) {
+  auto t = io::read_track(fsd::testing::data_path("tracks/eufs_sim/comp_2021.csv").string());
+  ASSERT_TRUE(t) << t.error().message();
+  const int laps = testing::full_or_sanitized(10, 3);
+  int full_lock_hits = 0;
+  for (std::uint64_t seed : {2u, 3u, 4u}) {
+    const StackRun r = drive(*t, sim::Discipline::trackdrive, laps, seed);
+    EXPECT_TRUE(r.run.finished) << seed << ": " << r.run.dnf_reason;
+    EXPECT_EQ(r.run.doo_total, 0) << seed;
+    EXPECT_EQ(r.run.off_course_total, 0) << seed;
+    ASSERT_EQ(r.run.laps.size(), static_cast<std::size_t>(laps)) << seed;
+    for (std::size_t k = 1; k < r.run.laps.size(); ++k) EXPECT_LE(r.run.laps[k].ratio, 1.25) << seed << " lap " << k + 1;
+    if (testing::kSanitizerBuild) continue;  // the contrast: release suite only (time)
+    const StackRun at_lock = drive(*t, sim::Discipline::trackdrive, laps, seed,
+                                   [](AutonomousSystemOptions& o) { o.mpc.planned_steer_fraction = 1.0; });
+    for (std::size_t k = 2; k < at_lock.run.laps.size(); ++k) full_lock_hits += at_lock.run.laps[k].doo;
+  }
+  if (!testing::kSanitizerBuild) {
+    EXPECT_GE(full_lock_hits, 2);  // measured 3
+  }
 }
 
 Track generated(std::uint64_t seed) {

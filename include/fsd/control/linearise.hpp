@@ -34,7 +34,8 @@ inline ContourLinearisation linearise_contour(const Ocp& ocp, const ceres::Jet<d
 
 /// Fills the QP data of stage k from (x_bar_k, u_bar_k) and x_bar_{k+1}.
 inline void linearise_stage(const Ocp& ocp, const OcpX<double>& x, const OcpU<double>& u,
-                            const OcpX<double>& x_next, bool first_stage, MpcQpStage& st) noexcept {
+                            const OcpX<double>& x_next, int stage, MpcQpStage& st) noexcept {
+  const bool first_stage = stage == 0;
   using J8 = ceres::Jet<double, 8>;
   using J3 = ceres::Jet<double, 3>;
   const MpcOptions& o = ocp.options();
@@ -91,7 +92,7 @@ inline void linearise_stage(const Ocp& ocp, const OcpX<double>& x, const OcpU<do
       2.0 * o.q_slack * u[uSlack] + o.q_slack_linear;
 
   // Constraints c(z_bar) + G dz <= 0.
-  st.h = -ocp.constraints<double>(x, u, first_stage);
+  st.h = -ocp.constraints<double>(x, u, stage);
   st.Gx.setZero();
   st.Gu.setZero();
   st.Gu(0, uSteerRate) = 1.0;

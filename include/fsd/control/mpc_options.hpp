@@ -33,6 +33,13 @@ struct MpcOptions {
   double lane_half_width_m = 0.5;
   double grip_margin = 0.92;          ///< G: friction ellipse radius as a fraction of the grip
   double max_speed_mps = 30.0;
+  /// Steering bound of the plan from stage 2 on, as a fraction of max_steer_rad; the
+  /// command (stage 1) keeps the full lock. Below 1 the plan keeps a steering reserve: a
+  /// corner the plan could only take at full lock is planned slower, and the reserve is
+  /// there when the car slides wider than the model predicts. It must stay above what the
+  /// tightest corner of the centerline needs at walking pace, or the plan cannot follow
+  /// it at all (comp_2021's ~2.5 m centre-radius hairpins need 0.92 of the lock).
+  double planned_steer_fraction = 1.0;
   double max_progress_step_m = 2.0;   ///< upper bound of dp per stage (40 m/s)
   double max_force_rate_kNps = 40.0;  ///< |dD| / dt
   BlendOptions blend{};
@@ -66,6 +73,8 @@ struct MpcOptions {
     if (!(grip_margin > 0.0 && grip_margin <= 1.5)) return fail("grip_margin must be in (0, 1.5]");
     if (!pos(max_speed_mps) || !pos(max_progress_step_m) || !pos(max_force_rate_kNps))
       return fail("max_speed_mps, max_progress_step_m, max_force_rate_kNps must be > 0");
+    if (!(planned_steer_fraction > 0.0 && planned_steer_fraction <= 1.0))
+      return fail("planned_steer_fraction must be in (0, 1]");
     if (!blend.valid()) return fail("blend options invalid");
     if (!pos(kinematic_relaxation_s)) return fail("kinematic_relaxation_s must be > 0");
     if (sqp_iterations < 1 || sqp_iterations > 200) return fail("sqp_iterations must be in [1, 200]");

@@ -39,6 +39,7 @@ using OcpC = Eigen::Matrix<T, kNc, 1>;
 /// Derived bounds of the OCP in its own (scaled) units.
 struct OcpBounds {
   double steer_max = 0.6, steer_rate_max = 3.0;
+  double planned_steer_max = 0.6;  ///< steer bound from stage 2 on (MpcOptions::planned_steer_fraction)
   double force_max_kN = 2.6, force_min_kN = -6.3, force_step_kN = 2.0;
   double progress_step_max = 2.0;
 };
@@ -49,6 +50,7 @@ class Ocp {
   Ocp(const VehicleParams& p, const MpcOptions& o, const planning::CenterlineSpline* spline)
       : params_(p), opt_(o), spline_(spline) {
     b_.steer_max = p.max_steer_rad;
+    b_.planned_steer_max = o.planned_steer_fraction * p.max_steer_rad;
     b_.steer_rate_max = p.max_steer_rate_radps();
     b_.force_max_kN = p.max_drive_force_N / 1000.0;
     b_.force_min_kN = -(p.max_brake_force_N + p.max_recuperation_force_N) / 1000.0;
@@ -177,12 +179,13 @@ class Ocp {
            T(opt_.q_yaw_rate) * x[sR] * x[sR];
   }
 
-  /// Stage inequalities c(x, u) <= 0. Rows 0-6 bound u, 7-10 bound the input states
-  /// (dropped at stage 0, where x is the measured state), 11-15 are soft: lane, friction
-  /// ellipse, speed and no reversing, each relaxed by the slack S so an infeasible start
-  /// stays solvable.
+  /// Stage inequalities c(x, u) <= 0 at stage `stage`. Rows 0-6 bound u, 7-10 bound the
+  /// input states (dropped at stage 0, where x is the measured state; the steering to full
+  /// lock at stage 1, the command, and to planned_steer_max from stage 2 on), 11-15 are
+  /// soft: lane, friction ellipse, speed and no reversing, each relaxed by the slack S so
+  /// an infeasible start stays solvable.
   template <typename T>
-  OcpC<T> constraints(const OcpX<T>& x, const OcpU<T>& u, bool first_stage) const {
+  OcpC<T> constraints(const OcpX<T>& x, const OcpU<T>& u, int stage) const {
     OcpC<T> c;
     const T big(-1e3);
     c[0] = u[uSteerRate] - T(b_.steer_rate_max);
@@ -192,11 +195,12 @@ class Ocp {
     c[4] = u[uProgress] - T(b_.progress_step_max);
     c[5] = -u[uProgress];
     c[6] = -u[uSlack];
-    if (first_stage) {
+    if (stage == 0) {
       c[7] = c[8] = c[9] = c[10] = big;
     } else {
-      c[7] = x[sSteer] - T(b_.steer_max);
-      c[8] = -x[sSteer] - T(b_.steer_max);
+      const T steer_max(stage == 1 ? b_.steer_max : b_.planned_steer_max);
+      c[7] = x[sSteer] - steer_max;
+      c[8] = -x[sSteer] - steer_max;
       c[9] = x[sForce] - T(b_.force_max_kN);
       c[10] = -x[sForce] + T(b_.force_min_kN);
     }

@@ -119,7 +119,7 @@ class RtiMpcSolver {
   void linearise() noexcept {
     const int H = ocp_.options().horizon;
     for (int k = 0; k < H; ++k)
-      linearise_stage(ocp_, traj_.x[k], traj_.u[k], traj_.x[k + 1], k == 0, qp_.stage(k));
+      linearise_stage(ocp_, traj_.x[k], traj_.u[k], traj_.x[k + 1], k, qp_.stage(k));
     linearise_terminal(ocp_, traj_.x[H], qp_.terminal_Q(), qp_.terminal_q());
   }
 

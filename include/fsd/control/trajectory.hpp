@@ -63,7 +63,7 @@ inline double trajectory_cost(const Ocp& ocp, const Trajectory& t) noexcept {
 inline double constraint_violation(const Ocp& ocp, const Trajectory& t) noexcept {
   double v = 0.0;
   for (int k = 0; k < t.horizon(); ++k) {
-    v = std::max(v, ocp.constraints<double>(t.x[k], t.u[k], k == 0).maxCoeff());
+    v = std::max(v, ocp.constraints<double>(t.x[k], t.u[k], k).maxCoeff());
     v = std::max(v, (ocp.step<double>(t.x[k], t.u[k]) - t.x[k + 1]).cwiseAbs().maxCoeff());
   }
   return v;

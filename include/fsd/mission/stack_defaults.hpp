@@ -42,6 +42,13 @@ inline control::MpcOptions stack_mpc_options() {
   // instead of seconds of plans that break the friction rows (random 13's lap 2: 1.03 x
   // with one iteration, 0.93 x; one solve of ~30 iterations, once).
   m.cold_start_sqp_iterations = 30;
+  // comp_2021's racing hits were the front corner on the outer cone of its ~2.5 m
+  // centre-radius hairpins, at full lock and ~5 m/s: the plan used all of the lock and
+  // the car slid wider than the model said. A 5 % reserve in the plan (stage 2 on; the
+  // command keeps the full lock) slows those corners a little. 40 sensor seeds, 10 laps:
+  // 54 cones in 31 runs at 1.0, 6 in 3 at 0.95, all of them in the take-over lap.
+  // Below ~0.92 the plan cannot follow the hairpin (0.75: every run stalled).
+  m.planned_steer_fraction = 0.95;
   return m;
 }
 
