@@ -37,30 +37,34 @@ TEST(RtiSolver, RejectsImpossibleOptions) {
 TEST(RtiSolver, PlannedSteerFractionBoundsThePlanFromStageTwo) {
   const auto sp = test::oval(30.0, 2.6, 0.5);
   const VehicleParams p;
-  auto max_planned_steer = [&](double fraction, double* command) {
+  struct Plan {
+    double max_planned_steer = 0.0;  // stages 2..H
+    double command = 0.0;
+  };
+  auto plan = [&](double fraction) {
     MpcOptions o;
     o.sqp_iterations = 30;
     o.planned_steer_fraction = fraction;
+    Plan r;
     auto s = RtiMpcSolver::create(p, o, sp);
     EXPECT_TRUE(s.has_value());
-    if (!s) return 0.0;
+    if (!s) return r;
     // 2 m before the half circle, at 4 m/s, already steering in at 0.5 rad.
     const MpcSolution sol = s->solve(test::state_on(sp, 28.0, 0.0, 0.0, 4.0, 0.5));
     EXPECT_TRUE(sol.usable()) << fraction;
-    *command = sol.steer_cmd_rad;
-    double m = 0.0;
+    r.command = sol.steer_cmd_rad;
     const Trajectory& t = s->trajectory();
-    for (int k = 2; k <= t.horizon(); ++k) m = std::max(m, std::abs(t.x[k][sSteer]));
-    return m;
+    for (int k = 2; k <= t.horizon(); ++k) r.max_planned_steer = std::max(r.max_planned_steer, std::abs(t.x[k][sSteer]));
+    return r;
   };
-  double cmd_full = 0.0, cmd_limited = 0.0;
-  const double full = max_planned_steer(1.0, &cmd_full);
-  const double limited = max_planned_steer(0.8, &cmd_limited);
+  const double full = plan(1.0).max_planned_steer;
+  const Plan limited_plan = plan(0.8);
+  const double limited = limited_plan.max_planned_steer;
   EXPECT_GT(full, 0.8 * p.max_steer_rad + 0.01);
   EXPECT_LE(full, p.max_steer_rad + 1e-6);
   EXPECT_LE(limited, 0.8 * p.max_steer_rad + 1e-5);
   EXPECT_GT(limited, 0.8 * p.max_steer_rad - 0.01);  // the bound is active: it needs more
-  EXPECT_LE(std::abs(cmd_limited), p.max_steer_rad + 1e-6);
+  EXPECT_LE(std::abs(limited_plan.command), p.max_steer_rad + 1e-6);
 }
 
 // The first solve runs cold_start_sqp_iterations (the same as sqp_iterations = 30 would),

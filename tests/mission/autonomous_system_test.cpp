@@ -294,9 +294,10 @@ TEST(AutonomousSystemClosedLoop, MappingLapMapsEachConeOnceWithTheGnssPose) {
 // comp_2021 at sensor seed 901, with the mapping lap's pure pursuit on the gate midpoints,
 // FastSLAM's motion noise at 1x in mapping and racing, the 10 m/s^2 sight stop and the
 // racing plan at full lock (the stack's defaults when this was found; today's defaults
-// change the laps so that this seed no longer stalls): the racing MPC brakes the car to a standstill at the east
-// hairpin's tip in lap 2 and its warm-started solves keep it there (full lock, ~0 N) until
-// the no-progress stop. A cold-started MPC (mpc_restart_after_s) drives on.
+// change the laps so that this seed no longer stalls): the racing MPC brakes the car to a
+// standstill at the east hairpin's tip in lap 2 and its warm-started solves keep it there
+// (full lock, ~0 N) until the no-progress stop. A cold-started MPC (mpc_restart_after_s)
+// drives on.
 TEST(AutonomousSystemClosedLoop, AStalledRacingMpcIsColdStartedAndDrivesOn) {
   auto t = io::read_track(fsd::testing::data_path("tracks/eufs_sim/comp_2021.csv").string());
   ASSERT_TRUE(t) << t.error().message();
