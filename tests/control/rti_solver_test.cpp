@@ -2,6 +2,7 @@
 // is below its tolerance, bad input and impossible options are reported, no allocation.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <string>
 
 #include "alloc_counter.hpp"
@@ -91,6 +92,70 @@ TEST(RtiSolver, ColdStartIteratesOnlyTheFirstSolve) {
   EXPECT_EQ(b->solve(m).iterations, 1);  // warm from here on
   cold.cold_start_sqp_iterations = 0;
   EXPECT_FALSE(RtiMpcSolver::create(VehicleParams{}, cold, sp).has_value());
+}
+
+// The cold start at speed with some steering and yaw rate (the racing MPC taking over from
+// the mapping lap on comp_2021's start straight: 10.7 m/s, 0.05 rad, 0.28 rad/s). The
+// initial guess is a rollout of the model (no dynamics defects) that tracks the
+// centerline, and 30 SQP iterations from it converge. The old guess held the steering and
+// force: it turned off the lane by metres over the 2 s horizon, and 30 full SQP steps from
+// there ended far from feasible (on comp_2021: a plan that weaved and braked to a stop).
+TEST(RtiSolver, ColdStartGuessTracksTheCenterlineAtSpeed) {
+  const auto sp = test::oval();
+  const VehicleParams p;
+  MpcOptions o;
+  o.lane_half_width_m = 0.35;  // the stack's lane
+  o.cold_start_sqp_iterations = 30;
+  MpcMeasurement m = test::state_on(sp, 10.0, 0.0, 0.0, 10.7, 0.05);
+  m.state[kVy] = 0.1;
+  m.state[kYawRate] = 0.28;
+  const Eigen::Vector2d pos(m.state[kX], m.state[kY]);
+
+  Ocp ocp(p, o, &sp);
+  ocp.set_origin(pos);
+  const OcpX<double> x0 = ocp_start(ocp, m, sp.project<double>(pos));
+  Trajectory guess;
+  guess.resize(o.horizon);
+  initial_guess(ocp, x0, guess);
+  double guess_offset = 0.0, defect = 0.0;
+  for (int k = 0; k <= o.horizon; ++k) {
+    const OcpX<double>& x = guess.x[k];
+    guess_offset = std::max(guess_offset, std::abs(ocp.lateral_offset(x[sX], x[sY], x[sP])));
+    if (k < o.horizon) defect = std::max(defect, (ocp.step<double>(x, guess.u[k]) - guess.x[k + 1]).cwiseAbs().maxCoeff());
+    if (k >= 2) {
+      EXPECT_LE(std::abs(x[sSteer]), ocp.bounds().planned_steer_max + 1e-12) << k;
+    }
+  }
+  EXPECT_EQ(defect, 0.0);
+  EXPECT_LT(guess_offset, 0.3);
+
+  // The old guess: steering and force held, progress at the start speed.
+  Trajectory held;
+  held.resize(o.horizon);
+  held.x[0] = x0;
+  for (auto& u : held.u) u << 0.0, 0.0, x0[sVx] * o.dt_s, 0.0;
+  rollout(ocp, held);
+  const OcpX<double>& end = held.x[o.horizon];
+  const double held_offset = std::abs(ocp.lateral_offset(end[sX], end[sY], sp.project<double>(
+                                                                              Eigen::Vector2d(end[sX], end[sY]) + pos)));
+  EXPECT_GT(held_offset, 2.0);
+
+  auto cold = RtiMpcSolver::create(p, o, sp);
+  ASSERT_TRUE(cold.has_value());
+  const MpcSolution sol = cold->solve(m);
+  EXPECT_TRUE(sol.usable());
+  EXPECT_LT(sol.constraint_violation, 1e-3);
+
+  MpcOptions thirty = o;
+  thirty.sqp_iterations = 30;  // set_guess starts warm: the same 30 iterations from the old guess
+  auto from_held = RtiMpcSolver::create(p, thirty, sp);
+  ASSERT_TRUE(from_held.has_value());
+  from_held->set_guess(held, pos);
+  const MpcSolution old = from_held->solve(m);
+  std::printf("  guess: max |offset| %.3f m; held guess: %.2f m at the end; 30 iterations: violation %.2e "
+              "(tracking guess) vs %.2e (held guess)\n",
+              guess_offset, held_offset, sol.constraint_violation, old.constraint_violation);
+  EXPECT_GT(old.constraint_violation, 100.0 * std::max(sol.constraint_violation, 1e-6));
 }
 
 TEST(RtiSolver, ConvergesOnStraightAndAccelerates) {

@@ -291,13 +291,14 @@ TEST(AutonomousSystemClosedLoop, MappingLapMapsEachConeOnceWithTheGnssPose) {
   EXPECT_GT(narrow.map.duplicates, 20u);
 }
 
-// comp_2021 at sensor seed 901, with the mapping lap's pure pursuit on the gate midpoints,
-// FastSLAM's motion noise at 1x in mapping and racing, the 10 m/s^2 sight stop and the
-// racing plan at full lock (the stack's defaults when this was found; today's defaults
-// change the laps so that this seed no longer stalls): the racing MPC brakes the car to a
-// standstill at the east hairpin's tip in lap 2 and its warm-started solves keep it there
-// (full lock, ~0 N) until the no-progress stop. A cold-started MPC (mpc_restart_after_s)
-// drives on.
+// comp_2021 with the mapping lap's pure pursuit on the gate midpoints, FastSLAM's motion
+// noise at 1x in mapping and racing, the 10 m/s^2 sight stop and the racing plan at full
+// lock (the stack's defaults when this was found; today's defaults change the laps so that
+// these seeds no longer stall): the racing MPC brakes the car to a standstill in lap 2 and
+// its warm-started solves keep it there until the no-progress stop. A cold-started MPC
+// (mpc_restart_after_s) drives on. Found at sensor seed 901 with the old cold-start guess
+// (steering and force held); with the tracking guess 901 no longer stalls, and of seeds
+// 880-1000, 10 stall without the restart, each driven on by one restart: 905 is one.
 TEST(AutonomousSystemClosedLoop, AStalledRacingMpcIsColdStartedAndDrivesOn) {
   auto t = io::read_track(fsd::testing::data_path("tracks/eufs_sim/comp_2021.csv").string());
   ASSERT_TRUE(t) << t.error().message();
@@ -309,7 +310,7 @@ TEST(AutonomousSystemClosedLoop, AStalledRacingMpcIsColdStartedAndDrivesOn) {
     o.mpc.planned_steer_fraction = 1.0;
   };
   if (!testing::kSanitizerBuild) {  // the reference run (release suite only: time)
-    const StackRun held = drive(*t, sim::Discipline::trackdrive, 2, 901, [&](AutonomousSystemOptions& o) {
+    const StackRun held = drive(*t, sim::Discipline::trackdrive, 2, 905, [&](AutonomousSystemOptions& o) {
       as_found(o);
       o.mpc_restart_after_s = 0.0;
     });
@@ -317,7 +318,7 @@ TEST(AutonomousSystemClosedLoop, AStalledRacingMpcIsColdStartedAndDrivesOn) {
     EXPECT_EQ(held.last.fault, StackFault::no_progress) << held.last.reason;
     EXPECT_EQ(held.mpc_restarts, 0);
   }
-  const StackRun restarted = drive(*t, sim::Discipline::trackdrive, 2, 901, as_found);
+  const StackRun restarted = drive(*t, sim::Discipline::trackdrive, 2, 905, as_found);
   EXPECT_TRUE(restarted.run.finished) << restarted.run.dnf_reason;
   EXPECT_EQ(restarted.last.fault, StackFault::none) << restarted.last.reason;
   EXPECT_EQ(restarted.run.laps.size(), 2u);
@@ -327,14 +328,14 @@ TEST(AutonomousSystemClosedLoop, AStalledRacingMpcIsColdStartedAndDrivesOn) {
 
 // comp_2021's ~2.5 m centre-radius hairpins need 0.92 of the steering lock. Planned at
 // full lock, the car slid wide at ~5 m/s and its front corner hit the outer cone in the
-// racing laps (sensor seeds 2, 3, 4: once each, in laps 4, 7 and 7). With the stack's 5 %
+// racing laps (sensor seeds 1, 8, 13: 3, 2 and 2 cones in laps 2-10). With the stack's 5 %
 // steering reserve in the plan (stack_mpc_options) the same runs hit nothing.
 TEST(AutonomousSystemClosedLoop, SteeringReserveKeepsComp2021HairpinsClean) {
   auto t = io::read_track(fsd::testing::data_path("tracks/eufs_sim/comp_2021.csv").string());
   ASSERT_TRUE(t) << t.error().message();
   const int laps = testing::full_or_sanitized(10, 3);
   int full_lock_hits = 0;
-  for (std::uint64_t seed : {2u, 3u, 4u}) {
+  for (std::uint64_t seed : {1u, 8u, 13u}) {
     const StackRun r = drive(*t, sim::Discipline::trackdrive, laps, seed);
     EXPECT_TRUE(r.run.finished) << seed << ": " << r.run.dnf_reason;
     EXPECT_EQ(r.run.doo_total, 0) << seed;
@@ -344,10 +345,10 @@ TEST(AutonomousSystemClosedLoop, SteeringReserveKeepsComp2021HairpinsClean) {
     if (testing::kSanitizerBuild) continue;  // the contrast: release suite only (time)
     const StackRun at_lock = drive(*t, sim::Discipline::trackdrive, laps, seed,
                                    [](AutonomousSystemOptions& o) { o.mpc.planned_steer_fraction = 1.0; });
-    for (std::size_t k = 2; k < at_lock.run.laps.size(); ++k) full_lock_hits += at_lock.run.laps[k].doo;
+    for (std::size_t k = 1; k < at_lock.run.laps.size(); ++k) full_lock_hits += at_lock.run.laps[k].doo;
   }
   if (!testing::kSanitizerBuild) {
-    EXPECT_GE(full_lock_hits, 2);  // measured 3
+    EXPECT_GE(full_lock_hits, 4);  // measured 7
   }
 }
 
@@ -476,3 +477,4 @@ TEST(AutonomousSystemClosedLoop, StepDoesNotAllocateAfterSetUpAndReportsModuleTi
 
 }  // namespace
 }  // namespace fsd::mission
+

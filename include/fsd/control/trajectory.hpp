@@ -7,6 +7,7 @@
 
 #include "fsd/control/mpc_solution.hpp"
 #include "fsd/control/ocp.hpp"
+#include "fsd/models/resistance.hpp"
 
 namespace fsd::control {
 
@@ -35,13 +36,44 @@ inline void rollout(const Ocp& ocp, Trajectory& t) noexcept {
   for (int k = 0; k < t.horizon(); ++k) t.x[k + 1] = ocp.step<double>(t.x[k], t.u[k]);
 }
 
-/// Cold start: hold steering and force, progress at the current speed.
+/// Cold start: the model rolled out under a simple tracking law, so the first SQP starts
+/// from a dynamically consistent trajectory that stays on the centerline. Steering: pure
+/// pursuit of the centerline point a speed-dependent distance ahead, within the plan's
+/// steering bound and the steering-rate bound. Force: towards the resistance at the start
+/// speed (holding it), within the force-rate bound. Progress: the rolled-out position
+/// projected onto the centerline. Holding the start steering and force instead (the old guess)
+/// rolled the car off the lane whenever it started with some steering at speed: 0.05 rad
+/// at 10.7 m/s turned the guess 0.7 rad over the 2 s horizon, and 30 full SQP steps from
+/// there ended in a plan that weaved and braked to a standstill (comp_2021's take-over).
 inline void initial_guess(const Ocp& ocp, const OcpX<double>& x0, Trajectory& t) noexcept {
+  const OcpBounds& b = ocp.bounds();
+  const VehicleParams& vp = ocp.params();
+  const planning::CenterlineSpline& sp = ocp.spline();
+  const double dt = ocp.options().dt_s, wheelbase = vp.wheelbase_m();
+  const double v_hold = std::max(x0[sVx], 0.0);
   t.x[0] = x0;
-  const double dp = std::clamp(std::max(x0[sVx], 1.0) * ocp.options().dt_s, 0.0,
-                               ocp.bounds().progress_step_max);
-  for (auto& u : t.u) u << 0.0, 0.0, dp, 0.0;
-  rollout(ocp, t);
+  for (int k = 0; k < t.horizon(); ++k) {
+    const OcpX<double>& x = t.x[k];
+    const double v = std::max(x[sVx], 0.0);
+    const double lookahead = std::clamp(0.5 * v, 3.0, 10.0);
+    const Eigen::Vector2d pos = Eigen::Vector2d(x[sX], x[sY]) + ocp.origin();
+    const Eigen::Vector2d d = sp.position(x[sP] + lookahead) - pos;
+    const double alpha = std::remainder(std::atan2(d.y(), d.x()) - x[sYaw], 2.0 * M_PI);
+    const double steer_max = k + 1 >= 2 ? b.planned_steer_max : b.steer_max;  // bound of x[k + 1]
+    const double steer = std::clamp(std::atan(2.0 * wheelbase * std::sin(alpha) / std::max(d.norm(), 1e-3)),
+                                    -steer_max, steer_max);
+    const double force_kN = 1e-3 * resistance_force(vp, v_hold);
+    OcpU<double>& u = t.u[k];
+    u[uSteerRate] = std::clamp((steer - x[sSteer]) / dt, -b.steer_rate_max, b.steer_rate_max);
+    u[uForceRate] = std::clamp(force_kN - x[sForce], -b.force_step_kN, b.force_step_kN);
+    u[uProgress] = 0.0;
+    u[uSlack] = 0.0;
+    t.x[k + 1] = ocp.step<double>(x, u);
+    const Eigen::Vector2d next = Eigen::Vector2d(t.x[k + 1][sX], t.x[k + 1][sY]) + ocp.origin();
+    const double p = ocp.nearest_progress(next, x[sP] + v * dt);
+    u[uProgress] = std::clamp(p - x[sP], 0.0, b.progress_step_max);
+    t.x[k + 1][sP] = x[sP] + u[uProgress];
+  }
 }
 
 /// Warm start by shifting one stage; the last input is repeated and the state rolled out.

@@ -784,6 +784,10 @@ class AutonomousSystem {
     const Clock::time_point t0 = Clock::now();
     pure_pursuit(e, steer, force);
     timings_.control.record(seconds_since(t0));
+    // The MPC's force state starts from the last command when it takes over (the car
+    // drives the mapping lap's force until then, not 0 N).
+    steer_cmd_ = steer;
+    force_cmd_ = force;
   }
   void pure_pursuit(const estimation::VehicleEstimate& e, double& steer, double& force) const noexcept {
     const double v = std::max(0.0, e.vx_mps());
