@@ -272,15 +272,13 @@ TEST(StackMissions, SensorFaultsFinishWithoutHittingCones) {
     const char* name;
     void (*apply)(sim::SensorSuiteOptions&);
     std::size_t slowed_lap = 0;  ///< 1-based lap the stack slows down in (0: none)
-    int max_doo = 0;
   };
   const Case cases[] = {
       {"GNSS outage 50-70 s (racing)", [](sim::SensorSuiteOptions& s) { s.gnss.schedule.outages.push_back({50.0, 70.0}); }},
-      // Not met since the stack's tuning of 2026-12-15 (curve braking in lap 1, MPC lane
-      // 0.35 m): one cone at 16 m/s in racing lap 2 on the map drawn without the GNSS
-      // (docs/missions.md). Asserted as measured so that more strikes fail the test.
-      {"GNSS outage 10-25 s (mapping)", [](sim::SensorSuiteOptions& s) { s.gnss.schedule.outages.push_back({10.0, 25.0}); },
-       0, 1},
+      // From the stack's tuning of 2026-12-15 (curve braking in lap 1, MPC lane 0.35 m) to
+      // the MPC's tracking cold-start guess (2026-12-22) this hit one cone at 16 m/s in
+      // racing lap 2, the take-over lap (docs/missions.md).
+      {"GNSS outage 10-25 s (mapping)", [](sim::SensorSuiteOptions& s) { s.gnss.schedule.outages.push_back({10.0, 25.0}); }},
       {"GSS outage 50-70 s", [](sim::SensorSuiteOptions& s) { s.gss.schedule.outages.push_back({50.0, 70.0}); }},
       {"1.5 false positives per frame", [](sim::SensorSuiteOptions& s) { s.cones.false_positive_mean_per_frame = 1.5; }},
       {"30 % colour confusion", [](sim::SensorSuiteOptions& s) { s.cones.color_confusion_probability = 0.3; }},
@@ -309,7 +307,7 @@ TEST(StackMissions, SensorFaultsFinishWithoutHittingCones) {
     c.apply(opt.sensors);
     drive(fsg, sim::Discipline::trackdrive, MissionKind::trackdrive, opt, [&](const MissionRun& r) {
       EXPECT_TRUE(r.run.finished) << r.run.dnf_reason;
-      EXPECT_LE(r.run.doo_total, c.max_doo);
+      EXPECT_EQ(r.run.doo_total, 0);
       EXPECT_EQ(r.run.off_course_total, 0);
       ASSERT_EQ(r.run.laps.size(), 4u);
       for (std::size_t i = 0; i < r.run.laps.size(); ++i) {
