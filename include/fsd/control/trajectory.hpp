@@ -41,16 +41,16 @@ inline void rollout(const Ocp& ocp, Trajectory& t) noexcept {
 /// pursuit of the centerline point a speed-dependent distance ahead, within the plan's
 /// steering bound and the steering-rate bound. Force: towards the resistance at the start
 /// speed (holding it), within the force-rate bound. Progress: the rolled-out position
-/// projected onto the centerline. Holding the start steering and force instead (the old guess)
-/// rolled the car off the lane whenever it started with some steering at speed: 0.05 rad
-/// at 10.7 m/s turned the guess 0.7 rad over the 2 s horizon, and 30 full SQP steps from
-/// there ended in a plan that weaved and braked to a standstill (comp_2021's take-over).
+/// projected onto the centerline. The old guess held the start steering and force instead:
+/// it rolled off the lane whenever the car started with some steering at speed (0.05 rad
+/// at 10.7 m/s turned it 0.7 rad over the 2 s horizon), and 30 full SQP steps from there
+/// ended in a plan that weaved and braked to a standstill (comp_2021's take-over).
 inline void initial_guess(const Ocp& ocp, const OcpX<double>& x0, Trajectory& t) noexcept {
   const OcpBounds& b = ocp.bounds();
   const VehicleParams& vp = ocp.params();
   const planning::CenterlineSpline& sp = ocp.spline();
   const double dt = ocp.options().dt_s, wheelbase = vp.wheelbase_m();
-  const double v_hold = std::max(x0[sVx], 0.0);
+  const double force_kN = 1e-3 * resistance_force(vp, std::max(x0[sVx], 0.0));  // holds the start speed
   t.x[0] = x0;
   for (int k = 0; k < t.horizon(); ++k) {
     const OcpX<double>& x = t.x[k];
@@ -59,10 +59,9 @@ inline void initial_guess(const Ocp& ocp, const OcpX<double>& x0, Trajectory& t)
     const Eigen::Vector2d pos = Eigen::Vector2d(x[sX], x[sY]) + ocp.origin();
     const Eigen::Vector2d d = sp.position(x[sP] + lookahead) - pos;
     const double alpha = std::remainder(std::atan2(d.y(), d.x()) - x[sYaw], 2.0 * M_PI);
-    const double steer_max = k + 1 >= 2 ? b.planned_steer_max : b.steer_max;  // bound of x[k + 1]
+    const double steer_max = k >= 1 ? b.planned_steer_max : b.steer_max;  // the bound of x[k + 1]
     const double steer = std::clamp(std::atan(2.0 * wheelbase * std::sin(alpha) / std::max(d.norm(), 1e-3)),
                                     -steer_max, steer_max);
-    const double force_kN = 1e-3 * resistance_force(vp, v_hold);
     OcpU<double>& u = t.u[k];
     u[uSteerRate] = std::clamp((steer - x[sSteer]) / dt, -b.steer_rate_max, b.steer_rate_max);
     u[uForceRate] = std::clamp(force_kN - x[sForce], -b.force_step_kN, b.force_step_kN);
