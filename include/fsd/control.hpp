@@ -6,6 +6,7 @@
 #include "fsd/control/mpc_solution.hpp"
 #include "fsd/control/nlopt_solver.hpp"
 #include "fsd/control/ocp.hpp"
+#include "fsd/control/pure_pursuit.hpp"
 #include "fsd/control/riccati_qp.hpp"
 #include "fsd/control/rti_solver.hpp"
 #include "fsd/control/trajectory.hpp"

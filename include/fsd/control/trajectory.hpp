@@ -7,6 +7,8 @@
 
 #include "fsd/control/mpc_solution.hpp"
 #include "fsd/control/ocp.hpp"
+#include "fsd/control/pure_pursuit.hpp"
+#include "fsd/core/angle.hpp"
 #include "fsd/models/resistance.hpp"
 
 namespace fsd::control {
@@ -58,10 +60,9 @@ inline void initial_guess(const Ocp& ocp, const OcpX<double>& x0, Trajectory& t)
     const double lookahead = std::clamp(0.5 * v, 3.0, 10.0);
     const Eigen::Vector2d pos = Eigen::Vector2d(x[sX], x[sY]) + ocp.origin();
     const Eigen::Vector2d d = sp.position(x[sP] + lookahead) - pos;
-    const double alpha = std::remainder(std::atan2(d.y(), d.x()) - x[sYaw], 2.0 * M_PI);
+    const double alpha = angle_diff(std::atan2(d.y(), d.x()), x[sYaw]);
     const double steer_max = k >= 1 ? b.planned_steer_max : b.steer_max;  // the bound of x[k + 1]
-    const double steer = std::clamp(std::atan(2.0 * wheelbase * std::sin(alpha) / std::max(d.norm(), 1e-3)),
-                                    -steer_max, steer_max);
+    const double steer = std::clamp(pure_pursuit_steer(wheelbase, alpha, d.norm()), -steer_max, steer_max);
     OcpU<double>& u = t.u[k];
     u[uSteerRate] = std::clamp((steer - x[sSteer]) / dt, -b.steer_rate_max, b.steer_rate_max);
     u[uForceRate] = std::clamp(force_kN - x[sForce], -b.force_step_kN, b.force_step_kN);

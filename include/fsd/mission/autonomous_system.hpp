@@ -42,6 +42,7 @@
 #include <vector>
 
 #include "fsd/control/lookahead_point.hpp"
+#include "fsd/control/pure_pursuit.hpp"
 #include "fsd/control/rti_solver.hpp"
 #include "fsd/control/swept_path.hpp"
 #include "fsd/core/angle.hpp"
@@ -804,8 +805,8 @@ class AutonomousSystem {
     const Eigen::Vector2d target = control::lookahead_point(steer_path_, rear, std::clamp(0.3 * v, 2.5, 8.0));
     const Eigen::Vector2d d = target - rear;
     const double alpha = angle_diff(std::atan2(d.y(), d.x()), pose_.yaw);
-    steer = std::clamp(std::atan(2.0 * vehicle().wheelbase_m() * std::sin(alpha) / std::max(d.norm(), 1e-3)),
-                       -vehicle().max_steer_rad, vehicle().max_steer_rad);
+    steer = std::clamp(control::pure_pursuit_steer(vehicle().wheelbase_m(), alpha, d.norm()), -vehicle().max_steer_rad,
+                       vehicle().max_steer_rad);
     // Speed: each corner's curvature limit plus what braking before it takes off, and a
     // stop within the path's length (the path ends where the mapped cones end).
     double v_curve = kNoLimit, path_len = 0.0;
