@@ -475,8 +475,8 @@ planning:
       depth: 3
       # gates closer than this to a node are ignored [m]; default 1.0
       min_step_m: 1.0
-      # narrower cone pairs are no gate [m]; default 2.0
-      min_gate_width_m: 2.0
+      # narrower cone pairs are no gate [m]; default 2.6
+      min_gate_width_m: 2.6
       # wider cone pairs are no gate [m]; default 6.5
       max_gate_width_m: 6.5
       # width with zero width cost [m]; default 3.5
@@ -485,6 +485,8 @@ planning:
       max_heading_change_rad: 1.3962634015954636
       # more oblique passages are rejected [rad]; default 1.2217304763960306
       max_passage_angle_rad: 1.2217304763960306
+      # steps leaving a gate more obliquely are rejected [rad] (pi/2: off); default 1.0471975511965976
+      max_departure_angle_rad: 1.0471975511965976
       # cost per metre to the previous gate; default 0.3
       weight_distance: 0.3
       # cost per m^2 of width deviation; default 1.0
@@ -505,14 +507,14 @@ planning:
       color_inverted_cost: 30.0
       # cost per cone inside the lane piece between two gates; default 3.0
       weight_cone_in_lane: 3.0
-      # cost per cone within step_clearance_m of a step between gates; default 3.0
-      weight_cone_near_step: 3.0
-      # a step this close to a cone would touch it [m]; default 0.5
-      step_clearance_m: 0.5
+      # cost per cone within step_clearance_m of a step between gates; default 9.0
+      weight_cone_near_step: 9.0
+      # a step this close to a cone would touch it [m]; default 0.7
+      step_clearance_m: 0.7
       # cones closer than this are neighbours in one boundary row; a step crossing them is rejected [m] (0: off); default 1.9
       boundary_edge_m: 1.9
-      # a gate of two same-colour cones at most this wide is a boundary edge [m] (0: off); default 2.5
-      same_color_edge_m: 2.5
+      # a gate of two same-colour cones at most this wide is a boundary edge [m] (0: off); default 3.0
+      same_color_edge_m: 3.0
       # cost per boundary edge crossed (above max_gate_cost: rejected); default 25.0
       weight_boundary_crossing: 25.0
       # costlier gates are rejected (ends the path); default 20.0

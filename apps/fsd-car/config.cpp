@@ -554,6 +554,7 @@ void describe(Builder& b, planning::GateTreeOptions& o) {
   FSD_OPT(b, o, nominal_gate_width_m, "width with zero width cost [m]");
   FSD_OPT(b, o, max_heading_change_rad, "sharper turns are rejected [rad]");
   FSD_OPT(b, o, max_passage_angle_rad, "more oblique passages are rejected [rad]");
+  FSD_OPT(b, o, max_departure_angle_rad, "steps leaving a gate more obliquely are rejected [rad] (pi/2: off)");
   FSD_OPT(b, o, weight_distance, "cost per metre to the previous gate");
   FSD_OPT(b, o, weight_width, "cost per m^2 of width deviation");
   FSD_OPT(b, o, weight_heading, "cost per rad^2 of heading change");

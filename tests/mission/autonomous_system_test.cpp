@@ -297,8 +297,10 @@ TEST(AutonomousSystemClosedLoop, MappingLapMapsEachConeOnceWithTheGnssPose) {
 // these seeds no longer stall): the racing MPC brakes the car to a standstill in lap 2 and
 // its warm-started solves keep it there until the no-progress stop. A cold-started MPC
 // (mpc_restart_after_s) drives on. Found at sensor seed 901 with the old cold-start guess
-// (steering and force held); with the tracking guess 901 no longer stalls, and of seeds
-// 880-1000, 10 stall without the restart, each driven on by one restart: 905 is one.
+// (steering and force held); with the tracking guess 901 no longer stalls. After the
+// gate-tree retune (departure limit, 2.6 m minimum gate width, docs/planning.md) 905 no
+// longer stalls either; of seeds 880-999, 9 stall without the restart (881 934 947 955 958
+// 967 975 994 998) and all finish with it, 7 of them after one restart: 881 is one.
 TEST(AutonomousSystemClosedLoop, AStalledRacingMpcIsColdStartedAndDrivesOn) {
   auto t = io::read_track(fsd::testing::data_path("tracks/eufs_sim/comp_2021.csv").string());
   ASSERT_TRUE(t) << t.error().message();
@@ -310,7 +312,7 @@ TEST(AutonomousSystemClosedLoop, AStalledRacingMpcIsColdStartedAndDrivesOn) {
     o.mpc.planned_steer_fraction = 1.0;
   };
   if (!testing::kSanitizerBuild) {  // the reference run (release suite only: time)
-    const StackRun held = drive(*t, sim::Discipline::trackdrive, 2, 905, [&](AutonomousSystemOptions& o) {
+    const StackRun held = drive(*t, sim::Discipline::trackdrive, 2, 881, [&](AutonomousSystemOptions& o) {
       as_found(o);
       o.mpc_restart_after_s = 0.0;
     });
@@ -318,7 +320,7 @@ TEST(AutonomousSystemClosedLoop, AStalledRacingMpcIsColdStartedAndDrivesOn) {
     EXPECT_EQ(held.last.fault, StackFault::no_progress) << held.last.reason;
     EXPECT_EQ(held.mpc_restarts, 0);
   }
-  const StackRun restarted = drive(*t, sim::Discipline::trackdrive, 2, 905, as_found);
+  const StackRun restarted = drive(*t, sim::Discipline::trackdrive, 2, 881, as_found);
   EXPECT_TRUE(restarted.run.finished) << restarted.run.dnf_reason;
   EXPECT_EQ(restarted.last.fault, StackFault::none) << restarted.last.reason;
   EXPECT_EQ(restarted.run.laps.size(), 2u);

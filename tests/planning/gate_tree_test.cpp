@@ -104,6 +104,7 @@ TEST(GateTree, EndOfViewDoesNotZigZagToReachFullDepth) {
   EXPECT_LT(now.second, 1e-9);  // every gate a cross pair, on the centreline
   GateTreeOptions old;
   old.dead_end_level_cost = old.view_end_level_cost = 1e6;  // the old selection rule
+  old.max_departure_angle_rad = kPi / 2;  // (the departure limit alone also rejects the detour)
   const auto before = check(old);
   EXPECT_GT(before.second, 1.0);  // the detour leaves the centreline by > 1 m
 }
@@ -257,6 +258,10 @@ TEST(GateTree, CapacityAndOptionsAreChecked) {
   o = {};
   o.color_same_cost = -1.0;
   EXPECT_FALSE(GateTreePlanner::create(o));
+  o = {};
+  o.max_departure_angle_rad = 2.0;  // beyond pi/2
+  EXPECT_FALSE(o.valid(&why));
+  EXPECT_NE(why.find("max_departure_angle_rad"), std::string::npos);
   GateTreeCapacity cap;
   cap.max_cones = 10;
   auto p = GateTreePlanner::create({}, cap);

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <numbers>
 #include <random>
 
 #include "fsd/planning/centerline.hpp"
@@ -34,7 +35,47 @@ struct Eval {
   // Per failure: where the path first leaves the lane (m along it; -1 when the search
   // gave no path) and how much of the true centerline ahead is in view (m, continuous).
   std::vector<double> exit_m, visible_m;
+  // Per failure: does the view hold a gate of the lane ahead, i.e. could any correct path
+  // start at all? (See lane_gate_in_view.)
+  std::vector<bool> answerable;
+  int unanswerable() const {
+    int n = 0;
+    for (bool a : answerable) n += !a;
+    return n;
+  }
 };
+
+// Is there a gate of the true lane among the cones in view: a left-boundary cone (blue or
+// orange) and a right-boundary cone (yellow or orange) of the track, both in view, as far
+// apart as GateTreeOptions allows, with their midpoint within its search radius of the car
+// and within 1 m of the true centerline's next 10 m (`ahead`)? Without one, no path can
+// both start at a gate and stay in the lane: the pose cannot be passed, only guessed.
+bool lane_gate_in_view(const fsd::Track& t, const Pose2d& pose, const LocalViewOptions& view,
+                       const std::vector<Eigen::Vector2d>& ahead) {
+  const GateTreeOptions o;
+  auto in_view = [&](const Coned& c) {
+    const Eigen::Vector2d q = pose.inverse_transform(c.position);
+    return q.norm() <= view.range_m && std::abs(std::atan2(q.y(), q.x())) <= 0.5 * view.fov_rad;
+  };
+  std::vector<Eigen::Vector2d> left, right;
+  for (ConeColor c : {ConeColor::blue, ConeColor::orange_big, ConeColor::orange_small})
+    for (const Coned& k : t.of(c))
+      if (in_view(k)) left.push_back(k.position);
+  for (ConeColor c : {ConeColor::yellow, ConeColor::orange_big, ConeColor::orange_small})
+    for (const Coned& k : t.of(c))
+      if (in_view(k)) right.push_back(k.position);
+  const Eigen::Vector2d car(pose.x, pose.y);
+  for (const auto& l : left)
+    for (const auto& r : right) {
+      const double w = (l - r).norm();
+      if (w < o.min_gate_width_m || w > o.max_gate_width_m) continue;
+      const Eigen::Vector2d m = 0.5 * (l + r);
+      if ((m - car).norm() > o.search_radius_m) continue;
+      for (const auto& a : ahead)
+        if ((m - a).norm() < 1.0) return true;
+    }
+  return false;
+}
 
 // Distance along `path` at which it first leaves the lane (0.25 m steps), or -1.
 double first_exit_m(const std::vector<Eigen::Vector2d>& path, const Lane& lane) {
@@ -124,6 +165,12 @@ Eval evaluate(const fsd::Track& t, const std::vector<Eigen::Vector2d>& center, b
       e.failures.push_back(i);
       e.exit_m.push_back(r.ok() ? first_exit_m(path, lane) : -1.0);
       e.visible_m.push_back(visible_lane_m(static_cast<std::size_t>(i)));
+      std::vector<Eigen::Vector2d> ahead;
+      for (std::size_t k = 0; k <= 5; ++k) {
+        const Pose2d& q = poses[(static_cast<std::size_t>(i) + k) % poses.size()];
+        ahead.emplace_back(q.x, q.y);
+      }
+      e.answerable.push_back(lane_gate_in_view(t, pose, view, ahead));
     }
     ++i;
   }
@@ -152,6 +199,10 @@ void report(const char* name, const Eval& e) {
     for (std::size_t k = 0; k < e.failures.size() && k < 12; ++k)
       std::printf(" %.1f/%.0f", e.exit_m[k], e.visible_m[k]);
     std::printf(")");
+    std::printf("\n    %d of the failures have no gate of the lane ahead in view (lane_gate_in_view): "
+                "%d/%d = %.2f %% of the other poses pass",
+                e.unanswerable(), e.passed, e.poses - e.unanswerable(),
+                100.0 * e.passed / (e.poses - e.unanswerable()));
   }
   std::printf("\n");
 }
@@ -198,12 +249,16 @@ TEST(LocalView, TrackFilesParseAsExpected) {
 
 // EPFL, FSG19 and the generated tracks carry the thresholds, with true colours and
 // colour-blind. EUFS comp_2021 (hairpins with a ~1 m inner radius, parallel lanes 2 m
-// apart, the continuation often outside the 125 deg view) is below them and carries
-// regression floors: see docs/planning.md.
+// apart, the continuation often outside the 125 deg view) has 3 poses whose view holds no
+// gate of the lane at all; it carries the thresholds over the other poses, and floors on
+// all of them: see docs/planning.md.
 struct Totals {
   int passed = 0, poses = 0, eufs_passed = 0, eufs_poses = 0, gen_passed = 0, gen_poses = 0;
+  int eufs_unanswerable = 0;  // EUFS failures without a gate of the lane in view
   double main() const { return static_cast<double>(passed) / poses; }
   double eufs() const { return static_cast<double>(eufs_passed) / eufs_poses; }
+  /// EUFS over the poses whose view holds a gate of the lane ahead (lane_gate_in_view).
+  double eufs_answerable() const { return static_cast<double>(eufs_passed) / (eufs_poses - eufs_unanswerable); }
   double generated() const { return static_cast<double>(gen_passed) / gen_poses; }
 };
 Totals run_all(bool blind, const Noise& n, const char* what) {
@@ -218,6 +273,7 @@ Totals run_all(bool blind, const Noise& n, const char* what) {
       for (int f : e.failures) generated.failures.push_back(f);
       generated.exit_m.insert(generated.exit_m.end(), e.exit_m.begin(), e.exit_m.end());
       generated.visible_m.insert(generated.visible_m.end(), e.visible_m.begin(), e.visible_m.end());
+      generated.answerable.insert(generated.answerable.end(), e.answerable.begin(), e.answerable.end());
     } else {
       report((std::string(c.name) + " " + what).c_str(), e);
     }
@@ -225,6 +281,7 @@ Totals run_all(bool blind, const Noise& n, const char* what) {
     const bool gen = std::string(c.name) == "generated";
     (eufs ? t.eufs_passed : gen ? t.gen_passed : t.passed) += e.passed;
     (eufs ? t.eufs_poses : gen ? t.gen_poses : t.poses) += e.poses;
+    if (eufs) t.eufs_unanswerable += e.unanswerable();
   }
   report((std::string("10 generated tracks ") + what).c_str(), generated);
   return t;
@@ -234,8 +291,10 @@ TEST(LocalView, PerfectConesTrueColours) {
   const Totals t = run_all(false, {}, "colours");
   EXPECT_EQ(t.passed, t.poses);
   EXPECT_EQ(t.gen_passed, t.gen_poses);
-  // Measured 95.42 % (125/131; 92.37 % before boundary edges, GateTreeOptions::boundary_edge_m).
-  EXPECT_GE(t.eufs(), 0.95);
+  // Measured 97.71 % (128/131; 95.42 % before the departure limit, 92.37 % before boundary
+  // edges). The 3 failures have no gate of the lane in view: every other pose passes.
+  EXPECT_GE(t.eufs(), 0.977);
+  EXPECT_EQ(t.eufs_answerable(), 1.0);
 }
 
 TEST(LocalView, PerfectConesColourBlind) {
@@ -244,17 +303,61 @@ TEST(LocalView, PerfectConesColourBlind) {
   // Measured 100 % (1417/1417; 96.47 % before dead ends at the edge of the view were
   // allowed to compete with full-depth paths, see GateTreeOptions::view_end_level_cost).
   EXPECT_GE(t.generated(), 0.996);
-  EXPECT_GE(t.eufs(), 0.92);  // measured 92.37 % (89.31 % before boundary edges)
+  // Measured 97.71 % (128/131; 92.37 % before the departure limit, 2.6 m gates and the
+  // stronger near-step term); the same 3 poses without a gate of the lane in view fail.
+  EXPECT_GE(t.eufs(), 0.977);
+  EXPECT_GE(t.eufs_answerable(), 0.996);  // measured 100 %
+}
+
+// EUFS comp_2021, pose 51 (true colours): the car at the entry of a ~1 m inner-radius
+// hairpin, the lane after the apex outside the view. Without the departure limit the
+// path rounds the apex and then leaves the last apex gate almost along its own line
+// (87 deg off its normal, 0.13 m past its outer cone) into the next lane; with it, the
+// path stops at the apex. Every step of the kept path leaves its gate within the limit
+// (recomputed here from the gates' cones).
+TEST(LocalView, DepartureLimitStopsAtAHairpinApex) {
+  const Case& eufs = cases()[2];
+  ASSERT_STREQ(eufs.name, "EUFS comp_2021");
+  const Lane lane(eufs.track);
+  const Pose2d pose = poses_along(eufs.center, 2.0).at(51);
+  std::vector<Coned> seen;
+  select_local_view(all_cones(eufs.track), pose, LocalViewOptions{}, &seen);
+  auto plan = [&](const GateTreeOptions& o, double* worst_departure_deg) {
+    auto planner = GateTreePlanner::create(o);
+    EXPECT_TRUE(planner);
+    const SearchResult r = planner->search(seen, Pose2d{});
+    EXPECT_TRUE(r.ok()) << r.message;
+    *worst_departure_deg = 0;
+    for (std::size_t k = 1; k + 1 < r.path.size(); ++k) {
+      const Gate& g = planner->gates()[static_cast<std::size_t>(r.path[k].gate)];
+      const Eigen::Vector2d side = seen[g.b].position - seen[g.a].position;
+      const Eigen::Vector2d step = r.path[k + 1].position - r.path[k].position;
+      const double c = std::abs(step.dot(side)) / (step.norm() * side.norm());  // sin(departure)
+      *worst_departure_deg = std::max(*worst_departure_deg, std::asin(std::min(c, 1.0)) * 180 / std::numbers::pi);
+    }
+    std::vector<Eigen::Vector2d> path;
+    for (const auto& p : r.path) path.push_back(pose.transform(p.position));
+    double length = 0;
+    return first_metres_in_lane(path, lane, 10.0, &length);
+  };
+  double worst = 0;
+  EXPECT_TRUE(plan(GateTreeOptions{}, &worst));
+  EXPECT_LE(worst, 60.0 + 1e-9);
+  GateTreeOptions off;
+  off.max_departure_angle_rad = std::numbers::pi / 2;
+  EXPECT_FALSE(plan(off, &worst));
+  EXPECT_GT(worst, 80.0);
+  std::printf("  without the limit the worst departure is %.1f deg\n", worst);
 }
 
 TEST(LocalView, EmulatedDetectorNoise) {
   // 10 % unknown colour, 5 % swapped colour, 5 % misses, 1 false positive per frame,
-  // 5 cm position noise: a regression floor (measured 97.8 % on EPFL + FSG19). The
+  // 5 cm position noise: a regression floor (measured 98.75 % on EPFL + FSG19). The
   // issue's >= 98 % is asserted with the simulator's detector in detector_view_test.cpp.
   const Totals t = run_all(false, Noise{0.10, 0.05, 0.05, 1, 0.05}, "emulated detector");
   EXPECT_GE(t.main(), 0.97);
-  EXPECT_GE(t.generated(), 0.99);  // measured 99.08 % (99.29 % before boundary edges)
-  EXPECT_GE(t.eufs(), 0.90);        // measured 90.84 % (unchanged by boundary edges)
+  EXPECT_GE(t.generated(), 0.994);  // measured 99.44 % (99.08 % before the departure limit)
+  EXPECT_GE(t.eufs(), 0.96);         // measured 96.95 % (90.84 % before it)
 }
 
 }  // namespace

@@ -48,7 +48,8 @@ inline control::MpcOptions stack_mpc_options() {
   // command keeps the full lock) slows those corners a little. 40 sensor seeds, 10 laps:
   // 54 cones in 31 runs at 1.0, 6 in 3 at 0.95, all of them in the take-over lap; with
   // the cold-start guess that tracks the centerline (control::initial_guess), 80 seeds:
-  // 74 in 50 at 1.0, none at 0.95.
+  // 74 in 50 at 1.0, none at 0.95 (after the 2026-12-22 gate-tree retune: one in a racing
+  // lap, plus two in the stop after the finish; docs/missions.md).
   // Below ~0.92 the plan cannot follow the hairpin (0.75: every run stalled).
   m.planned_steer_fraction = 0.95;
   return m;

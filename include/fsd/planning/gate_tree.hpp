@@ -19,8 +19,9 @@
 // straights and circles), and colour the expected cost over the left/right cone colour
 // probabilities (near zero for blue|yellow, medium for uncertain, high for equal colours,
 // very high for inverted). Hard limits: range (min_step_m, search_radius_m], heading
-// change, passage angle, max_gate_cost; a cone may not change sides between consecutive
-// gates and the two boundary edges between them may not cross.
+// change, passage angle, departure angle (the step against n's own gate normal),
+// max_gate_cost; a cone may not change sides between consecutive gates and the two
+// boundary edges between them may not cross.
 //
 // Selection: the lowest score over the tree's leaves: a full-depth path (a loop-closing
 // node counts as full) scores its sum of gate costs; a dead end at level l inside the view
@@ -53,11 +54,14 @@ struct GateTreeOptions {
   std::size_t branching = 3;           ///< cheapest gates kept per node (paper: 3), 1..4
   std::size_t depth = 3;               ///< tree depth (paper: 3), 1..4
   double min_step_m = 1.0;             ///< gates closer than this to a node are ignored
-  double min_gate_width_m = 2.0;       ///< narrower cone pairs are no gate
+  double min_gate_width_m = 2.6;       ///< narrower cone pairs are no gate (lanes are >= 3 m)
   double max_gate_width_m = 6.5;       ///< wider cone pairs are no gate
   double nominal_gate_width_m = 3.5;   ///< width with zero width cost
   double max_heading_change_rad = deg_to_rad(80.0);  ///< sharper turns are rejected
   double max_passage_angle_rad = deg_to_rad(70.0);   ///< more oblique passages are rejected
+  /// Steps leaving a gate more obliquely than this (against its normal) are rejected;
+  /// pi/2 disables the test. Tuned on the local-view and detector figures (docs/planning.md).
+  double max_departure_angle_rad = deg_to_rad(60.0);
   double weight_distance = 0.3;        ///< cost per metre to the previous gate
   double weight_width = 1.0;           ///< cost per m^2 of width deviation
   double weight_heading = 6.0;         ///< cost per rad^2 of heading change
@@ -68,8 +72,8 @@ struct GateTreeOptions {
   double color_same_cost = 8.0;        ///< both cones the same colour, or one on the wrong side
   double color_inverted_cost = 30.0;   ///< yellow left and blue right
   double weight_cone_in_lane = 3.0;    ///< cost per cone inside the lane piece between two gates
-  double weight_cone_near_step = 3.0;  ///< cost per cone within step_clearance_m of a step
-  double step_clearance_m = 0.5;       ///< a step this close to a cone would touch it
+  double weight_cone_near_step = 9.0;  ///< cost per cone within step_clearance_m of a step
+  double step_clearance_m = 0.7;       ///< a step this close to a cone would touch it (half a car)
   /// Boundary edges: two cones closer than `boundary_edge_m` (any colours; shorter than
   /// any gate, so they cannot be the two sides of the lane) are neighbours in one row of
   /// cones, unless neither cone has another such edge (a lone pair: usually a false
@@ -79,7 +83,7 @@ struct GateTreeOptions {
   /// `same_color_edge_m` wide is two neighbours of one boundary; each costs
   /// `weight_boundary_crossing` (above max_gate_cost: rejected). 0 disables either.
   double boundary_edge_m = 1.9;
-  double same_color_edge_m = 2.5;
+  double same_color_edge_m = 3.0;
   double weight_boundary_crossing = 25.0;
   double max_gate_cost = 20.0;         ///< costlier gates are rejected (ends the path)
   /// A dead end (a branch with no feasible gate before depth D) competes with the full
@@ -116,6 +120,8 @@ struct GateTreeOptions {
       return fail("max_heading_change_rad must be in (0, pi]");
     if (!pos(max_passage_angle_rad) || max_passage_angle_rad > pi_v<double> / 2.0)
       return fail("max_passage_angle_rad must be in (0, pi/2]");
+    if (!pos(max_departure_angle_rad) || max_departure_angle_rad > pi_v<double> / 2.0)
+      return fail("max_departure_angle_rad must be in (0, pi/2]");
     for (double w : {weight_distance, weight_width, weight_heading, weight_passage,
                      color_correct_cost, color_orange_cost, color_uncertain_cost,
                      color_same_cost, color_inverted_cost, weight_cone_in_lane, max_gate_cost,
@@ -203,6 +209,10 @@ class GateTreePlanner {
     GateTreePlanner p;
     p.opt_ = options;
     p.cap_ = capacity;
+    // Exactly 0 at pi/2 (cos gives 6e-17), so "disabled" rejects nothing.
+    p.cos_max_departure_ = options.max_departure_angle_rad >= pi_v<double> / 2.0
+                               ? 0.0
+                               : std::cos(options.max_departure_angle_rad);
     p.color_.reserve(capacity.max_cones);
     p.xy_.reserve(2 * capacity.max_cones);
     p.mid_.reserve(2 * capacity.max_gates);
@@ -557,6 +567,13 @@ class GateTreePlanner {
     }
     const double passage = angle_diff(std::atan2(ny, nx), heading + 0.5 * dh);
     if (std::abs(passage) > opt_.max_passage_angle_rad) return false;
+    // Departure: the straight step from the previous gate, against that gate's normal.
+    // A step almost along the previous gate's line passes (nearly) through one of its
+    // cones: typically a jump from a hairpin apex into the next lane (EUFS comp_2021).
+    if (from.gate >= 0) {
+      const Gate& fg = gates_[static_cast<std::size_t>(from.gate)];
+      if (std::abs(vx * fg.normal.x() + vy * fg.normal.y()) < cos_max_departure_ * d) return false;
+    }
     // Left cone: on the left of the travel direction.
     const double rax = xy_[2 * g.a] - mx, ray = xy_[2 * g.a + 1] - my;
     const bool a_left = vx * ray - vy * rax > 0.0;
@@ -873,6 +890,7 @@ class GateTreePlanner {
   std::array<std::size_t, 6> level_offset_{};
   Node root_{};
   double length_m_ = 0.0;
+  double cos_max_departure_ = 0.0;  // cos(max_departure_angle_rad), set by create()
   LeafPick<Node> pick_{};
 };
 
