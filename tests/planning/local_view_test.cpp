@@ -53,10 +53,7 @@ struct Eval {
 bool lane_gate_in_view(const fsd::Track& t, const Pose2d& pose, const LocalViewOptions& view,
                        const std::vector<Eigen::Vector2d>& ahead) {
   const GateTreeOptions o;
-  auto in_view = [&](const Coned& c) {
-    const Eigen::Vector2d q = pose.inverse_transform(c.position);
-    return q.norm() <= view.range_m && std::abs(std::atan2(q.y(), q.x())) <= 0.5 * view.fov_rad;
-  };
+  auto in_view = [&](const Coned& c) { return view.sees(pose.inverse_transform(c.position)); };
   std::vector<Eigen::Vector2d> left, right;
   for (ConeColor c : {ConeColor::blue, ConeColor::orange_big, ConeColor::orange_small})
     for (const Coned& k : t.of(c))
@@ -123,7 +120,7 @@ Eval evaluate(const fsd::Track& t, const std::vector<Eigen::Vector2d>& center, b
     for (std::size_t k = 1; k < poses.size(); ++k) {
       const Eigen::Vector2d q = p0.inverse_transform(
           Eigen::Vector2d(poses[(i0 + k) % poses.size()].x, poses[(i0 + k) % poses.size()].y));
-      if (q.norm() > view.range_m || std::abs(std::atan2(q.y(), q.x())) > 0.5 * view.fov_rad) break;
+      if (!view.sees(q)) break;
       len += 2.0;
     }
     return len;

@@ -168,6 +168,12 @@ struct LocalViewOptions {
   double fov_rad = deg_to_rad(125.0);     ///< full field of view, centred on the heading
   bool colour_blind = false;              ///< drop every colour (all unknown)
 
+  /// Does the view hold the point `q` (vehicle frame: x ahead, y left)?
+  bool sees(const Eigen::Vector2d& q) const noexcept {
+    return q.allFinite() && q.squaredNorm() <= range_m * range_m &&
+           std::abs(std::atan2(q.y(), q.x())) <= 0.5 * fov_rad;
+  }
+
   bool valid(std::string* why) const {
     if (!(std::isfinite(range_m) && range_m > 0.0)) {
       if (why) *why = "range_m must be finite and > 0";
@@ -186,11 +192,9 @@ struct LocalViewOptions {
 inline void select_local_view(std::span<const Coned> cones, const Pose2d& pose,
                               const LocalViewOptions& view, std::vector<Coned>* out) {
   out->clear();
-  const double half = 0.5 * view.fov_rad;
   for (const Coned& c : cones) {
     const Eigen::Vector2d p = pose.inverse_transform(c.position);
-    if (!p.allFinite() || p.squaredNorm() > view.range_m * view.range_m) continue;
-    if (std::abs(std::atan2(p.y(), p.x())) > half) continue;
+    if (!view.sees(p)) continue;
     Coned v = c;
     v.position = p;
     if (view.colour_blind) {
