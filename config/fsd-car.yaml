@@ -533,6 +533,24 @@ planning:
       min_path_gates: 3
       # the search stops after this many gates; default 1000
       max_path_gates: 1000
+      # with no gate path, follow the one visible boundary of known colour; default false
+      one_boundary_fallback: false
+      # the one-boundary fallback
+      one_boundary:
+        # the path runs this far inside the row [m]; default 1.5
+        offset_m: 1.5
+        # the row starts at a cone this close to the car [m]; default 8.0
+        first_cone_radius_m: 8.0
+        # farther cones are not the row's next cone [m]; default 5.5
+        max_spacing_m: 5.5
+        # sharper bends end the row [rad]; default 1.0471975511965976
+        max_turn_rad: 1.0471975511965976
+        # a path point closer than this to any cone ends the path [m]; default 1.0
+        min_clearance_m: 1.0
+        # shorter rows give no path; default 2
+        min_cones: 2
+        # the row stops after this many cones; default 12
+        max_cones: 12
     # centerline point spacing [m]; default 4.0
     spacing_m: 4.0
     # arc-length refits of the spline (0..10); default 2

@@ -544,6 +544,16 @@ void describe(Builder& b, slam::FastSlamOptions& o) {
   FSD_OPT(b, o, cell_size_m, "shared-map grid cell [m] (>= 2 x gate_distance_m)");
 }
 
+void describe(Builder& b, planning::OneBoundaryOptions& o) {
+  FSD_OPT(b, o, offset_m, "the path runs this far inside the row [m]");
+  FSD_OPT(b, o, first_cone_radius_m, "the row starts at a cone this close to the car [m]");
+  FSD_OPT(b, o, max_spacing_m, "farther cones are not the row's next cone [m]");
+  FSD_OPT(b, o, max_turn_rad, "sharper bends end the row [rad]");
+  FSD_OPT(b, o, min_clearance_m, "a path point closer than this to any cone ends the path [m]");
+  FSD_OPT(b, o, min_cones, "shorter rows give no path");
+  FSD_OPT(b, o, max_cones, "the row stops after this many cones");
+}
+
 void describe(Builder& b, planning::GateTreeOptions& o) {
   FSD_OPT(b, o, search_radius_m, "gates costed around each node [m]");
   FSD_OPT(b, o, branching, "cheapest gates kept per node (1..4)");
@@ -578,6 +588,8 @@ void describe(Builder& b, planning::GateTreeOptions& o) {
   FSD_OPT(b, o, closing_gates, "reaching one of the first N gates also closes the loop");
   FSD_OPT(b, o, min_path_gates, "shorter results are reported as too short");
   FSD_OPT(b, o, max_path_gates, "the search stops after this many gates");
+  FSD_OPT(b, o, one_boundary_fallback, "with no gate path, follow the one visible boundary of known colour");
+  b.group("one_boundary", "the one-boundary fallback", [&] { describe(b, o.one_boundary); });
 }
 
 void describe(Builder& b, Pose2d& p, const char* what) {

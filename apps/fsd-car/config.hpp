@@ -100,7 +100,12 @@ struct MissionConfig {
 };
 
 struct PlanningConfig {
-  planning::CenterlineOptions centerline;
+  // The gate tree as the stack runs it (mission::stack_planner_options()).
+  planning::CenterlineOptions centerline = [] {
+    planning::CenterlineOptions c;
+    c.search = mission::stack_planner_options();
+    return c;
+  }();
   planning::LocalViewOptions local_view;
   planning::AccelerationOptions acceleration;
   planning::SkidpadOptions skidpad;

@@ -6,3 +6,4 @@
 #include "fsd/planning/gate_tree.hpp"
 #include "fsd/planning/gates.hpp"
 #include "fsd/planning/mission_paths.hpp"
+#include "fsd/planning/one_boundary_path.hpp"

@@ -205,24 +205,73 @@ TEST(Adversarial, Chicane) {
   expect_drivable(c, "chicane");
 }
 
-TEST(Adversarial, OnlyOneBoundaryVisibleGivesAClearStatus) {
-  // A left-hand curve where the view holds only the blue boundary: no gate can be built,
-  // the search says so instead of inventing a path.
+// A left-hand curve (radius 8 m around (0, 9.75)) where the view holds only the blue,
+// inner boundary: no gate can be built. The colour says the lane is right of that row, so
+// the one-boundary fallback follows it 1.5 m outside: on the circle of radius 9.5 m
+// (exactly, for the inner cones of the chain, whose tangent is the chord of their two
+// equally spaced neighbours). Colour-blind, the side is unknown: a clear status instead.
+TEST(Adversarial, OnlyOneBoundaryVisibleFollowsItOrGivesAClearStatus) {
+  const Eigen::Vector2d centre(0.0, 9.75);
   std::vector<Coned> blue;
   for (int k = 0; k < 8; ++k) {
     const double a = -kPi / 2 + 0.25 * k;
     Coned c;
-    c.position = {8.0 * std::cos(a), 8.0 + 8.0 * std::sin(a) + 1.75};
+    c.position = centre + 8.0 * Eigen::Vector2d(std::cos(a), std::sin(a));
     c.color = ConeColor::blue;
     blue.push_back(c);
   }
   auto planner = GateTreePlanner::create();
   const SearchResult r = planner->search(blue, Pose2d{});
-  EXPECT_FALSE(r.ok());
-  EXPECT_TRUE(r.outcome == SearchOutcome::no_gate_found || r.outcome == SearchOutcome::too_short)
-      << to_string(r.outcome);
-  EXPECT_FALSE(std::string(r.message).empty());
-  EXPECT_FALSE(r.status().ok());
+  ASSERT_EQ(r.outcome, SearchOutcome::one_boundary) << r.message;
+  EXPECT_TRUE(r.ok());
+  EXPECT_TRUE(r.status().ok());
+  // The chain runs through all 8 cones: 8 points after the start pose.
+  ASSERT_EQ(r.path.size(), 9u);
+  EXPECT_EQ(r.path[0].gate, kStartPoint);
+  double length = 0;
+  for (std::size_t i = 1; i < r.path.size(); ++i) {
+    EXPECT_EQ(r.path[i].gate, kOneBoundaryPoint);
+    const double radius = (r.path[i].position - centre).norm();
+    if (i > 1 && i + 1 < r.path.size()) {
+      EXPECT_NEAR(radius, 9.5, 1e-9) << i;
+    } else {
+      EXPECT_NEAR(radius, 9.5, 0.05) << i;  // one-sided tangent at the chain's ends
+    }
+    length += (r.path[i].position - r.path[i - 1].position).norm();
+  }
+  EXPECT_NEAR(r.length_m, length, 1e-9);
+  // Colour-blind: no side, so no path.
+  for (Coned& c : blue) c.color = ConeColor::unknown;
+  const SearchResult blind = planner->search(blue, Pose2d{});
+  EXPECT_FALSE(blind.ok());
+  EXPECT_TRUE(blind.outcome == SearchOutcome::no_gate_found || blind.outcome == SearchOutcome::too_short)
+      << to_string(blind.outcome);
+  EXPECT_FALSE(std::string(blind.message).empty());
+  EXPECT_FALSE(blind.status().ok());
+}
+
+// A blue row along y = 1.75 with an unknown cone standing where the path would go
+// (x = 20, y = 0.25): the path ends before it instead of running into it.
+TEST(Adversarial, OneBoundaryPathEndsBeforeAConeInItsWay) {
+  std::vector<Coned> cones;
+  for (int i = 1; i <= 9; ++i) {
+    Coned c;
+    c.position = {4.0 * i, 1.75};
+    c.color = ConeColor::blue;
+    cones.push_back(c);
+  }
+  Coned in_the_way;
+  in_the_way.position = {20.0, 0.25};
+  cones.push_back(in_the_way);
+  auto planner = GateTreePlanner::create();
+  const SearchResult r = planner->search(cones, Pose2d{});
+  ASSERT_EQ(r.outcome, SearchOutcome::one_boundary) << r.message;
+  // Points at x = 4, 8, 12, 16, y = 0.25; the one at x = 20 would touch the cone.
+  ASSERT_EQ(r.path.size(), 5u);
+  for (std::size_t i = 1; i < r.path.size(); ++i) {
+    EXPECT_NEAR(r.path[i].position.x(), 4.0 * static_cast<double>(i), 1e-12);
+    EXPECT_NEAR(r.path[i].position.y(), 0.25, 1e-12);
+  }
 }
 
 TEST(Adversarial, NoConesNanConesAndAllConesBehind) {

@@ -131,13 +131,14 @@ TEST(DetectorView, SimulatedDetectorOnPublicAndGeneratedTracks) {
   }
   const double rate = static_cast<double>(passed) / frames;
   std::printf("total %d/%d frames pass (%.2f %%)\n", passed, frames, 100.0 * rate);
-  EXPECT_GE(rate, 0.98);  // measured 98.57 % (98.54 % before the departure limit and 2.6 m gates)
+  EXPECT_GE(rate, 0.99);  // measured 99.21 % (98.57 % before the one-boundary fallback)
 }
 
 TEST(DetectorView, EufsComp2021IsReportedWithAFloor) {
   // Hairpins with ~1 m inner radius and 5 m gaps: see docs/planning.md.
   const Score s = score_track(load("eufs_sim/comp_2021.csv"), 3);
-  EXPECT_GE(static_cast<double>(s.passed) / s.frames, 0.84);  // measured 84.11 % (82.80 % before the retune)
+  // Measured 88.92 % (84.11 % before the one-boundary fallback, 82.80 % before the retune).
+  EXPECT_GE(static_cast<double>(s.passed) / s.frames, 0.889);
 }
 
 }  // namespace

@@ -157,6 +157,7 @@ TEST(GateTree, ColourCostsRankCorrectUncertainSameInverted) {
   GateTreeOptions only_square;
   only_square.max_gate_width_m = 4.0;  // no diagonal gates: the geometry is identical
   only_square.max_gate_cost = 100.0;   // keep the inverted gates
+  only_square.one_boundary_fallback = false;  // a blue|blue lane is costed, not replaced
   auto planner = make(only_square);
   auto cost = [&](ConeColor l, ConeColor r) {
     const auto cones = straight(l, r);
@@ -220,16 +221,19 @@ TEST(GateTree, BadInputGivesAClearOutcome) {
   // Facing away.
   r = planner.search(straight(), Pose2d{-2.0, 0.0, kPi});
   EXPECT_EQ(r.outcome, SearchOutcome::no_gate_found);
-  // Only one boundary (cones every 4 m): no usable path along it.
+  // Only one boundary, colour-blind (cones every 4 m): no gate, no side: a clear status.
   std::vector<Coned> one;
-  for (int i = 0; i < 10; ++i) one.push_back(cone(4.0 * i, 1.75, ConeColor::blue));
+  for (int i = 0; i < 10; ++i) one.push_back(cone(4.0 * i, 1.75, ConeColor::unknown));
   r = planner.search(one, Pose2d{});
   EXPECT_FALSE(r.ok()) << to_string(r.outcome);
   EXPECT_LE(r.gate_count(), 1u);
-  // Two gates only: too short.
+  // Two gates only: too short (without the one-boundary fallback, which would follow a row).
+  GateTreeOptions gates_only;
+  gates_only.one_boundary_fallback = false;
+  auto strict = make(gates_only);
   std::vector<Coned> two = {cone(3, 1.75, ConeColor::blue), cone(3, -1.75, ConeColor::yellow),
                             cone(7, 1.75, ConeColor::blue), cone(7, -1.75, ConeColor::yellow)};
-  r = planner.search(two, Pose2d{});
+  r = strict.search(two, Pose2d{});
   EXPECT_EQ(r.outcome, SearchOutcome::too_short);
   EXPECT_EQ(r.gate_count(), 2u);
   // Far-apart finite cones (a corrupt map) do not break the grid.
@@ -257,6 +261,13 @@ TEST(GateTree, CapacityAndOptionsAreChecked) {
   EXPECT_FALSE(GateTreePlanner::create(o));
   o = {};
   o.color_same_cost = -1.0;
+  EXPECT_FALSE(GateTreePlanner::create(o));
+  o = {};
+  o.one_boundary.min_clearance_m = o.one_boundary.offset_m;  // the path would touch its own row
+  EXPECT_FALSE(o.valid(&why));
+  EXPECT_NE(why.find("one_boundary.min_clearance_m"), std::string::npos);
+  o = {};
+  o.one_boundary.max_cones = 1;
   EXPECT_FALSE(GateTreePlanner::create(o));
   o = {};
   o.max_departure_angle_rad = 2.0;  // beyond pi/2
@@ -345,7 +356,10 @@ TEST(GateTree, SearchAllocatesNothingAfterCreate) {
   const auto cones = ring(15.0);
   const auto s = straight();
   const auto rows = lane_ending_beside_another();
+  std::vector<Coned> blue_row;
+  for (int i = 0; i < 10; ++i) blue_row.push_back(cone(4.0 * i, 1.75, ConeColor::blue));
   (void)planner.search(cones, Pose2d{15.0, 0.0, kPi / 2});
+  (void)planner.search(blue_row, Pose2d{});
   (void)planner.search(rows, Pose2d{0.5, 0.0, 0.0});
   fsd::testing::AllocationCounter counter;
   for (int i = 0; i < 3; ++i) {
@@ -356,6 +370,8 @@ TEST(GateTree, SearchAllocatesNothingAfterCreate) {
     (void)planner.search_exhaustive(s, Pose2d{-2.0, 0.0, 0.0});
     // Closely spaced cones: boundary edges are built and tested too.
     (void)planner.search(rows, Pose2d{0.5, 0.0, 0.0});
+    // One row of blue cones: the one-boundary fallback.
+    EXPECT_EQ(planner.search(blue_row, Pose2d{}).outcome, SearchOutcome::one_boundary);
   }
   EXPECT_EQ(counter.count(), 0u);
 }

@@ -35,8 +35,8 @@ struct Eval {
   // Per failure: where the path first leaves the lane (m along it; -1 when the search
   // gave no path) and how much of the true centerline ahead is in view (m, continuous).
   std::vector<double> exit_m, visible_m;
-  // Per failure: does the view hold a gate of the lane ahead, i.e. could any correct path
-  // start at all? (See lane_gate_in_view.)
+  // Per failure: does the view hold a gate of the lane ahead, i.e. could a correct gate
+  // path start at all? (See lane_gate_in_view.)
   std::vector<bool> answerable;
   int unanswerable() const {
     int n = 0;
@@ -48,8 +48,8 @@ struct Eval {
 // Is there a gate of the true lane among the cones in view: a left-boundary cone (blue or
 // orange) and a right-boundary cone (yellow or orange) of the track, both in view, as far
 // apart as GateTreeOptions allows, with their midpoint within its search radius of the car
-// and within 1 m of the true centerline's next 10 m (`ahead`)? Without one, no path can
-// both start at a gate and stay in the lane: the pose cannot be passed, only guessed.
+// and within 1 m of the true centerline's next 10 m (`ahead`)? Without one, no gate path
+// can start in the lane: only the one-boundary fallback (a row of known colour) can pass.
 bool lane_gate_in_view(const fsd::Track& t, const Pose2d& pose, const LocalViewOptions& view,
                        const std::vector<Eigen::Vector2d>& ahead) {
   const GateTreeOptions o;
@@ -247,8 +247,9 @@ TEST(LocalView, TrackFilesParseAsExpected) {
 // EPFL, FSG19 and the generated tracks carry the thresholds, with true colours and
 // colour-blind. EUFS comp_2021 (hairpins with a ~1 m inner radius, parallel lanes 2 m
 // apart, the continuation often outside the 125 deg view) has 3 poses whose view holds no
-// gate of the lane at all; it carries the thresholds over the other poses, and floors on
-// all of them: see docs/planning.md.
+// gate of the lane at all. With true colours the one-boundary fallback passes two of
+// them; colour-blind it has no side to follow. comp_2021 carries the thresholds over the
+// poses with a gate of the lane in view, and floors on all: see docs/planning.md.
 struct Totals {
   int passed = 0, poses = 0, eufs_passed = 0, eufs_poses = 0, gen_passed = 0, gen_poses = 0;
   int eufs_unanswerable = 0;  // EUFS failures without a gate of the lane in view
@@ -288,9 +289,10 @@ TEST(LocalView, PerfectConesTrueColours) {
   const Totals t = run_all(false, {}, "colours");
   EXPECT_EQ(t.passed, t.poses);
   EXPECT_EQ(t.gen_passed, t.gen_poses);
-  // Measured 97.71 % (128/131; 95.42 % before the departure limit, 92.37 % before boundary
-  // edges). The 3 failures have no gate of the lane in view: every other pose passes.
-  EXPECT_GE(t.eufs(), 0.977);
+  // Measured 99.24 % (130/131; 97.71 % before the one-boundary fallback, 95.42 % before
+  // the departure limit, 92.37 % before boundary edges). The failure (pose 52) has no
+  // gate of the lane in view: every other pose passes.
+  EXPECT_GE(t.eufs(), 0.992);
   EXPECT_EQ(t.eufs_answerable(), 1.0);
 }
 
@@ -349,12 +351,13 @@ TEST(LocalView, DepartureLimitStopsAtAHairpinApex) {
 
 TEST(LocalView, EmulatedDetectorNoise) {
   // 10 % unknown colour, 5 % swapped colour, 5 % misses, 1 false positive per frame,
-  // 5 cm position noise: a regression floor (measured 98.75 % on EPFL + FSG19). The
-  // issue's >= 98 % is asserted with the simulator's detector in detector_view_test.cpp.
+  // 5 cm position noise: a regression floor (measured 99.38 % on EPFL + FSG19, 98.75 %
+  // before the one-boundary fallback). The issue's >= 98 % is asserted with the
+  // simulator's detector in detector_view_test.cpp.
   const Totals t = run_all(false, Noise{0.10, 0.05, 0.05, 1, 0.05}, "emulated detector");
-  EXPECT_GE(t.main(), 0.97);
-  EXPECT_GE(t.generated(), 0.994);  // measured 99.44 % (99.08 % before the departure limit)
-  EXPECT_GE(t.eufs(), 0.96);         // measured 96.95 % (90.84 % before it)
+  EXPECT_GE(t.main(), 0.99);
+  EXPECT_GE(t.generated(), 0.997);  // measured 99.72 % (99.44 % before the fallback, 99.08 % before the departure limit)
+  EXPECT_GE(t.eufs(), 0.977);        // measured 97.71 % (96.95 % before the fallback, 90.84 % before the limit)
 }
 
 }  // namespace

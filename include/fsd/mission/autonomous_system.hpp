@@ -105,7 +105,7 @@ struct AutonomousSystemOptions {
   // the same).
   estimation::VehicleEkfOptions ekf = stack_ekf_options();
   slam::FastSlamOptions slam = stack_slam_options();
-  planning::GateTreeOptions planner{};
+  planning::GateTreeOptions planner = stack_planner_options();
   control::MpcOptions mpc = stack_mpc_options();
   AsStateMachineOptions as{};
   double planning_period_s = 0.1;
@@ -442,8 +442,9 @@ class AutonomousSystem {
     slam_->reserve_map(o.max_cones);
     map_.reserve(o.max_cones);
     local_.reserve(o.max_cones);
-    path_.reserve(o.planner.max_path_gates + 2);
-    steer_path_.reserve(o.planner.max_path_gates + 2);
+    const std::size_t max_points = std::max(o.planner.max_path_gates, o.planner.one_boundary.max_cones) + 2;
+    path_.reserve(max_points);
+    steer_path_.reserve(max_points);
     centerline_.reserve(o.max_cones);
   }
 

@@ -4,6 +4,7 @@
 // car runs what the simulator measured.
 #include "fsd/control/mpc_options.hpp"
 #include "fsd/estimation/vehicle_ekf_options.hpp"
+#include "fsd/planning/gate_tree.hpp"
 #include "fsd/slam/fast_slam_options.hpp"
 
 namespace fsd::mission {
@@ -29,6 +30,17 @@ inline slam::FastSlamOptions stack_slam_options() {
   // and the car left the track; off in the stack until that is understood.
   o.detect_kidnap = false;
   return o;
+}
+
+inline planning::GateTreeOptions stack_planner_options() {
+  planning::GateTreeOptions p;
+  // The one-boundary fallback helps single views (docs/planning.md), but the stack has a
+  // memory: without a gate path it keeps its last path for path_timeout_s. With the
+  // fallback on, the mapping lap on FSG19 touched cones during a GNSS outage (1) and with
+  // 1.5 false positives per frame (2): the 360 deg local map holds more than one row, and
+  // a path 1.5 m inside a row of a wider lane runs close to it.
+  p.one_boundary_fallback = false;
+  return p;
 }
 
 inline control::MpcOptions stack_mpc_options() {

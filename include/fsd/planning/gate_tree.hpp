@@ -46,6 +46,7 @@
 #include "fsd/core/pose2.hpp"
 #include "fsd/core/status.hpp"
 #include "fsd/planning/gates.hpp"
+#include "fsd/planning/one_boundary_path.hpp"
 
 namespace fsd::planning {
 
@@ -100,6 +101,11 @@ struct GateTreeOptions {
   std::size_t closing_gates = 3;       ///< reaching one of the first N gates also closes it
   std::size_t min_path_gates = 3;      ///< shorter results are reported as too_short
   std::size_t max_path_gates = 1000;   ///< the search stops after this many gates
+  /// When the gate search finds no path of min_path_gates, or only one whose every gate
+  /// has two cones of one side's colour (a walk along one row), follow the one visible
+  /// boundary instead (see one_boundary_path.hpp; SearchOutcome::one_boundary).
+  bool one_boundary_fallback = true;
+  OneBoundaryOptions one_boundary{};
 
   bool valid(std::string* why) const {
     auto fail = [&](const char* m) {
@@ -134,7 +140,7 @@ struct GateTreeOptions {
     if (!nonneg(close_radius_m)) return fail("close_radius_m must be >= 0");
     if (!nonneg(min_loop_length_m)) return fail("min_loop_length_m must be >= 0");
     if (max_path_gates < 1) return fail("max_path_gates must be >= 1");
-    return true;
+    return one_boundary.valid(why);
   }
 };
 
@@ -154,6 +160,7 @@ enum class SearchOutcome : unsigned char {
   no_gate_found,      ///< no gate ahead of the start pose at all
   invalid_input,      ///< non-finite cone or pose
   capacity_exceeded,  ///< more cones or gates than reserved
+  one_boundary,       ///< no gate path: the path follows the one visible boundary
 };
 
 constexpr std::string_view to_string(SearchOutcome o) noexcept {
@@ -165,13 +172,17 @@ constexpr std::string_view to_string(SearchOutcome o) noexcept {
     case SearchOutcome::no_gate_found: return "no_gate_found";
     case SearchOutcome::invalid_input: return "invalid_input";
     case SearchOutcome::capacity_exceeded: return "capacity_exceeded";
+    case SearchOutcome::one_boundary: return "one_boundary";
   }
   return "invalid";
 }
 
+inline constexpr std::int32_t kStartPoint = -1;        ///< PathPoint::gate of the start pose
+inline constexpr std::int32_t kOneBoundaryPoint = -2;  ///< PathPoint::gate of a one-boundary point
+
 struct PathPoint {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
-  std::int32_t gate = -1;  ///< index into gates(); -1 for the start pose
+  std::int32_t gate = -1;  ///< index into gates(); kStartPoint or kOneBoundaryPoint otherwise
   double cost = 0.0;       ///< cost of reaching this gate
 };
 
@@ -183,9 +194,10 @@ struct SearchResult {
   double length_m = 0.0;               ///< polyline length of path
   std::size_t bad_index = static_cast<std::size_t>(-1);  ///< offending cone, if any
   std::size_t gate_count() const noexcept { return path.empty() ? 0 : path.size() - 1; }
+  /// A usable path: a gate path, or a one-boundary path (check `outcome` to tell them apart).
   bool ok() const noexcept {
     return outcome == SearchOutcome::closed_loop || outcome == SearchOutcome::end_of_gates ||
-           outcome == SearchOutcome::max_gates;
+           outcome == SearchOutcome::max_gates || outcome == SearchOutcome::one_boundary;
   }
   bool closed() const noexcept { return outcome == SearchOutcome::closed_loop; }
   /// A Status for callers outside the hot path (allocates the message).
@@ -223,7 +235,8 @@ class GateTreePlanner {
     p.cell_of_.reserve(capacity.max_gates);
     p.cell_gates_.reserve(capacity.max_gates);
     p.cell_start_.reserve(capacity.max_cells + 1);
-    p.path_.reserve(options.max_path_gates + 1);
+    p.path_.reserve(std::max(options.max_path_gates, options.one_boundary.max_cones) + 1);
+    p.one_boundary_ = OneBoundaryPath(options.one_boundary, capacity.max_cones);
     std::size_t total = 0, width = 1;
     for (std::size_t l = 0; l <= options.depth; ++l) {
       p.level_offset_[l] = total;
@@ -302,7 +315,7 @@ class GateTreePlanner {
     root_.x = start.x;
     root_.y = start.y;
     root_.heading = start.yaw;
-    path_.push_back(PathPoint{Eigen::Vector2d(start.x, start.y), -1, 0.0});
+    path_.push_back(PathPoint{Eigen::Vector2d(start.x, start.y), kStartPoint, 0.0});
     length_m_ = 0.0;
     double total = 0.0;
     SearchOutcome outcome = SearchOutcome::end_of_gates;
@@ -338,6 +351,19 @@ class GateTreePlanner {
       outcome = SearchOutcome::too_short;
       msg = "fewer than min_path_gates gates found";
     }
+    const bool fallback = outcome == SearchOutcome::no_gate_found || outcome == SearchOutcome::too_short ||
+                          (outcome != SearchOutcome::closed_loop && path_along_one_row());
+    if (opt_.one_boundary_fallback && fallback && one_boundary_.build(cones_, color_, start) != BoundarySide::none) {
+      path_.resize(1);  // keep the start pose
+      length_m_ = 0.0;
+      for (const Eigen::Vector2d& p : one_boundary_.points()) {
+        length_m_ += (p - path_.back().position).norm();
+        path_.push_back(PathPoint{p, kOneBoundaryPoint, 0.0});
+      }
+      outcome = SearchOutcome::one_boundary;
+      msg = "no gate path: the path follows the one visible boundary, one_boundary.offset_m inside it";
+      total = 0.0;
+    }
     SearchResult r;
     r.outcome = outcome;
     r.message = msg;
@@ -345,6 +371,16 @@ class GateTreePlanner {
     r.total_cost = total;
     r.length_m = length_m_;
     return r;
+  }
+
+  // Every gate of the path has two cones of one side's colour: the path walks along a row.
+  bool path_along_one_row() const noexcept {
+    if (path_.size() < 2) return false;
+    for (std::size_t i = 1; i < path_.size(); ++i) {
+      const Gate& g = gates_[static_cast<std::size_t>(path_[i].gate)];
+      if (!probably_same_side_colour(g.a, g.b)) return false;
+    }
+    return true;
   }
 
   bool build_gates() noexcept {
@@ -892,6 +928,7 @@ class GateTreePlanner {
   double length_m_ = 0.0;
   double cos_max_departure_ = 0.0;  // cos(max_departure_angle_rad), set by create()
   LeafPick<Node> pick_{};
+  OneBoundaryPath one_boundary_{OneBoundaryOptions{}, 0};
 };
 
 }  // namespace fsd::planning

@@ -1,0 +1,178 @@
+#pragma once
+// The fallback of the gate-tree search when the view holds one boundary only (beyond the
+// paper; FaSTTUBe's planner does the same with "virtual cones"). Gates need a cone on
+// each side of the lane. Just past a tight hairpin apex, say, the 125 deg view holds only
+// the outer row. Its colour still says on which side the lane is: right of a blue
+// (left-boundary) row, left of a yellow one. So the path follows that row, `offset_m`
+// inside it.
+//
+// The row is a chain of cones of the side's colour, each probably that colour
+// (probability >= 0.5):
+//   * it starts at the nearest such cone ahead of the car, within first_cone_radius_m;
+//   * each next cone is the nearest unused one within max_spacing_m whose step turns at
+//     most max_turn_rad from the previous step (the first step: at most 90 deg from the
+//     car's heading).
+// Each chain cone gives one path point: the cone moved offset_m along the row's inward
+// normal (the tangent is the chord of its two neighbours in the chain). The path ends
+// before a point that comes closer than min_clearance_m to any cone. That happens when
+// the row was the wrong guess (e.g. a swapped colour), or when the lane is narrower than
+// 2 offset_m.
+//
+// Unknown-colour cones give no side, so a colour-blind view gets no fallback. When both
+// colours give a chain, the longer one is taken.
+//
+// All buffers are sized by the constructor; build() is noexcept and allocates nothing.
+#include <Eigen/Core>
+#include <cmath>
+#include <cstddef>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "fsd/core/angle.hpp"
+#include "fsd/core/cone.hpp"
+#include "fsd/core/pose2.hpp"
+#include "fsd/planning/gates.hpp"
+
+namespace fsd::planning {
+
+struct OneBoundaryOptions {
+  double offset_m = 1.5;             ///< path distance inside the row: half the rules' 3 m lane
+  double first_cone_radius_m = 8.0;  ///< the chain starts at a cone this close to the car
+  double max_spacing_m = 5.5;        ///< farther cones are not the row's next cone (rules: <= 5 m)
+  double max_turn_rad = deg_to_rad(60.0);  ///< sharper bends end the chain
+  double min_clearance_m = 1.0;      ///< a path point closer than this to any cone ends the path
+  std::size_t min_cones = 2;         ///< shorter chains give no path
+  std::size_t max_cones = 12;        ///< the chain stops here (about 20 m of row)
+
+  bool valid(std::string* why) const {
+    auto fail = [&](const char* m) {
+      if (why) *why = m;
+      return false;
+    };
+    auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
+    if (!pos(offset_m)) return fail("one_boundary.offset_m must be finite and > 0");
+    if (!pos(first_cone_radius_m)) return fail("one_boundary.first_cone_radius_m must be finite and > 0");
+    if (!pos(max_spacing_m)) return fail("one_boundary.max_spacing_m must be finite and > 0");
+    if (!pos(max_turn_rad) || max_turn_rad > pi_v<double>)
+      return fail("one_boundary.max_turn_rad must be in (0, pi]");
+    if (!std::isfinite(min_clearance_m) || min_clearance_m < 0.0 || min_clearance_m >= offset_m)
+      return fail("one_boundary.min_clearance_m must be >= 0 and < offset_m");
+    if (min_cones < 2 || max_cones < min_cones)
+      return fail("one_boundary: need 2 <= min_cones <= max_cones");
+    return true;
+  }
+};
+
+/// Which boundary a one-boundary path follows.
+enum class BoundarySide : unsigned char { none, left, right };
+
+class OneBoundaryPath {
+ public:
+  /// `options` must be valid(); `max_cones` bounds the cones of one search.
+  OneBoundaryPath(const OneBoundaryOptions& options, std::size_t max_cones) : opt_(options) {
+    used_.reserve(max_cones);
+    chain_.reserve(options.max_cones);
+    best_.reserve(options.max_cones);
+    points_.reserve(options.max_cones);
+  }
+
+  /// Builds the path for `cones` (with their colour probabilities, same order) seen from
+  /// `start`. Returns the side it follows (`none`: no chain of min_cones, or no point
+  /// left); points() then holds the path without the start pose.
+  BoundarySide build(std::span<const Coned> cones, std::span<const GateColorProbabilities> colour,
+                     const Pose2d& start) noexcept {
+    points_.clear();
+    best_.clear();
+    BoundarySide side = BoundarySide::none;
+    for (BoundarySide s : {BoundarySide::left, BoundarySide::right}) {
+      chain(cones, colour, start, s);
+      if (chain_.size() >= opt_.min_cones && chain_.size() > best_.size()) {
+        best_.assign(chain_.begin(), chain_.end());  // within the reserve
+        side = s;
+      }
+    }
+    if (side == BoundarySide::none) return side;
+    const Eigen::Vector2d heading(std::cos(start.yaw), std::sin(start.yaw));
+    const Eigen::Vector2d car(start.x, start.y);
+    const std::size_t n = best_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector2d& before = cones[best_[i == 0 ? 0 : i - 1]].position;
+      const Eigen::Vector2d& after = cones[best_[i + 1 == n ? n - 1 : i + 1]].position;
+      const Eigen::Vector2d t = (after - before).normalized();
+      // Inward normal: the lane is right of a left-boundary row, left of a right one.
+      const Eigen::Vector2d inward = side == BoundarySide::left ? Eigen::Vector2d(t.y(), -t.x())
+                                                                : Eigen::Vector2d(-t.y(), t.x());
+      const Eigen::Vector2d p = cones[best_[i]].position + opt_.offset_m * inward;
+      if (points_.empty() && (p - car).dot(heading) <= 0.0) continue;  // beside or behind the car
+      if (!clear_of_cones(cones, p)) break;
+      points_.push_back(p);
+    }
+    return points_.empty() ? BoundarySide::none : side;
+  }
+
+  std::span<const Eigen::Vector2d> points() const noexcept { return points_; }
+  const OneBoundaryOptions& options() const noexcept { return opt_; }
+
+ private:
+  static bool on_side(const GateColorProbabilities& p, BoundarySide s) noexcept {
+    return s == BoundarySide::left ? p[0] >= 0.5 : p[1] >= 0.5;
+  }
+
+  void chain(std::span<const Coned> cones, std::span<const GateColorProbabilities> colour,
+             const Pose2d& start, BoundarySide s) noexcept {
+    chain_.clear();
+    used_.assign(cones.size(), 0);  // within the reserve
+    const Eigen::Vector2d car(start.x, start.y);
+    Eigen::Vector2d dir(std::cos(start.yaw), std::sin(start.yaw));
+    std::size_t first = kNone;
+    double best = opt_.first_cone_radius_m;
+    for (std::size_t i = 0; i < cones.size(); ++i) {
+      const Eigen::Vector2d r = cones[i].position - car;
+      if (!on_side(colour[i], s) || r.dot(dir) <= 0.0) continue;
+      if (r.norm() < best) {
+        best = r.norm();
+        first = i;
+      }
+    }
+    if (first == kNone) return;
+    chain_.push_back(first);
+    used_[first] = 1;
+    // The first step may turn up to 90 deg from the car's heading, later ones max_turn_rad.
+    double cos_limit = 0.0;
+    const double cos_turn = std::cos(opt_.max_turn_rad);
+    while (chain_.size() < opt_.max_cones) {
+      const Eigen::Vector2d& last = cones[chain_.back()].position;
+      std::size_t next = kNone;
+      double nearest = opt_.max_spacing_m;
+      for (std::size_t i = 0; i < cones.size(); ++i) {
+        if (used_[i] || !on_side(colour[i], s)) continue;
+        const Eigen::Vector2d step = cones[i].position - last;
+        const double d = step.norm();
+        if (d >= nearest || d <= 0.0 || step.dot(dir) < cos_limit * d) continue;
+        nearest = d;
+        next = i;
+      }
+      if (next == kNone) break;
+      dir = (cones[next].position - last) / nearest;
+      cos_limit = cos_turn;
+      chain_.push_back(next);
+      used_[next] = 1;
+    }
+  }
+
+  bool clear_of_cones(std::span<const Coned> cones, const Eigen::Vector2d& p) const noexcept {
+    const double c2 = opt_.min_clearance_m * opt_.min_clearance_m;
+    for (const Coned& c : cones)
+      if ((c.position - p).squaredNorm() < c2) return false;
+    return true;
+  }
+
+  static constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+  OneBoundaryOptions opt_;
+  std::vector<unsigned char> used_;
+  std::vector<std::size_t> chain_, best_;
+  std::vector<Eigen::Vector2d> points_;
+};
+
+}  // namespace fsd::planning
