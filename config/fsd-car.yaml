@@ -513,6 +513,8 @@ planning:
       step_clearance_m: 0.7
       # cones closer than this are neighbours in one boundary row; a step crossing them is rejected [m] (0: off); default 1.9
       boundary_edge_m: 1.9
+      # two same-colour cones closer than this are neighbours in one row too [m] (0: off); default 2.0
+      same_color_row_edge_m: 2.0
       # a gate of two same-colour cones at most this wide is a boundary edge [m] (0: off); default 3.0
       same_color_edge_m: 3.0
       # cost per boundary edge crossed (above max_gate_cost: rejected); default 25.0

@@ -578,6 +578,7 @@ void describe(Builder& b, planning::GateTreeOptions& o) {
   FSD_OPT(b, o, weight_cone_near_step, "cost per cone within step_clearance_m of a step between gates");
   FSD_OPT(b, o, step_clearance_m, "a step this close to a cone would touch it [m]");
   FSD_OPT(b, o, boundary_edge_m, "cones closer than this are neighbours in one boundary row; a step crossing them is rejected [m] (0: off)");
+  FSD_OPT(b, o, same_color_row_edge_m, "two same-colour cones closer than this are neighbours in one row too [m] (0: off)");
   FSD_OPT(b, o, same_color_edge_m, "a gate of two same-colour cones at most this wide is a boundary edge [m] (0: off)");
   FSD_OPT(b, o, weight_boundary_crossing, "cost per boundary edge crossed (above max_gate_cost: rejected)");
   FSD_OPT(b, o, max_gate_cost, "costlier gates are rejected (ends the path)");

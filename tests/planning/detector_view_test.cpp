@@ -131,7 +131,7 @@ TEST(DetectorView, SimulatedDetectorOnPublicAndGeneratedTracks) {
   }
   const double rate = static_cast<double>(passed) / frames;
   std::printf("total %d/%d frames pass (%.2f %%)\n", passed, frames, 100.0 * rate);
-  EXPECT_GE(rate, 0.99);  // measured 99.21 % (98.57 % before the one-boundary fallback)
+  EXPECT_GE(rate, 0.99);  // measured 99.20 % (98.57 % before the one-boundary fallback)
 }
 
 TEST(DetectorView, EufsComp2021IsReportedWithAFloor) {

@@ -329,6 +329,9 @@ TEST(GateTree, BoundaryEdgeOptionsAreChecked) {
   o.boundary_edge_m = o.min_gate_width_m;  // an edge must be shorter than any gate
   EXPECT_FALSE(GateTreePlanner::create(o));
   o = {};
+  o.same_color_row_edge_m = o.min_gate_width_m;
+  EXPECT_FALSE(GateTreePlanner::create(o));
+  o = {};
   o.weight_boundary_crossing = -1.0;
   EXPECT_FALSE(GateTreePlanner::create(o));
   GateTreeCapacity cap;

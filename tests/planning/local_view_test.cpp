@@ -247,9 +247,10 @@ TEST(LocalView, TrackFilesParseAsExpected) {
 // EPFL, FSG19 and the generated tracks carry the thresholds, with true colours and
 // colour-blind. EUFS comp_2021 (hairpins with a ~1 m inner radius, parallel lanes 2 m
 // apart, the continuation often outside the 125 deg view) has 3 poses whose view holds no
-// gate of the lane at all. With true colours the one-boundary fallback passes two of
-// them; colour-blind it has no side to follow. comp_2021 carries the thresholds over the
-// poses with a gate of the lane in view, and floors on all: see docs/planning.md.
+// gate of the lane at all. With true colours the one-boundary fallback passes them (all
+// 131 poses pass); colour-blind it has no side to follow, and comp_2021 carries the
+// threshold over the poses with a gate of the lane in view and a floor on all: see
+// docs/planning.md.
 struct Totals {
   int passed = 0, poses = 0, eufs_passed = 0, eufs_poses = 0, gen_passed = 0, gen_poses = 0;
   int eufs_unanswerable = 0;  // EUFS failures without a gate of the lane in view
@@ -289,11 +290,10 @@ TEST(LocalView, PerfectConesTrueColours) {
   const Totals t = run_all(false, {}, "colours");
   EXPECT_EQ(t.passed, t.poses);
   EXPECT_EQ(t.gen_passed, t.gen_poses);
-  // Measured 99.24 % (130/131; 97.71 % before the one-boundary fallback, 95.42 % before
-  // the departure limit, 92.37 % before boundary edges). The failure (pose 52) has no
-  // gate of the lane in view: every other pose passes.
-  EXPECT_GE(t.eufs(), 0.992);
-  EXPECT_EQ(t.eufs_answerable(), 1.0);
+  // Measured 100 % (131/131; 99.24 % before same-colour row edges, 97.71 % before the
+  // one-boundary fallback, 95.42 % before the departure limit, 92.37 % before boundary
+  // edges).
+  EXPECT_EQ(t.eufs_passed, t.eufs_poses);
 }
 
 TEST(LocalView, PerfectConesColourBlind) {
@@ -347,6 +347,35 @@ TEST(LocalView, DepartureLimitStopsAtAHairpinApex) {
   EXPECT_FALSE(plan(off, &worst));
   EXPECT_GT(worst, 80.0);
   std::printf("  without the limit the worst departure is %.1f deg\n", worst);
+}
+
+// EUFS comp_2021, pose 52 (true colours): just past a hairpin apex only blue rows and the
+// yellow row of a lane two rows away are in view. Without same-colour row edges the
+// path steps through a 1.91 m gap of the blue row (wider than boundary_edge_m) to a
+// blue|blue gate and on into that lane. With them (2 m) that step crosses the row; what
+// is left are same-colour gates along the row, so the one-boundary fallback follows the
+// blue row, and stays in the lane.
+TEST(LocalView, SameColourRowEdgeKeepsAHairpinExitInItsLane) {
+  const Case& eufs = cases()[2];
+  ASSERT_STREQ(eufs.name, "EUFS comp_2021");
+  const Lane lane(eufs.track);
+  const Pose2d pose = poses_along(eufs.center, 2.0).at(52);
+  std::vector<Coned> seen;
+  select_local_view(all_cones(eufs.track), pose, LocalViewOptions{}, &seen);
+  auto in_lane = [&](const GateTreeOptions& o, SearchOutcome expected) {
+    auto planner = GateTreePlanner::create(o);
+    EXPECT_TRUE(planner);
+    const SearchResult r = planner->search(seen, Pose2d{});
+    EXPECT_EQ(r.outcome, expected) << r.message;
+    std::vector<Eigen::Vector2d> path;
+    for (const auto& p : r.path) path.push_back(pose.transform(p.position));
+    double length = 0;
+    return first_metres_in_lane(path, lane, 10.0, &length);
+  };
+  EXPECT_TRUE(in_lane(GateTreeOptions{}, SearchOutcome::one_boundary));
+  GateTreeOptions off;
+  off.same_color_row_edge_m = 0.0;
+  EXPECT_FALSE(in_lane(off, SearchOutcome::end_of_gates));
 }
 
 TEST(LocalView, EmulatedDetectorNoise) {

@@ -83,7 +83,11 @@ struct GateTreeOptions {
   /// probably-same-colour cones (blue or yellow, probability >= 0.5 each) at most
   /// `same_color_edge_m` wide is two neighbours of one boundary; each costs
   /// `weight_boundary_crossing` (above max_gate_cost: rejected). 0 disables either.
+  /// Two probably-same-colour cones closer than `same_color_row_edge_m` are a boundary
+  /// edge too (a colour is more evidence of a row than a distance; EUFS comp_2021's rows
+  /// have 1.7-2 m gaps; 0 off).
   double boundary_edge_m = 1.9;
+  double same_color_row_edge_m = 2.0;
   double same_color_edge_m = 3.0;
   double weight_boundary_crossing = 25.0;
   double max_gate_cost = 20.0;         ///< costlier gates are rejected (ends the path)
@@ -132,11 +136,11 @@ struct GateTreeOptions {
                      color_correct_cost, color_orange_cost, color_uncertain_cost,
                      color_same_cost, color_inverted_cost, weight_cone_in_lane, max_gate_cost,
                      dead_end_level_cost, view_end_level_cost, weight_cone_near_step,
-                     step_clearance_m, boundary_edge_m, same_color_edge_m,
+                     step_clearance_m, boundary_edge_m, same_color_edge_m, same_color_row_edge_m,
                      weight_boundary_crossing})
       if (!nonneg(w)) return fail("weights and colour costs must be finite and >= 0");
-    if (boundary_edge_m >= min_gate_width_m)
-      return fail("boundary_edge_m must be < min_gate_width_m (an edge is never a gate)");
+    if (boundary_edge_m >= min_gate_width_m || same_color_row_edge_m >= min_gate_width_m)
+      return fail("boundary_edge_m and same_color_row_edge_m must be < min_gate_width_m (an edge is never a gate)");
     if (!nonneg(close_radius_m)) return fail("close_radius_m must be >= 0");
     if (!nonneg(min_loop_length_m)) return fail("min_loop_length_m must be >= 0");
     if (max_path_gates < 1) return fail("max_path_gates must be >= 1");
@@ -424,13 +428,14 @@ class GateTreePlanner {
     edges_.clear();
     const bool any = opt_.weight_boundary_crossing > 0.0;
     const double e2 = opt_.boundary_edge_m * opt_.boundary_edge_m;
+    const double row2 = opt_.same_color_row_edge_m * opt_.same_color_row_edge_m;
     const std::size_t nc = cones_.size();
     for (std::size_t i = 0; any && i < nc; ++i) {
       const double xi = xy_[2 * i], yi = xy_[2 * i + 1];
       for (std::size_t j = i + 1; j < nc; ++j) {
         const double dx = xy_[2 * j] - xi, dy = xy_[2 * j + 1] - yi;
         const double d2 = dx * dx + dy * dy;
-        if (d2 >= e2) continue;
+        if (d2 >= e2 && !(d2 < row2 && probably_same_side_colour(i, j))) continue;
         if (edges_.size() == cap_.max_edges) return false;
         Edge e;
         e.a = static_cast<std::uint32_t>(i);
