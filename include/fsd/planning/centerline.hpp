@@ -91,7 +91,7 @@ struct TrackCenterline {
   std::string message;                       ///< why the search stopped
   bool closed = false;                       ///< a full lap was found
   Pose2d start{};                            ///< the start pose used
-  std::vector<Eigen::Vector2d> gate_points;  ///< start pose, then the chosen gate midpoints
+  std::vector<Eigen::Vector2d> gate_points;  ///< start pose, then the chosen gate midpoints (or one-boundary points)
   std::vector<ChosenGate> gates;             ///< the chosen gates' cones
   std::vector<Eigen::Vector2d> points;       ///< resampled every spacing_m along the spline
   CenterlineSpline spline;                   ///< through gate_points (closed when `closed`)

@@ -355,19 +355,9 @@ class GateTreePlanner {
       outcome = SearchOutcome::too_short;
       msg = "fewer than min_path_gates gates found";
     }
-    const bool fallback = outcome == SearchOutcome::no_gate_found || outcome == SearchOutcome::too_short ||
-                          (outcome != SearchOutcome::closed_loop && path_along_one_row());
-    if (opt_.one_boundary_fallback && fallback && one_boundary_.build(cones_, color_, start) != BoundarySide::none) {
-      path_.resize(1);  // keep the start pose
-      length_m_ = 0.0;
-      for (const Eigen::Vector2d& p : one_boundary_.points()) {
-        length_m_ += (p - path_.back().position).norm();
-        path_.push_back(PathPoint{p, kOneBoundaryPoint, 0.0});
-      }
-      outcome = SearchOutcome::one_boundary;
-      msg = "no gate path: the path follows the one visible boundary, one_boundary.offset_m inside it";
-      total = 0.0;
-    }
+    if (opt_.one_boundary_fallback && (outcome == SearchOutcome::no_gate_found || outcome == SearchOutcome::too_short ||
+                                       (outcome != SearchOutcome::closed_loop && path_along_one_row())))
+      follow_one_boundary(start, &outcome, &msg, &total);
     SearchResult r;
     r.outcome = outcome;
     r.message = msg;
@@ -375,6 +365,22 @@ class GateTreePlanner {
     r.total_cost = total;
     r.length_m = length_m_;
     return r;
+  }
+
+  // Replaces the gate path by the one-boundary path when there is one. Kept out of line:
+  // inlined into run() it cost the tree search 5-18 % (benchmarks, docs/performance.md).
+  [[gnu::noinline]] void follow_one_boundary(const Pose2d& start, SearchOutcome* outcome, const char** msg,
+                                             double* total) noexcept {
+    if (one_boundary_.build(cones_, color_, start) == BoundarySide::none) return;
+    path_.resize(1);  // keep the start pose
+    length_m_ = 0.0;
+    for (const Eigen::Vector2d& p : one_boundary_.points()) {
+      length_m_ += (p - path_.back().position).norm();
+      path_.push_back(PathPoint{p, kOneBoundaryPoint, 0.0});
+    }
+    *outcome = SearchOutcome::one_boundary;
+    *msg = "no gate path: the path follows the one visible boundary, one_boundary.offset_m inside it";
+    *total = 0.0;
   }
 
   // Every gate of the path has two cones of one side's colour: the path walks along a row.
