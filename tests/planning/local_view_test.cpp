@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <numbers>
 #include <random>
+#include <span>
 
 #include "fsd/planning/centerline.hpp"
 #include "fsd/sim/track_generator.hpp"
@@ -308,6 +309,24 @@ TEST(LocalView, PerfectConesColourBlind) {
   EXPECT_GE(t.eufs_answerable(), 0.996);  // measured 100 %
 }
 
+// One EUFS comp_2021 local view (true colours, the default view), for the single-pose tests.
+struct EufsView {
+  const Case& eufs = cases()[2];
+  const Lane lane{eufs.track};
+  Pose2d pose;
+  std::vector<Coned> seen;
+  explicit EufsView(std::size_t i) : pose(poses_along(eufs.center, 2.0).at(i)) {
+    select_local_view(all_cones(eufs.track), pose, LocalViewOptions{}, &seen);
+  }
+  /// Do the first 10 m of a path planned in this view (vehicle frame) stay in the lane?
+  bool starts_in_lane(std::span<const PathPoint> path) const {
+    std::vector<Eigen::Vector2d> global;
+    for (const auto& p : path) global.push_back(pose.transform(p.position));
+    double length = 0;
+    return first_metres_in_lane(global, lane, 10.0, &length);
+  }
+};
+
 // EUFS comp_2021, pose 51 (true colours): the car at the entry of a ~1 m inner-radius
 // hairpin, the lane after the apex outside the view. Without the departure limit the
 // path rounds the apex and then leaves the last apex gate almost along its own line
@@ -315,12 +334,9 @@ TEST(LocalView, PerfectConesColourBlind) {
 // path stops at the apex. Every step of the kept path leaves its gate within the limit
 // (recomputed here from the gates' cones).
 TEST(LocalView, DepartureLimitStopsAtAHairpinApex) {
-  const Case& eufs = cases()[2];
-  ASSERT_STREQ(eufs.name, "EUFS comp_2021");
-  const Lane lane(eufs.track);
-  const Pose2d pose = poses_along(eufs.center, 2.0).at(51);
-  std::vector<Coned> seen;
-  select_local_view(all_cones(eufs.track), pose, LocalViewOptions{}, &seen);
+  const EufsView view(51);
+  ASSERT_STREQ(view.eufs.name, "EUFS comp_2021");
+  const std::vector<Coned>& seen = view.seen;
   auto plan = [&](const GateTreeOptions& o, double* worst_departure_deg) {
     auto planner = GateTreePlanner::create(o);
     EXPECT_TRUE(planner);
@@ -334,10 +350,7 @@ TEST(LocalView, DepartureLimitStopsAtAHairpinApex) {
       const double c = std::abs(step.dot(side)) / (step.norm() * side.norm());  // sin(departure)
       *worst_departure_deg = std::max(*worst_departure_deg, std::asin(std::min(c, 1.0)) * 180 / std::numbers::pi);
     }
-    std::vector<Eigen::Vector2d> path;
-    for (const auto& p : r.path) path.push_back(pose.transform(p.position));
-    double length = 0;
-    return first_metres_in_lane(path, lane, 10.0, &length);
+    return view.starts_in_lane(r.path);
   };
   double worst = 0;
   EXPECT_TRUE(plan(GateTreeOptions{}, &worst));
@@ -356,21 +369,14 @@ TEST(LocalView, DepartureLimitStopsAtAHairpinApex) {
 // is left are same-colour gates along the row, so the one-boundary fallback follows the
 // blue row, and stays in the lane.
 TEST(LocalView, SameColourRowEdgeKeepsAHairpinExitInItsLane) {
-  const Case& eufs = cases()[2];
-  ASSERT_STREQ(eufs.name, "EUFS comp_2021");
-  const Lane lane(eufs.track);
-  const Pose2d pose = poses_along(eufs.center, 2.0).at(52);
-  std::vector<Coned> seen;
-  select_local_view(all_cones(eufs.track), pose, LocalViewOptions{}, &seen);
+  const EufsView view(52);
+  ASSERT_STREQ(view.eufs.name, "EUFS comp_2021");
   auto in_lane = [&](const GateTreeOptions& o, SearchOutcome expected) {
     auto planner = GateTreePlanner::create(o);
     EXPECT_TRUE(planner);
-    const SearchResult r = planner->search(seen, Pose2d{});
+    const SearchResult r = planner->search(view.seen, Pose2d{});
     EXPECT_EQ(r.outcome, expected) << r.message;
-    std::vector<Eigen::Vector2d> path;
-    for (const auto& p : r.path) path.push_back(pose.transform(p.position));
-    double length = 0;
-    return first_metres_in_lane(path, lane, 10.0, &length);
+    return view.starts_in_lane(r.path);
   };
   EXPECT_TRUE(in_lane(GateTreeOptions{}, SearchOutcome::one_boundary));
   GateTreeOptions off;

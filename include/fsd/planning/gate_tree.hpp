@@ -426,7 +426,8 @@ class GateTreePlanner {
 
   // Both cones probably blue, or both probably yellow (probability >= 0.5 each).
   bool probably_same_side_colour(std::size_t i, std::size_t j) const noexcept {
-    return (color_[i][0] >= 0.5 && color_[j][0] >= 0.5) || (color_[i][1] >= 0.5 && color_[j][1] >= 0.5);
+    return (probably(color_[i], GateColor::blue) && probably(color_[j], GateColor::blue)) ||
+           (probably(color_[i], GateColor::yellow) && probably(color_[j], GateColor::yellow));
   }
 
   // Boundary edges (see GateTreeOptions::boundary_edge_m), with their bounding boxes.

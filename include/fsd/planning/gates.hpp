@@ -39,6 +39,12 @@ inline GateColorProbabilities gate_color_probabilities(const Coned& cone) noexce
   return p;
 }
 
+/// Is the cone probably of colour `c` (probability >= 0.5)? The one threshold of the
+/// planner's colour decisions (same-colour gates and edges, the one-boundary rows).
+inline bool probably(const GateColorProbabilities& p, GateColor c) noexcept {
+  return p[static_cast<std::size_t>(c)] >= 0.5;
+}
+
 /// A pair of cones the car may drive between.
 struct Gate {
   std::uint32_t a = 0;                                 ///< index of the first cone

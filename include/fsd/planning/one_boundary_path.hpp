@@ -116,7 +116,7 @@ class OneBoundaryPath {
 
  private:
   static bool on_side(const GateColorProbabilities& p, BoundarySide s) noexcept {
-    return s == BoundarySide::left ? p[0] >= 0.5 : p[1] >= 0.5;
+    return probably(p, s == BoundarySide::left ? GateColor::blue : GateColor::yellow);
   }
 
   void chain(std::span<const Coned> cones, std::span<const GateColorProbabilities> colour,
@@ -126,12 +126,12 @@ class OneBoundaryPath {
     const Eigen::Vector2d car(start.x, start.y);
     Eigen::Vector2d dir(std::cos(start.yaw), std::sin(start.yaw));
     std::size_t first = kNone;
-    double best = opt_.first_cone_radius_m;
+    double first_range = opt_.first_cone_radius_m;
     for (std::size_t i = 0; i < cones.size(); ++i) {
       const Eigen::Vector2d r = cones[i].position - car;
       if (!on_side(colour[i], s) || r.dot(dir) <= 0.0) continue;
-      if (r.norm() < best) {
-        best = r.norm();
+      if (r.norm() < first_range) {
+        first_range = r.norm();
         first = i;
       }
     }
