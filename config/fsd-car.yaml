@@ -535,7 +535,7 @@ planning:
       min_path_gates: 3
       # the search stops after this many gates; default 1000
       max_path_gates: 1000
-      # with no gate path, follow the one visible boundary of known colour; default false
+      # with no gate path, follow the one visible boundary (its colour, or colour-blind a row of close cones, gives the side); default false
       one_boundary_fallback: false
       # the one-boundary fallback
       one_boundary:
@@ -553,6 +553,10 @@ planning:
         min_cones: 2
         # the row stops after this many cones; default 12
         max_cones: 12
+        # colour-blind views: a row's cones stand closer than this (<= min_gate_width_m; 0: off) [m]; default 2.6
+        colour_blind_max_spacing_m: 2.6
+        # colour-blind views: shorter rows give no path; default 3
+        colour_blind_min_cones: 3
     # centerline point spacing [m]; default 4.0
     spacing_m: 4.0
     # arc-length refits of the spline (0..10); default 2

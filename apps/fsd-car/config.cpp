@@ -552,6 +552,9 @@ void describe(Builder& b, planning::OneBoundaryOptions& o) {
   FSD_OPT(b, o, min_clearance_m, "a path point closer than this to any cone ends the path [m]");
   FSD_OPT(b, o, min_cones, "shorter rows give no path");
   FSD_OPT(b, o, max_cones, "the row stops after this many cones");
+  FSD_OPT(b, o, colour_blind_max_spacing_m,
+          "colour-blind views: a row's cones stand closer than this (<= min_gate_width_m; 0: off) [m]");
+  FSD_OPT(b, o, colour_blind_min_cones, "colour-blind views: shorter rows give no path");
 }
 
 void describe(Builder& b, planning::GateTreeOptions& o) {
@@ -589,7 +592,7 @@ void describe(Builder& b, planning::GateTreeOptions& o) {
   FSD_OPT(b, o, closing_gates, "reaching one of the first N gates also closes the loop");
   FSD_OPT(b, o, min_path_gates, "shorter results are reported as too short");
   FSD_OPT(b, o, max_path_gates, "the search stops after this many gates");
-  FSD_OPT(b, o, one_boundary_fallback, "with no gate path, follow the one visible boundary of known colour");
+  FSD_OPT(b, o, one_boundary_fallback, "with no gate path, follow the one visible boundary (its colour, or colour-blind a row of close cones, gives the side)");
   b.group("one_boundary", "the one-boundary fallback", [&] { describe(b, o.one_boundary); });
 }
 

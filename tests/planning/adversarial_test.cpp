@@ -209,24 +209,25 @@ TEST(Adversarial, Chicane) {
 // inner boundary: no gate can be built. The colour says the lane is right of that row, so
 // the one-boundary fallback follows it 1.5 m outside: on the circle of radius 9.5 m
 // (exactly, for the inner cones of the chain, whose tangent is the chord of their two
-// equally spaced neighbours). Colour-blind, the side is unknown: a clear status instead.
-TEST(Adversarial, OnlyOneBoundaryVisibleFollowsItOrGivesAClearStatus) {
-  const Eigen::Vector2d centre(0.0, 9.75);
-  std::vector<Coned> blue;
+// equally spaced neighbours).
+std::vector<Coned> arc_of_cones(double side, ConeColor colour) {  // side +1: left of the car
+  std::vector<Coned> arc;
   for (int k = 0; k < 8; ++k) {
-    const double a = -kPi / 2 + 0.25 * k;
+    const double a = -kPi / 2 + 0.25 * k;  // 2.0 m apart
     Coned c;
-    c.position = centre + 8.0 * Eigen::Vector2d(std::cos(a), std::sin(a));
-    c.color = ConeColor::blue;
-    blue.push_back(c);
+    c.position = Eigen::Vector2d(0.0, side * 9.75) + 8.0 * Eigen::Vector2d(std::cos(a), side * std::sin(a));
+    c.color = colour;
+    arc.push_back(c);
   }
-  auto planner = GateTreePlanner::create();
-  const SearchResult r = planner->search(blue, Pose2d{});
+  return arc;
+}
+
+// The path of `r` runs on the circle of radius 9.5 m around `centre`, one point per cone.
+void expect_on_circle(const SearchResult& r, const Eigen::Vector2d& centre, std::size_t cones) {
   ASSERT_EQ(r.outcome, SearchOutcome::one_boundary) << r.message;
   EXPECT_TRUE(r.ok());
   EXPECT_TRUE(r.status().ok());
-  // The chain runs through all 8 cones: 8 points after the start pose.
-  ASSERT_EQ(r.path.size(), 9u);
+  ASSERT_EQ(r.path.size(), cones + 1);
   EXPECT_EQ(r.path[0].gate, kStartPoint);
   double length = 0;
   for (std::size_t i = 1; i < r.path.size(); ++i) {
@@ -240,14 +241,34 @@ TEST(Adversarial, OnlyOneBoundaryVisibleFollowsItOrGivesAClearStatus) {
     length += (r.path[i].position - r.path[i - 1].position).norm();
   }
   EXPECT_NEAR(r.length_m, length, 1e-9);
-  // Colour-blind: no side, so no path.
-  for (Coned& c : blue) c.color = ConeColor::unknown;
-  const SearchResult blind = planner->search(blue, Pose2d{});
+}
+
+TEST(Adversarial, OnlyOneBoundaryVisibleFollowsItOrGivesAClearStatus) {
+  auto planner = GateTreePlanner::create();
+  // The chain runs through all 8 cones: 8 points after the start pose.
+  expect_on_circle(planner->search(arc_of_cones(+1, ConeColor::blue), Pose2d{}), {0.0, 9.75}, 8);
+  // Colour-blind, the cones 2 m apart are closer than any gate is wide, so they are one
+  // row, and the car is right of it: a left boundary, the same path. Mirrored, the car is
+  // left of the row: a right boundary, the path 1.5 m left of it.
+  expect_on_circle(planner->search(arc_of_cones(+1, ConeColor::unknown), Pose2d{}), {0.0, 9.75}, 8);
+  expect_on_circle(planner->search(arc_of_cones(-1, ConeColor::unknown), Pose2d{}), {0.0, -9.75}, 8);
+  // Without the colour-blind row the side is unknown: a clear status, no path.
+  GateTreeOptions no_blind_row;
+  no_blind_row.one_boundary.colour_blind_max_spacing_m = 0.0;
+  auto strict = GateTreePlanner::create(no_blind_row);
+  ASSERT_TRUE(strict);
+  const SearchResult blind = strict->search(arc_of_cones(+1, ConeColor::unknown), Pose2d{});
   EXPECT_FALSE(blind.ok());
   EXPECT_TRUE(blind.outcome == SearchOutcome::no_gate_found || blind.outcome == SearchOutcome::too_short)
       << to_string(blind.outcome);
   EXPECT_FALSE(std::string(blind.message).empty());
   EXPECT_FALSE(blind.status().ok());
+  // Nor when the cones stand farther apart than colour_blind_max_spacing_m (1.9 m < 2 m).
+  GateTreeOptions wide_rows;
+  wide_rows.one_boundary.colour_blind_max_spacing_m = 1.9;
+  auto wide = GateTreePlanner::create(wide_rows);
+  ASSERT_TRUE(wide);
+  EXPECT_EQ(wide->search(arc_of_cones(+1, ConeColor::unknown), Pose2d{}).outcome, blind.outcome);
 }
 
 // A blue row along y = 1.75 with an unknown cone standing where the path would go

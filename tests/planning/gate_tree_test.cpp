@@ -270,6 +270,16 @@ TEST(GateTree, CapacityAndOptionsAreChecked) {
   o.one_boundary.max_cones = 1;
   EXPECT_FALSE(GateTreePlanner::create(o));
   o = {};
+  o.one_boundary.colour_blind_max_spacing_m = o.min_gate_width_m + 0.1;  // a row step could be a gate
+  EXPECT_FALSE(o.valid(&why));
+  EXPECT_NE(why.find("colour_blind_max_spacing_m"), std::string::npos);
+  o.one_boundary.colour_blind_max_spacing_m = std::nan("");
+  EXPECT_FALSE(o.valid(&why));
+  o = {};
+  o.one_boundary.colour_blind_min_cones = 1;
+  EXPECT_FALSE(o.valid(&why));
+  EXPECT_NE(why.find("colour_blind_min_cones"), std::string::npos);
+  o = {};
   o.max_departure_angle_rad = 2.0;  // beyond pi/2
   EXPECT_FALSE(o.valid(&why));
   EXPECT_NE(why.find("max_departure_angle_rad"), std::string::npos);
@@ -361,8 +371,12 @@ TEST(GateTree, SearchAllocatesNothingAfterCreate) {
   const auto rows = lane_ending_beside_another();
   std::vector<Coned> blue_row;
   for (int i = 0; i < 10; ++i) blue_row.push_back(cone(4.0 * i, 1.75, ConeColor::blue));
+  // Colour-blind, 2 m apart: the colour-blind row.
+  std::vector<Coned> unknown_row;
+  for (int i = 1; i < 10; ++i) unknown_row.push_back(cone(2.0 * i, 1.75, ConeColor::unknown));
   (void)planner.search(cones, Pose2d{15.0, 0.0, kPi / 2});
   (void)planner.search(blue_row, Pose2d{});
+  (void)planner.search(unknown_row, Pose2d{});
   (void)planner.search(rows, Pose2d{0.5, 0.0, 0.0});
   fsd::testing::AllocationCounter counter;
   for (int i = 0; i < 3; ++i) {
@@ -375,6 +389,7 @@ TEST(GateTree, SearchAllocatesNothingAfterCreate) {
     (void)planner.search(rows, Pose2d{0.5, 0.0, 0.0});
     // One row of blue cones: the one-boundary fallback.
     EXPECT_EQ(planner.search(blue_row, Pose2d{}).outcome, SearchOutcome::one_boundary);
+    EXPECT_EQ(planner.search(unknown_row, Pose2d{}).outcome, SearchOutcome::one_boundary);
   }
   EXPECT_EQ(counter.count(), 0u);
 }

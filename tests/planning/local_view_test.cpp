@@ -245,20 +245,15 @@ TEST(LocalView, TrackFilesParseAsExpected) {
   }
 }
 
-// EPFL, FSG19 and the generated tracks carry the thresholds, with true colours and
-// colour-blind. EUFS comp_2021 (hairpins with a ~1 m inner radius, parallel lanes 2 m
-// apart, the continuation often outside the 125 deg view) has 3 poses whose view holds no
-// gate of the lane at all. With true colours the one-boundary fallback passes them (all
-// 131 poses pass); colour-blind it has no side to follow, and comp_2021 carries the
-// threshold over the poses with a gate of the lane in view and a floor on all: see
-// docs/planning.md.
+// Every layout carries the thresholds, with true colours and colour-blind. EUFS
+// comp_2021 (hairpins with a ~1 m inner radius, parallel lanes 2 m apart, the
+// continuation often outside the 125 deg view) is reported apart: 3 of its poses hold no
+// gate of the lane at all, only the outer row, and pass through the one-boundary fallback
+// (the row's colour or, colour-blind, the colour-blind row): see docs/planning.md.
 struct Totals {
   int passed = 0, poses = 0, eufs_passed = 0, eufs_poses = 0, gen_passed = 0, gen_poses = 0;
-  int eufs_unanswerable = 0;  // EUFS failures without a gate of the lane in view
   double main() const { return static_cast<double>(passed) / poses; }
   double eufs() const { return static_cast<double>(eufs_passed) / eufs_poses; }
-  /// EUFS over the poses whose view holds a gate of the lane ahead (lane_gate_in_view).
-  double eufs_answerable() const { return static_cast<double>(eufs_passed) / (eufs_poses - eufs_unanswerable); }
   double generated() const { return static_cast<double>(gen_passed) / gen_poses; }
 };
 Totals run_all(bool blind, const Noise& n, const char* what) {
@@ -281,7 +276,6 @@ Totals run_all(bool blind, const Noise& n, const char* what) {
     const bool gen = std::string(c.name) == "generated";
     (eufs ? t.eufs_passed : gen ? t.gen_passed : t.passed) += e.passed;
     (eufs ? t.eufs_poses : gen ? t.gen_poses : t.poses) += e.poses;
-    if (eufs) t.eufs_unanswerable += e.unanswerable();
   }
   report((std::string("10 generated tracks ") + what).c_str(), generated);
   return t;
@@ -303,10 +297,9 @@ TEST(LocalView, PerfectConesColourBlind) {
   // Measured 100 % (1417/1417; 96.47 % before dead ends at the edge of the view were
   // allowed to compete with full-depth paths, see GateTreeOptions::view_end_level_cost).
   EXPECT_GE(t.generated(), 0.996);
-  // Measured 97.71 % (128/131; 92.37 % before the departure limit, 2.6 m gates and the
-  // stronger near-step term); the same 3 poses without a gate of the lane in view fail.
-  EXPECT_GE(t.eufs(), 0.977);
-  EXPECT_GE(t.eufs_answerable(), 0.996);  // measured 100 %
+  // Measured 100 % (131/131; 97.71 % before the colour-blind row, 92.37 % before the
+  // departure limit, 2.6 m gates and the stronger near-step term).
+  EXPECT_GE(t.eufs(), 0.996);
 }
 
 // One EUFS comp_2021 local view (true colours, the default view), for the single-pose tests.
@@ -382,6 +375,32 @@ TEST(LocalView, SameColourRowEdgeKeepsAHairpinExitInItsLane) {
   GateTreeOptions off;
   off.same_color_row_edge_m = 0.0;
   EXPECT_FALSE(in_lane(off, SearchOutcome::end_of_gates));
+}
+
+// EUFS comp_2021, poses 52, 86 and 103 colour-blind: just past a hairpin apex the view
+// holds no gate of the lane (lane_gate_in_view), only the outer row ahead, its cones about
+// 2 m apart, and rows of the neighbouring lanes beyond it. The gate search finds gates
+// beyond the outer row. The colour-blind row (cones closer than any gate is wide, the car
+// on its right or left) says the lane is on the car's side of it, so the planner follows
+// that row instead, and stays in the lane; without it, every path leaves the lane.
+TEST(LocalView, ColourBlindRowKeepsHairpinExitsInTheirLane) {
+  for (std::size_t pose : {52u, 86u, 103u}) {
+    EufsView view(pose);
+    ASSERT_STREQ(view.eufs.name, "EUFS comp_2021");
+    for (Coned& c : view.seen) c.color = ConeColor::unknown;
+    GateTreeOptions off;
+    off.one_boundary.colour_blind_max_spacing_m = 0.0;
+    auto planner = GateTreePlanner::create();
+    auto without_row = GateTreePlanner::create(off);
+    ASSERT_TRUE(planner && without_row);
+    // (A result's path points into its planner: both planners outlive the checks.)
+    const SearchResult with_row = planner->search(view.seen, Pose2d{});
+    EXPECT_EQ(with_row.outcome, SearchOutcome::one_boundary) << pose << ": " << with_row.message;
+    EXPECT_TRUE(view.starts_in_lane(with_row.path)) << pose;
+    const SearchResult gates_only = without_row->search(view.seen, Pose2d{});
+    EXPECT_TRUE(gates_only.ok()) << pose << ": " << gates_only.message;
+    EXPECT_FALSE(view.starts_in_lane(gates_only.path)) << pose;
+  }
 }
 
 TEST(LocalView, EmulatedDetectorNoise) {

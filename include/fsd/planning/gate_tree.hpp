@@ -106,8 +106,9 @@ struct GateTreeOptions {
   std::size_t min_path_gates = 3;      ///< shorter results are reported as too_short
   std::size_t max_path_gates = 1000;   ///< the search stops after this many gates
   /// When the gate search finds no path of min_path_gates, or only one whose every gate
-  /// has two cones of one side's colour (a walk along one row), follow the one visible
-  /// boundary instead (see one_boundary_path.hpp; SearchOutcome::one_boundary).
+  /// has two cones of one side's colour (a walk along one row), or, colour-blind, one that
+  /// crosses the row of close cones beside the car, follow the one visible boundary
+  /// instead (see one_boundary_path.hpp; SearchOutcome::one_boundary).
   bool one_boundary_fallback = true;
   OneBoundaryOptions one_boundary{};
 
@@ -144,6 +145,8 @@ struct GateTreeOptions {
     if (!nonneg(close_radius_m)) return fail("close_radius_m must be >= 0");
     if (!nonneg(min_loop_length_m)) return fail("min_loop_length_m must be >= 0");
     if (max_path_gates < 1) return fail("max_path_gates must be >= 1");
+    if (one_boundary.colour_blind_max_spacing_m > min_gate_width_m)
+      return fail("one_boundary.colour_blind_max_spacing_m must be <= min_gate_width_m (a row's step is never a gate)");
     return one_boundary.valid(why);
   }
 };
@@ -355,8 +358,7 @@ class GateTreePlanner {
       outcome = SearchOutcome::too_short;
       msg = "fewer than min_path_gates gates found";
     }
-    if (opt_.one_boundary_fallback && (outcome == SearchOutcome::no_gate_found || outcome == SearchOutcome::too_short ||
-                                       (outcome != SearchOutcome::closed_loop && path_along_one_row())))
+    if (opt_.one_boundary_fallback && outcome != SearchOutcome::closed_loop)
       follow_one_boundary(start, &outcome, &msg, &total);
     SearchResult r;
     r.outcome = outcome;
@@ -367,11 +369,19 @@ class GateTreePlanner {
     return r;
   }
 
-  // Replaces the gate path by the one-boundary path when there is one. Kept out of line:
-  // inlined into run() it cost the tree search 5-18 % (benchmarks, docs/performance.md).
+  // Replaces the gate path by the one-boundary path when there is one and the gate search
+  //   * found no path of min_path_gates, or
+  //   * found one whose every gate is two cones of one side's colour (a walk along a row),
+  //   * or, colour-blind, one that crosses the row beside the car (the gates lie beyond it).
+  // Kept out of line: inlined into run() it cost the tree search 5-18 % (benchmarks,
+  // docs/performance.md).
   [[gnu::noinline]] void follow_one_boundary(const Pose2d& start, SearchOutcome* outcome, const char** msg,
                                              double* total) noexcept {
+    const bool failed = *outcome == SearchOutcome::no_gate_found || *outcome == SearchOutcome::too_short;
+    const bool blind = colour_blind(color_);
+    if (!failed && !blind && !path_along_one_row()) return;
     if (one_boundary_.build(cones_, color_, start) == BoundarySide::none) return;
+    if (!failed && blind && !path_crosses(one_boundary_.row())) return;
     path_.resize(1);  // keep the start pose
     length_m_ = 0.0;
     for (const Eigen::Vector2d& p : one_boundary_.points()) {
@@ -379,8 +389,27 @@ class GateTreePlanner {
       path_.push_back(PathPoint{p, kOneBoundaryPoint, 0.0});
     }
     *outcome = SearchOutcome::one_boundary;
-    *msg = "no gate path: the path follows the one visible boundary, one_boundary.offset_m inside it";
+    *msg = blind ? "no gate path on the car's side of the row beside it (colour-blind): the path follows that row, "
+                   "one_boundary.offset_m inside it"
+                 : "no gate path: the path follows the one visible boundary, one_boundary.offset_m inside it";
     *total = 0.0;
+  }
+
+  // Does the gate path cross the polyline through the cones `row` (in order)?
+  bool path_crosses(std::span<const std::size_t> row) const noexcept {
+    auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); };
+    for (std::size_t i = 1; i < path_.size(); ++i) {
+      const Eigen::Vector2d& a = path_[i - 1].position;
+      const Eigen::Vector2d& b = path_[i].position;
+      for (std::size_t k = 1; k < row.size(); ++k) {
+        const Eigen::Vector2d& c = cones_[row[k - 1]].position;
+        const Eigen::Vector2d& d = cones_[row[k]].position;
+        const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
+        const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
+        if (d1 * d2 < 0.0 && d3 * d4 < 0.0) return true;
+      }
+    }
+    return false;
   }
 
   // Every gate of the path has two cones of one side's colour: the path walks along a row.

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 
 #include "fsd/core/cone.hpp"
 
@@ -43,6 +44,14 @@ inline GateColorProbabilities gate_color_probabilities(const Coned& cone) noexce
 /// planner's colour decisions (same-colour gates and edges, the one-boundary rows).
 inline bool probably(const GateColorProbabilities& p, GateColor c) noexcept {
   return p[static_cast<std::size_t>(c)] >= 0.5;
+}
+
+/// No cone is probably blue or yellow: the colours say nothing about which side a cone is
+/// on (a colour-blind view; orange cones stand on both sides).
+inline bool colour_blind(std::span<const GateColorProbabilities> cones) noexcept {
+  for (const GateColorProbabilities& p : cones)
+    if (probably(p, GateColor::blue) || probably(p, GateColor::yellow)) return false;
+  return true;
 }
 
 /// A pair of cones the car may drive between.

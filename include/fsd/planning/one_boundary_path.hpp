@@ -18,8 +18,17 @@
 // the row was the wrong guess (e.g. a swapped colour), or when the lane is narrower than
 // 2 offset_m.
 //
-// Unknown-colour cones give no side, so a colour-blind view gets no fallback. When both
-// colours give a chain, the longer one is taken.
+// When both colours give a chain, the longer one is taken.
+//
+// A colour-blind view (no cone probably blue or yellow) has no colour to say which row
+// is which. There the row is the chain of any cones, again from the nearest cone ahead,
+// but with steps shorter than colour_blind_max_spacing_m and at least
+// colour_blind_min_cones cones. Two cones closer than the narrowest gate
+// (GateTreeOptions::min_gate_width_m) cannot stand on both sides of the lane, so such a
+// chain is one row. Its side is the side the car is on: a row the car sees on its right
+// while following it (first step to first cone) is a left boundary, and the lane is right
+// of it. Rules-conform rows have 3-5 m spacing, so this finds rows only where the cones
+// stand close: tight corners and hairpins, where the lane after the apex leaves the view.
 //
 // All buffers are sized by the constructor; build() is noexcept and allocates nothing.
 #include <Eigen/Core>
@@ -44,6 +53,10 @@ struct OneBoundaryOptions {
   double min_clearance_m = 1.0;      ///< a path point closer than this to any cone ends the path
   std::size_t min_cones = 2;         ///< shorter chains give no path
   std::size_t max_cones = 12;        ///< the chain stops here (about 20 m of row)
+  /// Colour-blind rows: steps shorter than this (0 turns the colour-blind row off). Keep it
+  /// <= GateTreeOptions::min_gate_width_m, so a step is never a gate.
+  double colour_blind_max_spacing_m = 2.6;
+  std::size_t colour_blind_min_cones = 3;  ///< shorter colour-blind chains give no path
 
   bool valid(std::string* why) const {
     auto fail = [&](const char* m) {
@@ -60,6 +73,10 @@ struct OneBoundaryOptions {
       return fail("one_boundary.min_clearance_m must be >= 0 and < offset_m");
     if (min_cones < 2 || max_cones < min_cones)
       return fail("one_boundary: need 2 <= min_cones <= max_cones");
+    if (!std::isfinite(colour_blind_max_spacing_m) || colour_blind_max_spacing_m < 0.0)
+      return fail("one_boundary.colour_blind_max_spacing_m must be finite and >= 0");
+    if (colour_blind_min_cones < 2 || max_cones < colour_blind_min_cones)
+      return fail("one_boundary: need 2 <= colour_blind_min_cones <= max_cones");
     return true;
   }
 };
@@ -79,17 +96,27 @@ class OneBoundaryPath {
 
   /// Builds the path for `cones` (with their colour probabilities, same order) seen from
   /// `start`. Returns the side it follows (`none`: no chain of min_cones, or no point
-  /// left); points() then holds the path without the start pose.
+  /// left); points() then holds the path without the start pose, row() the cones followed.
   BoundarySide build(std::span<const Coned> cones, std::span<const GateColorProbabilities> colour,
                      const Pose2d& start) noexcept {
     points_.clear();
     best_.clear();
     BoundarySide side = BoundarySide::none;
-    for (BoundarySide s : {BoundarySide::left, BoundarySide::right}) {
-      chain(cones, colour, start, s);
-      if (chain_.size() >= opt_.min_cones && chain_.size() > best_.size()) {
-        best_.assign(chain_.begin(), chain_.end());  // within the reserve
-        side = s;
+    if (colour_blind(colour)) {
+      if (opt_.colour_blind_max_spacing_m > 0.0) {
+        chain(cones, colour, start, BoundarySide::none, opt_.colour_blind_max_spacing_m);
+        if (chain_.size() >= opt_.colour_blind_min_cones) {
+          best_.assign(chain_.begin(), chain_.end());  // within the reserve
+          side = side_of_car(cones, start);
+        }
+      }
+    } else {
+      for (BoundarySide s : {BoundarySide::left, BoundarySide::right}) {
+        chain(cones, colour, start, s, opt_.max_spacing_m);
+        if (chain_.size() >= opt_.min_cones && chain_.size() > best_.size()) {
+          best_.assign(chain_.begin(), chain_.end());  // within the reserve
+          side = s;
+        }
       }
     }
     if (side == BoundarySide::none) return side;
@@ -112,15 +139,27 @@ class OneBoundaryPath {
   }
 
   std::span<const Eigen::Vector2d> points() const noexcept { return points_; }
+  /// The indices of the row's cones, in order (valid after a build() that found a side).
+  std::span<const std::size_t> row() const noexcept { return best_; }
   const OneBoundaryOptions& options() const noexcept { return opt_; }
 
  private:
+  /// `none` accepts any cone (the colour-blind row).
   static bool on_side(const GateColorProbabilities& p, BoundarySide s) noexcept {
+    if (s == BoundarySide::none) return true;
     return probably(p, s == BoundarySide::left ? GateColor::blue : GateColor::yellow);
   }
 
+  // The side of the (colour-blind) row chain_: left when the car is right of its first step.
+  BoundarySide side_of_car(std::span<const Coned> cones, const Pose2d& start) const noexcept {
+    const Eigen::Vector2d& c0 = cones[chain_[0]].position;
+    const Eigen::Vector2d step = cones[chain_[1]].position - c0;
+    const Eigen::Vector2d to_car = Eigen::Vector2d(start.x, start.y) - c0;
+    return step.x() * to_car.y() - step.y() * to_car.x() < 0.0 ? BoundarySide::left : BoundarySide::right;
+  }
+
   void chain(std::span<const Coned> cones, std::span<const GateColorProbabilities> colour,
-             const Pose2d& start, BoundarySide s) noexcept {
+             const Pose2d& start, BoundarySide s, double max_spacing_m) noexcept {
     chain_.clear();
     used_.assign(cones.size(), 0);  // within the reserve
     const Eigen::Vector2d car(start.x, start.y);
@@ -144,7 +183,7 @@ class OneBoundaryPath {
     while (chain_.size() < opt_.max_cones) {
       const Eigen::Vector2d& last = cones[chain_.back()].position;
       std::size_t next = kNone;
-      double nearest = opt_.max_spacing_m;
+      double nearest = max_spacing_m;
       for (std::size_t i = 0; i < cones.size(); ++i) {
         if (used_[i] || !on_side(colour[i], s)) continue;
         const Eigen::Vector2d step = cones[i].position - last;
