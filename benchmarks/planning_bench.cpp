@@ -107,6 +107,7 @@ void set_counters(benchmark::State& state, GateTreePlanner& p, const std::vector
   state.counters["gates"] = static_cast<double>(p.gates().size());
   state.counters["path_gates"] = static_cast<double>(r.gate_count());
   state.counters["closed"] = r.closed() ? 1.0 : 0.0;
+  state.counters["one_boundary"] = r.outcome == fsd::planning::SearchOutcome::one_boundary ? 1.0 : 0.0;
   if (exhaustive_too) {
     const double tree = time_once_us<false>(p, cones, 50);
     const double brute = time_once_us<true>(p, cones, brute_reps);
@@ -163,7 +164,9 @@ BENCHMARK(BM_FullMapExhaustiveFSG19)->Unit(benchmark::kMillisecond);
 // rows of cones 1.7 m apart, so the boundary-edge test (GateTreeOptions::boundary_edge_m)
 // has edges to check, unlike FSG19's 5 m spacing. The n cones nearest to car_start, in its
 // frame; Arg(1) = 0 runs with the boundary edges off (weight_boundary_crossing = 0), the
-// cost before they were added, in the same run.
+// cost before they were added, in the same run; Arg(1) = 2 with the edges on and every
+// colour unknown (colour-blind: the search also builds the colour-blind row and tests the
+// path against it).
 std::vector<Coned> eufs_local_view(std::size_t n) {
   std::ifstream in(data_dir() / "tracks/eufs_sim/comp_2021.csv");
   std::vector<Coned> cones;
@@ -197,7 +200,9 @@ std::vector<Coned> eufs_local_view(std::size_t n) {
 }
 
 void BM_LocalTreeEufs(benchmark::State& state) {
-  const auto cones = eufs_local_view(static_cast<std::size_t>(state.range(0)));
+  auto cones = eufs_local_view(static_cast<std::size_t>(state.range(0)));
+  if (state.range(1) == 2)
+    for (Coned& k : cones) k.color = fsd::ConeColor::unknown;
   GateTreeCapacity cap;
   cap.max_cones = std::max<std::size_t>(cones.size(), 2);
   cap.max_gates = cones.size() * cones.size() / 2 + 1;
@@ -213,8 +218,10 @@ void BM_LocalTreeEufs(benchmark::State& state) {
 BENCHMARK(BM_LocalTreeEufs)
     ->Args({20, 1})
     ->Args({20, 0})
+    ->Args({20, 2})
     ->Args({60, 1})
     ->Args({60, 0})
+    ->Args({60, 2})
     ->Unit(benchmark::kMicrosecond);
 
 // The spline the MPC evaluates: position + heading + curvature, and a windowed projection.

@@ -18,6 +18,7 @@
 #include "test_tracks.hpp"
 
 #include "failure_figure.hpp"
+#include "lane_gate.hpp"
 
 namespace {
 
@@ -69,6 +70,8 @@ std::vector<sim::TruthSample> oracle_lap(const Track& track) {
 struct Score {
   int frames = 0, passed = 0;
   std::vector<int> failures;
+  // Frames whose view holds no gate of the lane (lane_gate_in_view), and how many of them fail.
+  int without_lane_gate = 0, failed_without_lane_gate = 0;
 };
 
 Score score_track(const Track& track, std::uint64_t seed) {
@@ -78,6 +81,9 @@ Score score_track(const Track& track, std::uint64_t seed) {
   auto planner = GateTreePlanner::create();
   EXPECT_TRUE(planner);
   const Lane lane(track);
+  std::vector<Eigen::Vector2d> center = track.centerline ? centerline_points(track) : midline(track);
+  orient_centerline(&center, track);
+  const std::vector<Eigen::Vector2d> dense_center = resample_polyline(center, true, 2.0);
   sim::ConeDetection frame;
   std::vector<Coned> cones;
   Score s;
@@ -96,7 +102,10 @@ Score score_track(const Track& track, std::uint64_t seed) {
     double length = 0;
     const bool ok = r.ok() && first_metres_in_lane(path, lane, 10.0, &length);
     s.passed += ok;
+    const bool lane_gate = lane_gate_in_view(track, t.pose, LocalViewOptions{}, centerline_ahead(dense_center, t.pose, 10.0));
+    s.without_lane_gate += !lane_gate;
     if (!ok) {
+      s.failed_without_lane_gate += !lane_gate;
       if (s.failures.size() < 3) draw_view_failure(track, t.pose, cones, path, s.frames);
       s.failures.push_back(s.frames);
     }
@@ -105,6 +114,12 @@ Score score_track(const Track& track, std::uint64_t seed) {
   std::printf("%-28s %4d/%4d frames pass (%6.2f %%)", track.name.c_str(), s.passed, s.frames,
               100.0 * s.passed / std::max(1, s.frames));
   for (std::size_t k = 0; k < s.failures.size() && k < 10; ++k) std::printf(" %d", s.failures[k]);
+  if (!s.failures.empty())
+    std::printf("\n    %d frames have no gate of the lane in view (lane_gate_in_view); %d of the %zu failures are "
+                "among them; the other frames pass %.2f %%",
+                s.without_lane_gate, s.failed_without_lane_gate, s.failures.size(),
+                100.0 * (s.passed - (s.without_lane_gate - s.failed_without_lane_gate)) /
+                    std::max(1, s.frames - s.without_lane_gate));
   std::printf("\n");
   return s;
 }
@@ -139,6 +154,11 @@ TEST(DetectorView, EufsComp2021IsReportedWithAFloor) {
   const Score s = score_track(load("eufs_sim/comp_2021.csv"), 3);
   // Measured 88.92 % (84.11 % before the one-boundary fallback, 82.80 % before the retune).
   EXPECT_GE(static_cast<double>(s.passed) / s.frames, 0.889);
+  // The 98 % on the frames whose view holds a gate of the lane: measured 98.31 %
+  // (580/590; the oracle's apex-cutting pose leaves 96 frames without one).
+  const int answerable = s.frames - s.without_lane_gate;
+  const int answerable_passed = s.passed - (s.without_lane_gate - s.failed_without_lane_gate);
+  EXPECT_GE(static_cast<double>(answerable_passed) / answerable, 0.98);
 }
 
 }  // namespace

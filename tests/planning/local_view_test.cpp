@@ -14,6 +14,7 @@
 #include "fsd/planning/centerline.hpp"
 #include "fsd/sim/track_generator.hpp"
 #include "failure_figure.hpp"
+#include "lane_gate.hpp"
 #include "test_tracks.hpp"
 
 namespace {
@@ -45,35 +46,6 @@ struct Eval {
     return n;
   }
 };
-
-// Is there a gate of the true lane among the cones in view: a left-boundary cone (blue or
-// orange) and a right-boundary cone (yellow or orange) of the track, both in view, as far
-// apart as GateTreeOptions allows, with their midpoint within its search radius of the car
-// and within 1 m of the true centerline's next 10 m (`ahead`)? Without one, no gate path
-// can start in the lane: only the one-boundary fallback (a row of known colour) can pass.
-bool lane_gate_in_view(const fsd::Track& t, const Pose2d& pose, const LocalViewOptions& view,
-                       const std::vector<Eigen::Vector2d>& ahead) {
-  const GateTreeOptions o;
-  auto in_view = [&](const Coned& c) { return view.sees(pose.inverse_transform(c.position)); };
-  std::vector<Eigen::Vector2d> left, right;
-  for (ConeColor c : {ConeColor::blue, ConeColor::orange_big, ConeColor::orange_small})
-    for (const Coned& k : t.of(c))
-      if (in_view(k)) left.push_back(k.position);
-  for (ConeColor c : {ConeColor::yellow, ConeColor::orange_big, ConeColor::orange_small})
-    for (const Coned& k : t.of(c))
-      if (in_view(k)) right.push_back(k.position);
-  const Eigen::Vector2d car(pose.x, pose.y);
-  for (const auto& l : left)
-    for (const auto& r : right) {
-      const double w = (l - r).norm();
-      if (w < o.min_gate_width_m || w > o.max_gate_width_m) continue;
-      const Eigen::Vector2d m = 0.5 * (l + r);
-      if ((m - car).norm() > o.search_radius_m) continue;
-      for (const auto& a : ahead)
-        if ((m - a).norm() < 1.0) return true;
-    }
-  return false;
-}
 
 // Distance along `path` at which it first leaves the lane (0.25 m steps), or -1.
 double first_exit_m(const std::vector<Eigen::Vector2d>& path, const Lane& lane) {
