@@ -196,7 +196,7 @@ struct PathPoint {
 struct SearchResult {
   SearchOutcome outcome = SearchOutcome::no_gate_found;
   const char* message = "";            ///< why the search stopped (static text)
-  std::span<const PathPoint> path;     ///< start pose first; valid until the next search
+  std::span<const PathPoint> path;     ///< start pose first; points into the planner: valid until its next search, and only while it lives
   double total_cost = 0.0;
   double length_m = 0.0;               ///< polyline length of path
   std::size_t bad_index = static_cast<std::size_t>(-1);  ///< offending cone, if any
