@@ -27,8 +27,9 @@
 // (GateTreeOptions::min_gate_width_m) cannot stand on both sides of the lane, so such a
 // chain is one row. Its side is the side the car is on: a row the car sees on its right
 // while following it (first step to first cone) is a left boundary, and the lane is right
-// of it. Rules-conform rows have 3-5 m spacing, so this finds rows only where the cones
-// stand close: tight corners and hairpins, where the lane after the apex leaves the view.
+// of it. FSG19's and the generated tracks' rows have their cones 3-5 m apart, so this
+// finds rows only where the cones stand close: tight corners and hairpins, where the lane
+// after the apex leaves the view.
 //
 // All buffers are sized by the constructor; build() is noexcept and allocates nothing.
 #include <Eigen/Core>
