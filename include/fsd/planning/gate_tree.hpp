@@ -397,18 +397,11 @@ class GateTreePlanner {
 
   // Does the gate path cross the polyline through the cones `row` (in order)?
   bool path_crosses(std::span<const std::size_t> row) const noexcept {
-    auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); };
-    for (std::size_t i = 1; i < path_.size(); ++i) {
-      const Eigen::Vector2d& a = path_[i - 1].position;
-      const Eigen::Vector2d& b = path_[i].position;
-      for (std::size_t k = 1; k < row.size(); ++k) {
-        const Eigen::Vector2d& c = cones_[row[k - 1]].position;
-        const Eigen::Vector2d& d = cones_[row[k]].position;
-        const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
-        const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
-        if (d1 * d2 < 0.0 && d3 * d4 < 0.0) return true;
-      }
-    }
+    for (std::size_t i = 1; i < path_.size(); ++i)
+      for (std::size_t k = 1; k < row.size(); ++k)
+        if (segments_cross(path_[i - 1].position, path_[i].position, cones_[row[k - 1]].position,
+                           cones_[row[k]].position))
+          return true;
     return false;
   }
 
@@ -723,18 +716,29 @@ class GateTreePlanner {
     return static_cast<double>(n);
   }
 
+  // Do the segments a -> b and c -> d cross properly (each strictly separates the other's
+  // ends)? Plain doubles: this is in the innermost loop (and Eigen is slow in Debug builds).
+  static bool segments_cross(double ax, double ay, double bx, double by, double cx, double cy, double dx,
+                             double dy) noexcept {
+    auto cross = [](double ox, double oy, double ux, double uy, double vx, double vy) {
+      return (ux - ox) * (vy - oy) - (uy - oy) * (vx - ox);
+    };
+    const double d1 = cross(ax, ay, bx, by, cx, cy), d2 = cross(ax, ay, bx, by, dx, dy);
+    const double d3 = cross(cx, cy, dx, dy, ax, ay), d4 = cross(cx, cy, dx, dy, bx, by);
+    return ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0)) &&
+           ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0));
+  }
+  static bool segments_cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                             const Eigen::Vector2d& d) noexcept {
+    return segments_cross(a.x(), a.y(), b.x(), b.y(), c.x(), c.y(), d.x(), d.y());
+  }
+
   // Do the segments cone a -> cone b and cone c -> cone d cross (properly)?
   bool segments_cross(std::uint32_t a, std::uint32_t b, std::uint32_t c,
                       std::uint32_t d) const noexcept {
     const double* p = xy_.data();
-    auto cross = [&](std::uint32_t o, std::uint32_t u, std::uint32_t v) {
-      return (p[2 * u] - p[2 * o]) * (p[2 * v + 1] - p[2 * o + 1]) -
-             (p[2 * u + 1] - p[2 * o + 1]) * (p[2 * v] - p[2 * o]);
-    };
-    const double d1 = cross(a, b, c), d2 = cross(a, b, d);
-    const double d3 = cross(c, d, a), d4 = cross(c, d, b);
-    return ((d1 > 0.0 && d2 < 0.0) || (d1 < 0.0 && d2 > 0.0)) &&
-           ((d3 > 0.0 && d4 < 0.0) || (d3 < 0.0 && d4 > 0.0));
+    return segments_cross(p[2 * a], p[2 * a + 1], p[2 * b], p[2 * b + 1], p[2 * c], p[2 * c + 1], p[2 * d],
+                          p[2 * d + 1]);
   }
 
   // Number of cones (other than the four corners) strictly inside the polygon
