@@ -553,10 +553,10 @@ planning:
         min_cones: 2
         # the row stops after this many cones; default 12
         max_cones: 12
-        # colour-blind views: a row's cones stand closer than this (<= min_gate_width_m; 0: off) [m]; default 2.6
-        colour_blind_max_spacing_m: 2.6
-        # colour-blind views: shorter rows give no path; default 3
-        colour_blind_min_cones: 3
+        # a tight row's cones stand closer than this: it overrides a gate path that crosses it, and it is the colour-blind fallback (<= min_gate_width_m; 0: off) [m]; default 2.6
+        tight_row_spacing_m: 2.6
+        # shorter chains are no tight row; default 3
+        tight_row_min_cones: 3
     # centerline point spacing [m]; default 4.0
     spacing_m: 4.0
     # arc-length refits of the spline (0..10); default 2

@@ -89,16 +89,31 @@ void Canvas::scale_bar() {
 }
 
 void Canvas::legend(const std::vector<std::pair<std::string, cv::Scalar>>& entries) {
-  // One row in the bottom margin, right-aligned, so it never covers data.
-  int width = 0;
-  for (const auto& e : entries) width += 30 + 11 * static_cast<int>(e.first.size());
-  int x = std::max(margin_ + 200, img_.cols - margin_ - width);
-  const int y = img_.rows - 20;
-  for (const auto& [label, c] : entries) {
-    cv::circle(img_, {x, y}, 7, c, cv::FILLED, cv::LINE_AA);
-    cv::circle(img_, {x, y}, 7, colors::dark, 1, cv::LINE_AA);
-    text(label, {x + 14, y + 6}, 0.55);
-    x += 30 + 11 * static_cast<int>(label.size());
+  // Right-aligned rows in the bottom margin, so it never covers data. The bottom row sits
+  // right of the scale bar (200 px); entries that do not fit wrap onto full-width rows
+  // above it, 22 px apart (a 60 px margin holds two rows). Rows fill from the last entry.
+  auto entry_px = [](const std::string& label) { return 30 + 11 * static_cast<int>(label.size()); };
+  const int full = std::max(1, img_.cols - 2 * margin_);
+  const int bottom = std::max(1, full - 200);
+  std::vector<std::pair<std::size_t, int>> rows;  // bottom row first: first entry, width
+  for (std::size_t i = entries.size(); i-- > 0;) {
+    const int w = entry_px(entries[i].first);
+    const int room = rows.size() == 1 ? bottom : full;  // of the row being filled
+    if (rows.empty() || rows.back().second + w > room) rows.push_back({i, 0});
+    rows.back().first = i;
+    rows.back().second += w;
+  }
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const std::size_t end = r == 0 ? entries.size() : rows[r - 1].first;
+    int x = std::max(margin_ + (r == 0 ? 200 : 0), img_.cols - margin_ - rows[r].second);
+    const int y = img_.rows - 20 - 22 * static_cast<int>(r);
+    for (std::size_t i = rows[r].first; i < end; ++i) {
+      const auto& [label, c] = entries[i];
+      cv::circle(img_, {x, y}, 7, c, cv::FILLED, cv::LINE_AA);
+      cv::circle(img_, {x, y}, 7, colors::dark, 1, cv::LINE_AA);
+      text(label, {x + 14, y + 6}, 0.55);
+      x += entry_px(label);
+    }
   }
 }
 

@@ -552,9 +552,10 @@ void describe(Builder& b, planning::OneBoundaryOptions& o) {
   FSD_OPT(b, o, min_clearance_m, "a path point closer than this to any cone ends the path [m]");
   FSD_OPT(b, o, min_cones, "shorter rows give no path");
   FSD_OPT(b, o, max_cones, "the row stops after this many cones");
-  FSD_OPT(b, o, colour_blind_max_spacing_m,
-          "colour-blind views: a row's cones stand closer than this (<= min_gate_width_m; 0: off) [m]");
-  FSD_OPT(b, o, colour_blind_min_cones, "colour-blind views: shorter rows give no path");
+  FSD_OPT(b, o, tight_row_spacing_m,
+          "a tight row's cones stand closer than this: it overrides a gate path that crosses it, and it is the "
+          "colour-blind fallback (<= min_gate_width_m; 0: off) [m]");
+  FSD_OPT(b, o, tight_row_min_cones, "shorter chains are no tight row");
 }
 
 void describe(Builder& b, planning::GateTreeOptions& o) {

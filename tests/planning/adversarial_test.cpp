@@ -253,9 +253,7 @@ TEST(Adversarial, OnlyOneBoundaryVisibleFollowsItOrGivesAClearStatus) {
   expect_on_circle(planner->search(arc_of_cones(+1, ConeColor::unknown), Pose2d{}), {0.0, 9.75}, 8);
   expect_on_circle(planner->search(arc_of_cones(-1, ConeColor::unknown), Pose2d{}), {0.0, -9.75}, 8);
   // Without the colour-blind row the side is unknown: a clear status, no path.
-  GateTreeOptions no_blind_row;
-  no_blind_row.one_boundary.colour_blind_max_spacing_m = 0.0;
-  auto strict = GateTreePlanner::create(no_blind_row);
+  auto strict = GateTreePlanner::create(without_tight_rows());
   ASSERT_TRUE(strict);
   const SearchResult blind = strict->search(arc_of_cones(+1, ConeColor::unknown), Pose2d{});
   EXPECT_FALSE(blind.ok());
@@ -263,9 +261,9 @@ TEST(Adversarial, OnlyOneBoundaryVisibleFollowsItOrGivesAClearStatus) {
       << to_string(blind.outcome);
   EXPECT_FALSE(std::string(blind.message).empty());
   EXPECT_FALSE(blind.status().ok());
-  // Nor when the cones stand farther apart than colour_blind_max_spacing_m (1.9 m < 2 m).
+  // Nor when the cones stand farther apart than tight_row_spacing_m (1.9 m < 2 m).
   GateTreeOptions wide_rows;
-  wide_rows.one_boundary.colour_blind_max_spacing_m = 1.9;
+  wide_rows.one_boundary.tight_row_spacing_m = 1.9;
   auto wide = GateTreePlanner::create(wide_rows);
   ASSERT_TRUE(wide);
   EXPECT_EQ(wide->search(arc_of_cones(+1, ConeColor::unknown), Pose2d{}).outcome, blind.outcome);
@@ -293,6 +291,38 @@ TEST(Adversarial, OneBoundaryPathEndsBeforeAConeInItsWay) {
     EXPECT_NEAR(r.path[i].position.x(), 4.0 * static_cast<double>(i), 1e-12);
     EXPECT_NEAR(r.path[i].position.y(), 0.25, 1e-12);
   }
+}
+
+// Two blue rows, as where lanes run side by side: the car's left boundary, cones 2 m
+// apart, ends 5 m ahead (the rest out of view), and the next lane's left boundary starts
+// 3.9 m on, 3 m to the right, within the row's turn limit. A tight row stays tight, so
+// the boundary is the car's row alone and the path runs 1.5 m right of it (y = 0). With
+// tight rows off, the chain steps over to the other row and the path follows it into
+// the neighbouring lane (y = -3).
+TEST(Adversarial, TightRowDoesNotStepOverToTheNextLanesRow) {
+  std::vector<Coned> cones;
+  auto blue = [&](double x, double y) {
+    Coned c;
+    c.position = {x, y};
+    c.color = ConeColor::blue;
+    cones.push_back(c);
+  };
+  for (double x : {1.0, 3.0, 5.0}) blue(x, 1.5);
+  for (double x : {7.5, 9.5, 11.5, 13.5}) blue(x, -1.5);
+  auto planner = GateTreePlanner::create();
+  ASSERT_TRUE(planner);
+  const SearchResult r = planner->search(cones, Pose2d{});
+  ASSERT_EQ(r.outcome, SearchOutcome::one_boundary) << r.message;
+  ASSERT_EQ(r.path.size(), 4u);  // the start pose and one point per cone of the row
+  for (std::size_t i = 1; i < r.path.size(); ++i) {
+    EXPECT_NEAR(r.path[i].position.x(), 2.0 * static_cast<double>(i) - 1.0, 1e-12);
+    EXPECT_NEAR(r.path[i].position.y(), 0.0, 1e-12);
+  }
+  auto loose = GateTreePlanner::create(without_tight_rows());
+  ASSERT_TRUE(loose);
+  const SearchResult jumped = loose->search(cones, Pose2d{});
+  ASSERT_EQ(jumped.outcome, SearchOutcome::one_boundary) << jumped.message;
+  EXPECT_NEAR(jumped.path.back().position.y(), -3.0, 1e-12);
 }
 
 TEST(Adversarial, NoConesNanConesAndAllConesBehind) {

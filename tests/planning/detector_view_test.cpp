@@ -74,39 +74,72 @@ struct Score {
   int without_lane_gate = 0, failed_without_lane_gate = 0;
 };
 
-Score score_track(const Track& track, std::uint64_t seed) {
+/// One detector frame: the truth pose it was taken from and the cones (vehicle frame).
+struct Frame {
+  Pose2d pose;
+  std::vector<Coned> cones;
+};
+
+/// The detector's frames along one oracle lap of `track`, with the detector seeded `seed`.
+std::vector<Frame> detector_frames(const Track& track, std::uint64_t seed) {
   const std::vector<sim::TruthSample> lap = oracle_lap(track);
   sim::ConeDetectorSim detector(issue_detector(), track, seed);
   EXPECT_TRUE(detector.status().ok()) << detector.status().message();
-  auto planner = GateTreePlanner::create();
-  EXPECT_TRUE(planner);
-  const Lane lane(track);
-  std::vector<Eigen::Vector2d> center = track.centerline ? centerline_points(track) : midline(track);
-  orient_centerline(&center, track);
-  const std::vector<Eigen::Vector2d> dense_center = resample_polyline(center, true, 2.0);
-  sim::ConeDetection frame;
-  std::vector<Coned> cones;
-  Score s;
+  sim::ConeDetection reading;
+  std::vector<Frame> frames;
   for (const sim::TruthSample& t : lap) {
-    if (!detector.poll(t, frame)) continue;
-    cones.clear();
-    for (const sim::DetectedCone& d : frame.cones) {
+    if (!detector.poll(t, reading)) continue;
+    Frame f{t.pose, {}};
+    for (const sim::DetectedCone& d : reading.cones) {
       Coned c;
       c.position = d.position_m;
       c.color = d.color;
-      cones.push_back(c);
+      f.cones.push_back(c);
     }
-    const SearchResult r = planner->search(cones, Pose2d{});
-    std::vector<Eigen::Vector2d> path;
-    for (const PathPoint& p : r.path) path.push_back(t.pose.transform(p.position));
-    double length = 0;
-    const bool ok = r.ok() && first_metres_in_lane(path, lane, 10.0, &length);
+    frames.push_back(std::move(f));
+  }
+  return frames;
+}
+
+/// The true centerline of `track` in driving direction, points 2 m apart.
+std::vector<Eigen::Vector2d> dense_centerline(const Track& track) {
+  std::vector<Eigen::Vector2d> center = track.centerline ? centerline_points(track) : midline(track);
+  orient_centerline(&center, track);
+  return resample_polyline(center, true, 2.0);
+}
+
+/// The result's path in the global frame (the search ran in the vehicle frame of `pose`).
+std::vector<Eigen::Vector2d> global_path(const SearchResult& r, const Pose2d& pose) {
+  std::vector<Eigen::Vector2d> path;
+  for (const PathPoint& p : r.path) path.push_back(pose.transform(p.position));
+  return path;
+}
+
+/// The issue's criterion: a usable path whose first 10 m stay in the lane.
+bool passes(const SearchResult& r, const std::vector<Eigen::Vector2d>& global, const Lane& lane) {
+  double length = 0;
+  return r.ok() && first_metres_in_lane(global, lane, 10.0, &length);
+}
+
+Score score_track(const Track& track, std::uint64_t seed) {
+  auto planner = GateTreePlanner::create();
+  EXPECT_TRUE(planner);
+  const Lane lane(track);
+  const std::vector<Eigen::Vector2d> dense_center = dense_centerline(track);
+  Score s;
+  for (const Frame& f : detector_frames(track, seed)) {
+    const SearchResult r = planner->search(f.cones, Pose2d{});
+    const std::vector<Eigen::Vector2d> path = global_path(r, f.pose);
+    const bool ok = passes(r, path, lane);
     s.passed += ok;
-    const bool lane_gate = lane_gate_in_view(track, t.pose, LocalViewOptions{}, centerline_ahead(dense_center, t.pose, 10.0));
+    const bool lane_gate =
+        lane_gate_in_view(track, f.pose, LocalViewOptions{}, centerline_ahead(dense_center, f.pose, 10.0));
     s.without_lane_gate += !lane_gate;
     if (!ok) {
       s.failed_without_lane_gate += !lane_gate;
-      if (s.failures.size() < 3) draw_view_failure(track, t.pose, cones, path, s.frames);
+      if (figure_wanted(s.frames, s.failures.size(), 3))
+        draw_view_failure(track, f.pose, f.cones, path, centerline_ahead(dense_center, f.pose, 20.0),
+                          failure_title(r), s.frames);
       s.failures.push_back(s.frames);
     }
     ++s.frames;
@@ -146,16 +179,40 @@ TEST(DetectorView, SimulatedDetectorOnPublicAndGeneratedTracks) {
   }
   const double rate = static_cast<double>(passed) / frames;
   std::printf("total %d/%d frames pass (%.2f %%)\n", passed, frames, 100.0 * rate);
-  EXPECT_GE(rate, 0.99);  // measured 99.20 % (98.57 % before the one-boundary fallback)
+  EXPECT_GE(rate, 0.99);  // measured 99.18 % (99.20 % before tight rows, 98.57 % before the one-boundary fallback)
+}
+
+// EUFS comp_2021, frame 275 of the scored lap: at a hairpin apex the car heads across the
+// stacked lanes. Of its lane only the blue (left) row is in view, its cones about 2 m
+// apart: a tight row. Beyond it stands the next lane's blue row, 3 m away, so the gate
+// search finds gates of two blue cones between the rows and a path that crosses the
+// car's row. The tight row overrides that path: the planner follows the row, 1.5 m
+// inside it, and stays in the lane; with tight rows off it does not.
+TEST(DetectorView, TightRowKeepsAHairpinApexFrameInItsLane) {
+  const Track track = load("eufs_sim/comp_2021.csv");
+  const std::vector<Frame> frames = detector_frames(track, 3);  // the seed of the scored lap
+  ASSERT_GT(frames.size(), 275u);
+  const Frame& f = frames[275];
+  const Lane lane(track);
+  auto planner = GateTreePlanner::create();
+  auto without = GateTreePlanner::create(without_tight_rows());
+  ASSERT_TRUE(planner && without);
+  const SearchResult with_row = planner->search(f.cones, Pose2d{});
+  EXPECT_EQ(with_row.outcome, SearchOutcome::one_boundary) << with_row.message;
+  EXPECT_TRUE(passes(with_row, global_path(with_row, f.pose), lane));
+  const SearchResult gates = without->search(f.cones, Pose2d{});
+  EXPECT_EQ(gates.outcome, SearchOutcome::end_of_gates) << gates.message;
+  EXPECT_FALSE(passes(gates, global_path(gates, f.pose), lane));
 }
 
 TEST(DetectorView, EufsComp2021IsReportedWithAFloor) {
   // Hairpins with ~1 m inner radius and 5 m gaps: see docs/planning.md.
   const Score s = score_track(load("eufs_sim/comp_2021.csv"), 3);
-  // Measured 88.92 % (84.11 % before the one-boundary fallback, 82.80 % before the retune).
-  EXPECT_GE(static_cast<double>(s.passed) / s.frames, 0.889);
-  // The issue's 98 % on the frames whose view holds a gate of the lane: measured 98.31 %
-  // (580/590; the oracle's apex-cutting pose leaves 96 frames without one).
+  // Measured 93.15 % (88.92 % before tight rows, 84.11 % before the one-boundary fallback,
+  // 82.80 % before the retune).
+  EXPECT_GE(static_cast<double>(s.passed) / s.frames, 0.931);
+  // The issue's 98 % on the frames whose view holds a gate of the lane: measured 98.47 %
+  // (581/590; the oracle's apex-cutting pose leaves 96 frames without one).
   const int answerable = s.frames - s.without_lane_gate;
   const int answerable_passed = s.passed - (s.without_lane_gate - s.failed_without_lane_gate);
   EXPECT_GE(static_cast<double>(answerable_passed) / answerable, 0.98);

@@ -270,15 +270,15 @@ TEST(GateTree, CapacityAndOptionsAreChecked) {
   o.one_boundary.max_cones = 1;
   EXPECT_FALSE(GateTreePlanner::create(o));
   o = {};
-  o.one_boundary.colour_blind_max_spacing_m = o.min_gate_width_m + 0.1;  // a row step could be a gate
+  o.one_boundary.tight_row_spacing_m = o.min_gate_width_m + 0.1;  // a row step could be a gate
   EXPECT_FALSE(o.valid(&why));
-  EXPECT_NE(why.find("colour_blind_max_spacing_m"), std::string::npos);
-  o.one_boundary.colour_blind_max_spacing_m = std::nan("");
+  EXPECT_NE(why.find("tight_row_spacing_m"), std::string::npos);
+  o.one_boundary.tight_row_spacing_m = std::nan("");
   EXPECT_FALSE(o.valid(&why));
   o = {};
-  o.one_boundary.colour_blind_min_cones = 1;
+  o.one_boundary.tight_row_min_cones = 1;
   EXPECT_FALSE(o.valid(&why));
-  EXPECT_NE(why.find("colour_blind_min_cones"), std::string::npos);
+  EXPECT_NE(why.find("tight_row_min_cones"), std::string::npos);
   o = {};
   o.max_departure_angle_rad = 2.0;  // beyond pi/2
   EXPECT_FALSE(o.valid(&why));
@@ -374,9 +374,14 @@ TEST(GateTree, SearchAllocatesNothingAfterCreate) {
   // Colour-blind, 2 m apart: the colour-blind row.
   std::vector<Coned> unknown_row;
   for (int i = 1; i < 10; ++i) unknown_row.push_back(cone(2.0 * i, 1.75, ConeColor::unknown));
+  // Coloured, 2 m apart, then the next lane's row: a tight coloured row.
+  std::vector<Coned> tight_rows;
+  for (double x : {1.0, 3.0, 5.0}) tight_rows.push_back(cone(x, 1.5, ConeColor::blue));
+  for (double x : {7.5, 9.5, 11.5, 13.5}) tight_rows.push_back(cone(x, -1.5, ConeColor::blue));
   (void)planner.search(cones, Pose2d{15.0, 0.0, kPi / 2});
   (void)planner.search(blue_row, Pose2d{});
   (void)planner.search(unknown_row, Pose2d{});
+  (void)planner.search(tight_rows, Pose2d{});
   (void)planner.search(rows, Pose2d{0.5, 0.0, 0.0});
   fsd::testing::AllocationCounter counter;
   for (int i = 0; i < 3; ++i) {
@@ -390,6 +395,7 @@ TEST(GateTree, SearchAllocatesNothingAfterCreate) {
     // One row of blue cones: the one-boundary fallback.
     EXPECT_EQ(planner.search(blue_row, Pose2d{}).outcome, SearchOutcome::one_boundary);
     EXPECT_EQ(planner.search(unknown_row, Pose2d{}).outcome, SearchOutcome::one_boundary);
+    EXPECT_EQ(planner.search(tight_rows, Pose2d{}).outcome, SearchOutcome::one_boundary);
   }
   EXPECT_EQ(counter.count(), 0u);
 }

@@ -86,6 +86,15 @@ Eval evaluate(const fsd::Track& t, const std::vector<Eigen::Vector2d>& center, b
   Eval e;
   int i = 0;
   const std::vector<Pose2d> poses = poses_along(center, 2.0);
+  // The true centerline from pose i0 on, `length_m` long (the poses are 2 m apart).
+  auto centre_ahead = [&](std::size_t i0, double length_m) {
+    std::vector<Eigen::Vector2d> ahead;
+    for (std::size_t k = 0; 2.0 * static_cast<double>(k) <= length_m; ++k) {
+      const Pose2d& q = poses[(i0 + k) % poses.size()];
+      ahead.emplace_back(q.x, q.y);
+    }
+    return ahead;
+  };
   // Length of the true centerline ahead of pose i that stays in view without a break.
   auto visible_lane_m = [&](std::size_t i0) {
     const Pose2d& p0 = poses[i0];
@@ -131,16 +140,13 @@ Eval evaluate(const fsd::Track& t, const std::vector<Eigen::Vector2d>& center, b
       ++e.passed;
       e.shorter += length < 10.0;
     } else {
-      if (e.failures.size() < 12) draw_view_failure(t, pose, det, path, i);
+      if (figure_wanted(i, e.failures.size(), 12))
+        draw_view_failure(t, pose, det, path, centre_ahead(static_cast<std::size_t>(i), 20.0), failure_title(r),
+                          i);
       e.failures.push_back(i);
       e.exit_m.push_back(r.ok() ? first_exit_m(path, lane) : -1.0);
       e.visible_m.push_back(visible_lane_m(static_cast<std::size_t>(i)));
-      std::vector<Eigen::Vector2d> ahead;
-      for (std::size_t k = 0; k <= 5; ++k) {
-        const Pose2d& q = poses[(static_cast<std::size_t>(i) + k) % poses.size()];
-        ahead.emplace_back(q.x, q.y);
-      }
-      e.answerable.push_back(lane_gate_in_view(t, pose, view, ahead));
+      e.answerable.push_back(lane_gate_in_view(t, pose, view, centre_ahead(static_cast<std::size_t>(i), 10.0)));
     }
     ++i;
   }
@@ -332,7 +338,9 @@ TEST(LocalView, DepartureLimitStopsAtAHairpinApex) {
 // path steps through a 1.91 m gap of the blue row (wider than boundary_edge_m) to a
 // blue|blue gate and on into that lane. With them (2 m) that step crosses the row; what
 // is left are same-colour gates along the row, so the one-boundary fallback follows the
-// blue row, and stays in the lane.
+// blue row, and stays in the lane. The blue row's cones stand 1.8-2.4 m apart, a tight
+// row: without the row edges the gate path crosses it, and the tight row alone keeps the
+// car in the lane too. Without both, the path leaves the lane.
 TEST(LocalView, SameColourRowEdgeKeepsAHairpinExitInItsLane) {
   const EufsView view(52);
   ASSERT_STREQ(view.eufs.name, "EUFS comp_2021");
@@ -344,9 +352,10 @@ TEST(LocalView, SameColourRowEdgeKeepsAHairpinExitInItsLane) {
     return view.starts_in_lane(r.path);
   };
   EXPECT_TRUE(in_lane(GateTreeOptions{}, SearchOutcome::one_boundary));
-  GateTreeOptions off;
-  off.same_color_row_edge_m = 0.0;
-  EXPECT_FALSE(in_lane(off, SearchOutcome::end_of_gates));
+  GateTreeOptions no_row_edge;
+  no_row_edge.same_color_row_edge_m = 0.0;
+  EXPECT_TRUE(in_lane(no_row_edge, SearchOutcome::one_boundary));
+  EXPECT_FALSE(in_lane(without_tight_rows(no_row_edge), SearchOutcome::end_of_gates));
 }
 
 // EUFS comp_2021, poses 52, 86 and 103 colour-blind: just past a hairpin apex the view
@@ -360,10 +369,8 @@ TEST(LocalView, ColourBlindRowKeepsHairpinExitsInTheirLane) {
     EufsView view(pose);
     ASSERT_STREQ(view.eufs.name, "EUFS comp_2021");
     for (Coned& c : view.seen) c.color = ConeColor::unknown;
-    GateTreeOptions off;
-    off.one_boundary.colour_blind_max_spacing_m = 0.0;
     auto planner = GateTreePlanner::create();
-    auto without_row = GateTreePlanner::create(off);
+    auto without_row = GateTreePlanner::create(without_tight_rows());
     ASSERT_TRUE(planner && without_row);
     // (A result's path points into its planner: both planners outlive the checks.)
     const SearchResult with_row = planner->search(view.seen, Pose2d{});

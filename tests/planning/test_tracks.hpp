@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fsd/core/track.hpp"
+#include "fsd/planning/gate_tree.hpp"
 
 namespace fsd::planning::testing {
 
@@ -205,6 +206,13 @@ struct Lane {
   bool contains(const Eigen::Vector2d& p) const { return inside_polygon(p, left) != inside_polygon(p, right); }
 };
 inline bool in_lane(const Eigen::Vector2d& p, const Track& t) { return Lane(t).contains(p); }
+
+/// `o` with tight rows off (and so the colour-blind fallback): the counterfactual of the
+/// tests that show what tight rows do.
+inline GateTreeOptions without_tight_rows(GateTreeOptions o = {}) {
+  o.one_boundary.tight_row_spacing_m = 0.0;
+  return o;
+}
 
 /// Reverses `center` when it runs against the driving direction (blue must be on the left).
 inline void orient_centerline(std::vector<Eigen::Vector2d>* center, const Track& t) {

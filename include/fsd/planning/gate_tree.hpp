@@ -106,9 +106,9 @@ struct GateTreeOptions {
   std::size_t min_path_gates = 3;      ///< shorter results are reported as too_short
   std::size_t max_path_gates = 1000;   ///< the search stops after this many gates
   /// When the gate search finds no path of min_path_gates, or only one whose every gate
-  /// has two cones of one side's colour (a walk along one row), or, colour-blind, one that
-  /// crosses the row of close cones beside the car, follow the one visible boundary
-  /// instead (see one_boundary_path.hpp; SearchOutcome::one_boundary).
+  /// has two cones of one side's colour (a walk along one row), or one that crosses the
+  /// tight row (cones closer than any gate is wide) beside the car, follow the one visible
+  /// boundary instead (see one_boundary_path.hpp; SearchOutcome::one_boundary).
   bool one_boundary_fallback = true;
   OneBoundaryOptions one_boundary{};
 
@@ -145,8 +145,8 @@ struct GateTreeOptions {
     if (!nonneg(close_radius_m)) return fail("close_radius_m must be >= 0");
     if (!nonneg(min_loop_length_m)) return fail("min_loop_length_m must be >= 0");
     if (max_path_gates < 1) return fail("max_path_gates must be >= 1");
-    if (one_boundary.colour_blind_max_spacing_m > min_gate_width_m)
-      return fail("one_boundary.colour_blind_max_spacing_m must be <= min_gate_width_m (a row's step is never a gate)");
+    if (one_boundary.tight_row_spacing_m > min_gate_width_m)
+      return fail("one_boundary.tight_row_spacing_m must be <= min_gate_width_m (a row's step is never a gate)");
     return one_boundary.valid(why);
   }
 };
@@ -372,16 +372,18 @@ class GateTreePlanner {
   // Replaces the gate path by the one-boundary path when there is one and the gate search
   //   * found no path of min_path_gates, or
   //   * found one whose every gate is two cones of one side's colour (a walk along a row),
-  //   * or, colour-blind, one that crosses the row beside the car (the gates lie beyond it).
+  //   * or found one that crosses the boundary's row while that row is tight (cones closer
+  //     than any gate is wide, see one_boundary_path.hpp): its gates lie beyond the row, in
+  //     a neighbouring lane. Colour-blind rows are always tight.
   // Kept out of line: inlined into run() it cost the tree search 5-18 % (benchmarks,
   // docs/performance.md).
   [[gnu::noinline]] void follow_one_boundary(const Pose2d& start, SearchOutcome* outcome, const char** msg,
                                              double* total) noexcept {
     const bool failed = *outcome == SearchOutcome::no_gate_found || *outcome == SearchOutcome::too_short;
-    const bool blind = colour_blind(color_);
-    if (!failed && !blind && !path_along_one_row()) return;
+    const bool along_row = !failed && !colour_blind(color_) && path_along_one_row();
     if (one_boundary_.build(cones_, color_, start) == BoundarySide::none) return;
-    if (!failed && blind && !path_crosses(one_boundary_.row())) return;
+    const bool crosses_row = !failed && !along_row && one_boundary_.tight() && path_crosses(one_boundary_.row());
+    if (!failed && !along_row && !crosses_row) return;
     path_.resize(1);  // keep the start pose
     length_m_ = 0.0;
     for (const Eigen::Vector2d& p : one_boundary_.points()) {
@@ -389,9 +391,9 @@ class GateTreePlanner {
       path_.push_back(PathPoint{p, kOneBoundaryPoint, 0.0});
     }
     *outcome = SearchOutcome::one_boundary;
-    *msg = blind ? "no gate path on the car's side of the row beside it (colour-blind): the path follows that row, "
-                   "one_boundary.offset_m inside it"
-                 : "no gate path: the path follows the one visible boundary, one_boundary.offset_m inside it";
+    *msg = crosses_row ? "the gate path crosses the tight row of cones beside the car: the path follows that row, "
+                         "one_boundary.offset_m inside it"
+                       : "no gate path: the path follows the one visible boundary, one_boundary.offset_m inside it";
     *total = 0.0;
   }
 

@@ -20,16 +20,23 @@
 //
 // When both colours give a chain, the longer one is taken.
 //
-// A colour-blind view (no cone probably blue or yellow) has no colour to say which row
-// is which. There the row is the chain of any cones, again from the nearest cone ahead,
-// but with steps shorter than colour_blind_max_spacing_m and at least
-// colour_blind_min_cones cones. Two cones closer than the narrowest gate
-// (GateTreeOptions::min_gate_width_m) cannot stand on both sides of the lane, so such a
-// chain is one row. Its side is the side the car is on: a row the car sees on its right
-// while following it (first step to first cone) is a left boundary, and the lane is right
-// of it. FSG19's and the generated tracks' rows have their cones 3-5 m apart, so this
-// finds rows only where the cones stand close: tight corners and hairpins, where the lane
-// after the apex leaves the view.
+// Tight rows. Two cones closer than the narrowest gate (GateTreeOptions::min_gate_width_m)
+// cannot stand on both sides of the lane, so a chain whose steps are all shorter than
+// tight_row_spacing_m (<= that width) is one row, whatever the colours say: a *tight*
+// row (tight() after build(), with at least tight_row_min_cones cones).
+//   * A coloured chain whose first step is that short stays tight: its later steps must
+//     be that short too. Where lanes run side by side (EUFS comp_2021's stacked hairpins,
+//     rows 1.7-2.6 m spaced, 3-3.5 m apart) a longer step leaves the row for the
+//     neighbouring lane's row.
+//   * A colour-blind view (no cone probably blue or yellow) has no colour to say which
+//     row is which, so it uses tight rows only: the chain of any cones, again from the
+//     nearest cone ahead. Its side is the side the car is on: a row the car sees on its
+//     right while following it (first step to first cone) is a left boundary, and the
+//     lane is right of it.
+// FSG19's and the generated tracks' rows have their cones 3-5 m apart, so tight rows
+// appear only where the cones stand close: tight corners and hairpins, where the lane
+// after the apex leaves the view. The gate-tree planner lets a tight row override a gate
+// path that crosses it (gate_tree.hpp, follow_one_boundary).
 //
 // All buffers are sized by the constructor; build() is noexcept and allocates nothing.
 #include <Eigen/Core>
@@ -54,10 +61,11 @@ struct OneBoundaryOptions {
   double min_clearance_m = 1.0;      ///< a path point closer than this to any cone ends the path
   std::size_t min_cones = 2;         ///< shorter chains give no path
   std::size_t max_cones = 12;        ///< the chain stops here (about 20 m of row)
-  /// Colour-blind rows: steps shorter than this (0 turns the colour-blind row off). Keep it
-  /// <= GateTreeOptions::min_gate_width_m, so a step is never a gate.
-  double colour_blind_max_spacing_m = 2.6;
-  std::size_t colour_blind_min_cones = 3;  ///< shorter colour-blind chains give no path
+  /// Tight rows: steps shorter than this (0 turns tight rows off, and with them the
+  /// colour-blind fallback). Keep it <= GateTreeOptions::min_gate_width_m, so a step is
+  /// never a gate.
+  double tight_row_spacing_m = 2.6;
+  std::size_t tight_row_min_cones = 3;  ///< shorter chains are no tight row
 
   bool valid(std::string* why) const {
     auto fail = [&](const char* m) {
@@ -74,10 +82,10 @@ struct OneBoundaryOptions {
       return fail("one_boundary.min_clearance_m must be >= 0 and < offset_m");
     if (min_cones < 2 || max_cones < min_cones)
       return fail("one_boundary: need 2 <= min_cones <= max_cones");
-    if (!std::isfinite(colour_blind_max_spacing_m) || colour_blind_max_spacing_m < 0.0)
-      return fail("one_boundary.colour_blind_max_spacing_m must be finite and >= 0");
-    if (colour_blind_min_cones < 2 || max_cones < colour_blind_min_cones)
-      return fail("one_boundary: need 2 <= colour_blind_min_cones <= max_cones");
+    if (!std::isfinite(tight_row_spacing_m) || tight_row_spacing_m < 0.0)
+      return fail("one_boundary.tight_row_spacing_m must be finite and >= 0");
+    if (tight_row_min_cones < 2 || max_cones < tight_row_min_cones)
+      return fail("one_boundary: need 2 <= tight_row_min_cones <= max_cones");
     return true;
   }
 };
@@ -97,26 +105,30 @@ class OneBoundaryPath {
 
   /// Builds the path for `cones` (with their colour probabilities, same order) seen from
   /// `start`. Returns the side it follows (`none`: no chain of min_cones, or no point
-  /// left); points() then holds the path without the start pose, row() the cones followed.
+  /// left); points() then holds the path without the start pose, row() the cones followed,
+  /// tight() whether they are a tight row.
   BoundarySide build(std::span<const Coned> cones, std::span<const GateColorProbabilities> colour,
                      const Pose2d& start) noexcept {
     points_.clear();
     best_.clear();
+    tight_ = false;
     BoundarySide side = BoundarySide::none;
     if (colour_blind(colour)) {
-      if (opt_.colour_blind_max_spacing_m > 0.0) {
-        chain(cones, colour, start, BoundarySide::none, opt_.colour_blind_max_spacing_m);
-        if (chain_.size() >= opt_.colour_blind_min_cones) {
+      if (opt_.tight_row_spacing_m > 0.0) {
+        chain(cones, colour, start, BoundarySide::none, opt_.tight_row_spacing_m);
+        if (chain_.size() >= opt_.tight_row_min_cones) {
           best_.assign(chain_.begin(), chain_.end());  // within the reserve
           side = side_of_car(cones, start);
+          tight_ = true;
         }
       }
     } else {
       for (BoundarySide s : {BoundarySide::left, BoundarySide::right}) {
-        chain(cones, colour, start, s, opt_.max_spacing_m);
+        const bool tight = chain(cones, colour, start, s, opt_.max_spacing_m);
         if (chain_.size() >= opt_.min_cones && chain_.size() > best_.size()) {
           best_.assign(chain_.begin(), chain_.end());  // within the reserve
           side = s;
+          tight_ = tight && chain_.size() >= opt_.tight_row_min_cones;
         }
       }
     }
@@ -136,12 +148,19 @@ class OneBoundaryPath {
       if (!clear_of_cones(cones, p)) break;
       points_.push_back(p);
     }
-    return points_.empty() ? BoundarySide::none : side;
+    if (points_.empty()) {
+      tight_ = false;
+      return BoundarySide::none;
+    }
+    return side;
   }
 
   std::span<const Eigen::Vector2d> points() const noexcept { return points_; }
   /// The indices of the row's cones, in order (valid after a build() that found a side).
   std::span<const std::size_t> row() const noexcept { return best_; }
+  /// Are the row's cones a tight row (every step shorter than tight_row_spacing_m, at
+  /// least tight_row_min_cones)? Colour-blind rows always are.
+  bool tight() const noexcept { return tight_; }
   const OneBoundaryOptions& options() const noexcept { return opt_; }
 
  private:
@@ -159,7 +178,9 @@ class OneBoundaryPath {
     return step.x() * to_car.y() - step.y() * to_car.x() < 0.0 ? BoundarySide::left : BoundarySide::right;
   }
 
-  void chain(std::span<const Coned> cones, std::span<const GateColorProbabilities> colour,
+  // Fills chain_; returns whether it is tight (its first step, and so every step, shorter
+  // than tight_row_spacing_m).
+  bool chain(std::span<const Coned> cones, std::span<const GateColorProbabilities> colour,
              const Pose2d& start, BoundarySide s, double max_spacing_m) noexcept {
     chain_.clear();
     used_.assign(cones.size(), 0);  // within the reserve
@@ -175,7 +196,7 @@ class OneBoundaryPath {
         first = i;
       }
     }
-    if (first == kNone) return;
+    if (first == kNone) return false;
     chain_.push_back(first);
     used_[first] = 1;
     // The first step may turn up to 90 deg from the car's heading, later ones max_turn_rad.
@@ -194,11 +215,14 @@ class OneBoundaryPath {
         next = i;
       }
       if (next == kNone) break;
+      // A row that starts tight stays tight: a longer step would leave it.
+      if (chain_.size() == 1 && nearest < opt_.tight_row_spacing_m) max_spacing_m = opt_.tight_row_spacing_m;
       dir = (cones[next].position - last) / nearest;
       cos_limit = cos_turn;
       chain_.push_back(next);
       used_[next] = 1;
     }
+    return chain_.size() >= 2 && max_spacing_m <= opt_.tight_row_spacing_m;
   }
 
   bool clear_of_cones(std::span<const Coned> cones, const Eigen::Vector2d& p) const noexcept {
@@ -213,6 +237,7 @@ class OneBoundaryPath {
   std::vector<unsigned char> used_;
   std::vector<std::size_t> chain_, best_;
   std::vector<Eigen::Vector2d> points_;
+  bool tight_ = false;
 };
 
 }  // namespace fsd::planning
