@@ -547,6 +547,8 @@ planning:
         max_spacing_m: 5.5
         # sharper bends end the row [rad]; default 1.0471975511965976
         max_turn_rad: 1.0471975511965976
+        # the row's first step may turn this far from the car's heading [rad]; default 2.0943951023931953
+        first_step_max_turn_rad: 2.0943951023931953
         # a path point closer than this to any cone ends the path [m]; default 1.0
         min_clearance_m: 1.0
         # shorter rows give no path; default 2

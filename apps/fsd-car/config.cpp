@@ -549,6 +549,7 @@ void describe(Builder& b, planning::OneBoundaryOptions& o) {
   FSD_OPT(b, o, first_cone_radius_m, "the row starts at a cone this close to the car [m]");
   FSD_OPT(b, o, max_spacing_m, "farther cones are not the row's next cone [m]");
   FSD_OPT(b, o, max_turn_rad, "sharper bends end the row [rad]");
+  FSD_OPT(b, o, first_step_max_turn_rad, "the row's first step may turn this far from the car's heading [rad]");
   FSD_OPT(b, o, min_clearance_m, "a path point closer than this to any cone ends the path [m]");
   FSD_OPT(b, o, min_cones, "shorter rows give no path");
   FSD_OPT(b, o, max_cones, "the row stops after this many cones");

@@ -325,6 +325,42 @@ TEST(Adversarial, TightRowDoesNotStepOverToTheNextLanesRow) {
   EXPECT_NEAR(jumped.path.back().position.y(), -3.0, 1e-12);
 }
 
+// At the apex of a right-hand hairpin the car heads across the outer (blue) row, which
+// runs on to the right and back: its first step turns 110 deg from the car's heading.
+// The row is still followed, 1.5 m inside it (the cone moved along the normal of the
+// chord through its chain neighbours); with the first step limited to 90 deg there is
+// no row and a clear status.
+TEST(Adversarial, RowRunningBackBesideTheCarAtAHairpinApex) {
+  std::vector<Coned> cones;
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(3.0, -1.0), Eigen::Vector2d(2.2, -3.2), Eigen::Vector2d(0.8, -4.8)}) {
+    Coned c;
+    c.position = p;
+    c.color = ConeColor::blue;
+    cones.push_back(c);
+  }
+  auto planner = GateTreePlanner::create();
+  ASSERT_TRUE(planner);
+  const SearchResult r = planner->search(cones, Pose2d{});
+  ASSERT_EQ(r.outcome, SearchOutcome::one_boundary) << r.message;
+  ASSERT_EQ(r.path.size(), 4u);
+  for (std::size_t i = 0; i < cones.size(); ++i) {
+    const Eigen::Vector2d before = cones[i == 0 ? 0 : i - 1].position;
+    const Eigen::Vector2d after = cones[i + 1 == cones.size() ? i : i + 1].position;
+    const Eigen::Vector2d t = (after - before).normalized();
+    const Eigen::Vector2d expected = cones[i].position + 1.5 * Eigen::Vector2d(t.y(), -t.x());  // right of a left row
+    EXPECT_NEAR((r.path[i + 1].position - expected).norm(), 0.0, 1e-12) << i;
+  }
+  EXPECT_GT(r.path[1].position.x(), 0.0);  // the first point is ahead of the car
+  GateTreeOptions ninety;
+  ninety.one_boundary.first_step_max_turn_rad = std::numbers::pi / 2;
+  auto strict = GateTreePlanner::create(ninety);
+  ASSERT_TRUE(strict);
+  const SearchResult none = strict->search(cones, Pose2d{});
+  EXPECT_FALSE(none.ok());
+  EXPECT_TRUE(none.outcome == SearchOutcome::no_gate_found || none.outcome == SearchOutcome::too_short)
+      << to_string(none.outcome);
+}
+
 TEST(Adversarial, NoConesNanConesAndAllConesBehind) {
   auto planner = GateTreePlanner::create();
   std::vector<Coned> none;

@@ -208,9 +208,9 @@ TEST(DetectorView, TightRowKeepsAHairpinApexFrameInItsLane) {
 TEST(DetectorView, EufsComp2021IsReportedWithAFloor) {
   // Hairpins with ~1 m inner radius and 5 m gaps: see docs/planning.md.
   const Score s = score_track(load("eufs_sim/comp_2021.csv"), 3);
-  // Measured 93.15 % (88.92 % before tight rows, 84.11 % before the one-boundary fallback,
-  // 82.80 % before the retune).
-  EXPECT_GE(static_cast<double>(s.passed) / s.frames, 0.931);
+  // Measured 93.73 % (93.15 % before the 120 deg first step of a row, 88.92 % before tight
+  // rows, 84.11 % before the one-boundary fallback, 82.80 % before the retune).
+  EXPECT_GE(static_cast<double>(s.passed) / s.frames, 0.937);
   // The 98 % on the frames whose view holds a gate of the lane: measured 98.47 %
   // (581/590; the oracle's apex-cutting pose leaves 96 frames without one).
   const int answerable = s.frames - s.without_lane_gate;

@@ -276,6 +276,10 @@ TEST(GateTree, CapacityAndOptionsAreChecked) {
   o.one_boundary.tight_row_spacing_m = std::nan("");
   EXPECT_FALSE(o.valid(&why));
   o = {};
+  o.one_boundary.first_step_max_turn_rad = 4.0;  // beyond pi
+  EXPECT_FALSE(o.valid(&why));
+  EXPECT_NE(why.find("first_step_max_turn_rad"), std::string::npos);
+  o = {};
   o.one_boundary.tight_row_min_cones = 1;
   EXPECT_FALSE(o.valid(&why));
   EXPECT_NE(why.find("tight_row_min_cones"), std::string::npos);

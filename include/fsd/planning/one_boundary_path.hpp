@@ -10,8 +10,9 @@
 // (probability >= 0.5):
 //   * it starts at the nearest such cone ahead of the car, within first_cone_radius_m;
 //   * each next cone is the nearest unused one within max_spacing_m whose step turns at
-//     most max_turn_rad from the previous step (the first step: at most 90 deg from the
-//     car's heading).
+//     most max_turn_rad from the previous step (the first step: at most
+//     first_step_max_turn_rad from the car's heading; at a hairpin apex the car heads
+//     across the row, which runs on beside it and back, so more than 90 deg).
 // Each chain cone gives one path point: the cone moved offset_m along the row's inward
 // normal (the tangent is the chord of its two neighbours in the chain). The path ends
 // before a point that comes closer than min_clearance_m to any cone. That happens when
@@ -58,6 +59,9 @@ struct OneBoundaryOptions {
   double first_cone_radius_m = 8.0;  ///< the chain starts at a cone this close to the car
   double max_spacing_m = 5.5;        ///< farther cones are not the row's next cone (rules: <= 5 m)
   double max_turn_rad = deg_to_rad(60.0);  ///< sharper bends end the chain
+  /// The first step may turn this far from the car's heading (more than 90 deg: at a
+  /// hairpin apex the row runs back beside the car).
+  double first_step_max_turn_rad = deg_to_rad(120.0);
   double min_clearance_m = 1.0;      ///< a path point closer than this to any cone ends the path
   std::size_t min_cones = 2;         ///< shorter chains give no path
   std::size_t max_cones = 12;        ///< the chain stops here (about 20 m of row)
@@ -78,6 +82,8 @@ struct OneBoundaryOptions {
     if (!pos(max_spacing_m)) return fail("one_boundary.max_spacing_m must be finite and > 0");
     if (!pos(max_turn_rad) || max_turn_rad > pi_v<double>)
       return fail("one_boundary.max_turn_rad must be in (0, pi]");
+    if (!pos(first_step_max_turn_rad) || first_step_max_turn_rad > pi_v<double>)
+      return fail("one_boundary.first_step_max_turn_rad must be in (0, pi]");
     if (!std::isfinite(min_clearance_m) || min_clearance_m < 0.0 || min_clearance_m >= offset_m)
       return fail("one_boundary.min_clearance_m must be >= 0 and < offset_m");
     if (min_cones < 2 || max_cones < min_cones)
@@ -199,8 +205,9 @@ class OneBoundaryPath {
     if (first == kNone) return false;
     chain_.push_back(first);
     used_[first] = 1;
-    // The first step may turn up to 90 deg from the car's heading, later ones max_turn_rad.
-    double cos_limit = 0.0;
+    // The first step may turn up to first_step_max_turn_rad from the car's heading, later
+    // ones max_turn_rad from the step before.
+    double cos_limit = std::cos(opt_.first_step_max_turn_rad);
     const double cos_turn = std::cos(opt_.max_turn_rad);
     while (chain_.size() < opt_.max_cones) {
       const Eigen::Vector2d& last = cones[chain_.back()].position;
