@@ -27,7 +27,7 @@
 // row (tight() after build(), with at least tight_row_min_cones cones).
 //   * A coloured chain whose first step is that short stays tight: its later steps must
 //     be that short too. Where lanes run side by side (EUFS comp_2021's stacked hairpins,
-//     rows 1.7-2.6 m spaced, 3-3.5 m apart) a longer step leaves the row for the
+//     rows 1.7-2.6 m spaced, about 3 m apart) a longer step leaves the row for the
 //     neighbouring lane's row.
 //   * A colour-blind view (no cone probably blue or yellow) has no colour to say which
 //     row is which, so it uses tight rows only: the chain of any cones, again from the
