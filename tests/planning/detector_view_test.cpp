@@ -108,13 +108,6 @@ std::vector<Eigen::Vector2d> dense_centerline(const Track& track) {
   return resample_polyline(center, true, 2.0);
 }
 
-/// The result's path in the global frame (the search ran in the vehicle frame of `pose`).
-std::vector<Eigen::Vector2d> global_path(const SearchResult& r, const Pose2d& pose) {
-  std::vector<Eigen::Vector2d> path;
-  for (const PathPoint& p : r.path) path.push_back(pose.transform(p.position));
-  return path;
-}
-
 /// The criterion: a usable path whose first 10 m stay in the lane.
 bool passes(const SearchResult& r, const std::vector<Eigen::Vector2d>& global, const Lane& lane) {
   double length = 0;
@@ -129,7 +122,7 @@ Score score_track(const Track& track, std::uint64_t seed) {
   Score s;
   for (const Frame& f : detector_frames(track, seed)) {
     const SearchResult r = planner->search(f.cones, Pose2d{});
-    const std::vector<Eigen::Vector2d> path = global_path(r, f.pose);
+    const std::vector<Eigen::Vector2d> path = global_path(r.path, f.pose);
     const bool ok = passes(r, path, lane);
     s.passed += ok;
     const bool lane_gate =
@@ -199,10 +192,10 @@ TEST(DetectorView, TightRowKeepsAHairpinApexFrameInItsLane) {
   ASSERT_TRUE(planner && without);
   const SearchResult with_row = planner->search(f.cones, Pose2d{});
   EXPECT_EQ(with_row.outcome, SearchOutcome::one_boundary) << with_row.message;
-  EXPECT_TRUE(passes(with_row, global_path(with_row, f.pose), lane));
+  EXPECT_TRUE(passes(with_row, global_path(with_row.path, f.pose), lane));
   const SearchResult gates = without->search(f.cones, Pose2d{});
   EXPECT_EQ(gates.outcome, SearchOutcome::end_of_gates) << gates.message;
-  EXPECT_FALSE(passes(gates, global_path(gates, f.pose), lane));
+  EXPECT_FALSE(passes(gates, global_path(gates.path, f.pose), lane));
 }
 
 TEST(DetectorView, EufsComp2021IsReportedWithAFloor) {

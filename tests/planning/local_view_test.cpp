@@ -132,8 +132,7 @@ Eval evaluate(const fsd::Track& t, const std::vector<Eigen::Vector2d>& center, b
       det.push_back(fp);
     }
     const SearchResult r = planner->search(det, Pose2d{});
-    std::vector<Eigen::Vector2d> path;
-    for (const auto& p : r.path) path.push_back(pose.transform(p.position));
+    const std::vector<Eigen::Vector2d> path = global_path(r.path, pose);
     ++e.poses;
     double length = 0;
     if (r.ok() && first_metres_in_lane(path, lane, 10.0, &length)) {
@@ -291,10 +290,8 @@ struct EufsView {
   }
   /// Do the first 10 m of a path planned in this view (vehicle frame) stay in the lane?
   bool starts_in_lane(std::span<const PathPoint> path) const {
-    std::vector<Eigen::Vector2d> global;
-    for (const auto& p : path) global.push_back(pose.transform(p.position));
     double length = 0;
-    return first_metres_in_lane(global, lane, 10.0, &length);
+    return first_metres_in_lane(global_path(path, pose), lane, 10.0, &length);
   }
 };
 

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <fstream>
 #include <random>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -247,6 +248,13 @@ inline std::vector<Eigen::Vector2d> midline(const Track& t) {
     out.push_back(0.5 * (l + a + u * (b - a)));
   }
   return out;
+}
+
+/// A path planned in the vehicle frame of `pose`, in the global frame.
+inline std::vector<Eigen::Vector2d> global_path(std::span<const PathPoint> path, const Pose2d& pose) {
+  std::vector<Eigen::Vector2d> global;
+  for (const PathPoint& p : path) global.push_back(pose.transform(p.position));
+  return global;
 }
 
 // The first `len` metres of a global-frame path (all of it when shorter: the view may
