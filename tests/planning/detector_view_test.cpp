@@ -1,7 +1,8 @@
 // Local views from the simulator's cone detector along the true trajectory of the
 // oracle driver (issue: range 20 m, 125 deg FOV, 10 % unknown colour, 5 % blue/yellow
 // swapped, 5 % misses, 1 false positive per frame): a frame passes when the first 10 m
-// of the planned path stay inside the lane.
+// of the planned path stay inside the lane. Scored twice: each frame alone, and the same
+// frames through a FastSLAM map built at the true pose (the car plans on its map).
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -9,12 +10,14 @@
 #include <vector>
 
 #include "fsd/io/track_io.hpp"
+#include "fsd/mission/stack_defaults.hpp"
 #include "fsd/planning/centerline.hpp"
 #include "fsd/sim/cone_detector_sim.hpp"
 #include "fsd/sim/oracle_driver.hpp"
 #include "fsd/sim/runner.hpp"
 #include "fsd/sim/scenario.hpp"
 #include "fsd/sim/track_generator.hpp"
+#include "fsd/slam/fast_slam.hpp"
 #include "test_tracks.hpp"
 
 #include "failure_figure.hpp"
@@ -62,6 +65,7 @@ std::vector<sim::TruthSample> oracle_lap(const Track& track) {
     t.t_s = row.t_s;
     t.pose = Pose2d{row.x_m, row.y_m, row.yaw_rad};
     t.velocity_mps = {row.vx_mps, row.vy_mps};
+    t.yaw_rate_radps = row.yaw_rate_radps;
     if (row.vx_mps > 1.0) out.push_back(t);  // moving: the car waits on the line first
   }
   return out;
@@ -72,10 +76,14 @@ struct Score {
   std::vector<int> failures;
   // Frames whose view holds no gate of the lane (lane_gate_in_view), and how many of them fail.
   int without_lane_gate = 0, failed_without_lane_gate = 0;
+  // Passing frames whose path is shorter than the 10 m scored, or follows one boundary.
+  int short_passes = 0, one_boundary_passes = 0;
 };
 
-/// One detector frame: the truth pose it was taken from and the cones (vehicle frame).
+/// One detector frame: when and from which truth pose it was taken, and the cones (vehicle
+/// frame).
 struct Frame {
+  double t_s = 0.0;
   Pose2d pose;
   std::vector<Coned> cones;
 };
@@ -89,16 +97,87 @@ std::vector<Frame> detector_frames(const Track& track, std::uint64_t seed) {
   std::vector<Frame> frames;
   for (const sim::TruthSample& t : lap) {
     if (!detector.poll(t, reading)) continue;
-    Frame f{t.pose, {}};
+    Frame f{t.t_s, t.pose, {}};
     for (const sim::DetectedCone& d : reading.cones) {
       Coned c;
       c.position = d.position_m;
+      c.covariance = d.covariance_m2;
       c.color = d.color;
       f.cones.push_back(c);
     }
     frames.push_back(std::move(f));
   }
   return frames;
+}
+
+/// The same frames with a memory, as the car's planner gets them (the stack plans on its
+/// map, not on single frames): each frame goes into the library's FastSLAM, mapping at the
+/// true pose (one particle moved exactly along the true trajectory, so this scores the map
+/// and not a localisation error), and the planner gets the mapped cones (seen at least
+/// twice: association, colour votes, low-quality deletion) inside `view`. Before the lap
+/// the car stands on the grid for 1 s (AS Ready lasts at least 5 s) with the detector
+/// running on its own seed, so the lap's frames are exactly those of the single-frame score.
+std::vector<Frame> mapped_frames(const Track& track, const std::vector<Frame>& frames, std::uint64_t seed,
+                                 const LocalViewOptions& view) {
+  if (frames.empty()) return {};
+  slam::FastSlamOptions o = mission::stack_slam_options();  // one noiseless particle:
+  o.particles = 1;
+  o.position_noise_m_per_sqrt_s = o.position_noise_per_speed_per_sqrt_s = 0.0;
+  o.yaw_noise_rad_per_sqrt_s = o.yaw_noise_per_yaw_rate_per_sqrt_s = 0.0;
+  o.exploration_fraction = 0.0;
+  slam::FastSlam slam(o);
+  slam.reserve_map(2048);
+  EXPECT_TRUE(slam.reset(frames.front().pose).ok());
+  std::vector<slam::ConeObservation> observations;
+  auto observe = [&](std::span<const Coned> cones) {
+    observations.clear();
+    for (const Coned& c : cones) observations.push_back({c.position, c.covariance, c.color});
+    EXPECT_EQ(slam.update(observations).status, StatusCode::ok) << track.name;
+  };
+  sim::ConeDetectorSim grid_detector(issue_detector(), track, seed + 1000);
+  sim::ConeDetection reading;
+  std::vector<Coned> cones;
+  for (int k = 0; k < 100; ++k) {  // 1 s at the first pose of the lap
+    sim::TruthSample standing;
+    standing.t_s = 0.01 * k;
+    standing.pose = frames.front().pose;
+    if (!grid_detector.poll(standing, reading)) continue;
+    cones.clear();
+    for (const sim::DetectedCone& d : reading.cones) cones.push_back(Coned{d.position_m, d.covariance_m2, d.color, {}});
+    observe(cones);
+  }
+  std::vector<Coned> map;
+  std::vector<Frame> out;
+  double max_err = 0.0;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (i > 0) {  // the true motion since the last frame (exact under predict's midpoint rule)
+      const Pose2d& a = frames[i - 1].pose;
+      const Pose2d& b = frames[i].pose;
+      const double dt = frames[i].t_s - frames[i - 1].t_s;
+      const double dyaw = angle_diff(b.yaw, a.yaw);
+      const Eigen::Vector2d d = Pose2d{a.x, a.y, a.yaw + 0.5 * dyaw}.inverse_transform(Eigen::Vector2d(b.x, b.y));
+      EXPECT_EQ(slam.predict(dt, d.x() / dt, d.y() / dt, dyaw / dt), StatusCode::ok);
+    }
+    observe(frames[i].cones);
+    slam.copy_best_map(map);
+    const Pose2d belief = slam.best_pose();
+    max_err = std::max(max_err, std::hypot(belief.x - frames[i].pose.x, belief.y - frames[i].pose.y));
+    Eigen::Matrix2d to_world;  // rotates the map's covariances into the vehicle frame
+    to_world << std::cos(belief.yaw), -std::sin(belief.yaw), std::sin(belief.yaw), std::cos(belief.yaw);
+    Frame f{frames[i].t_s, frames[i].pose, {}};
+    for (const Coned& c : map) {
+      const Eigen::Vector2d q = belief.inverse_transform(c.position);
+      if (view.sees(q)) f.cones.push_back(Coned{q, to_world.transpose() * c.covariance * to_world, c.color, c.belief});
+    }
+    out.push_back(std::move(f));
+  }
+  // The map is the track's cones (measured within 2 of the true count on every track).
+  std::size_t true_cones = 0;
+  for (const auto& cls : track.cones) true_cones += cls.size();
+  EXPECT_LE(std::abs(static_cast<double>(map.size()) - static_cast<double>(true_cones)), 0.02 * true_cones)
+      << track.name << ": " << map.size() << " mapped cones, " << true_cones << " true";
+  EXPECT_LT(max_err, 1e-6) << track.name;  // the mapping pose is the true pose
+  return out;
 }
 
 /// The true centerline of `track` in driving direction, points 2 m apart.
@@ -114,17 +193,21 @@ bool passes(const SearchResult& r, const std::vector<Eigen::Vector2d>& global, c
   return r.ok() && first_metres_in_lane(global, lane, 10.0, &length);
 }
 
-Score score_track(const Track& track, std::uint64_t seed) {
-  auto planner = GateTreePlanner::create();
+/// `variant` names the kind of frames in the output and the figures ("" for single frames).
+Score score_frames(const Track& track, const std::vector<Frame>& frames, std::string_view variant,
+                   const GateTreeOptions& options = {}) {
+  auto planner = GateTreePlanner::create(options);
   EXPECT_TRUE(planner);
   const Lane lane(track);
   const std::vector<Eigen::Vector2d> dense_center = dense_centerline(track);
   Score s;
-  for (const Frame& f : detector_frames(track, seed)) {
+  for (const Frame& f : frames) {
     const SearchResult r = planner->search(f.cones, Pose2d{});
     const std::vector<Eigen::Vector2d> path = global_path(r.path, f.pose);
     const bool ok = passes(r, path, lane);
     s.passed += ok;
+    s.short_passes += ok && r.length_m < 10.0;
+    s.one_boundary_passes += ok && r.outcome == SearchOutcome::one_boundary;
     const bool lane_gate =
         lane_gate_in_view(track, f.pose, LocalViewOptions{}, centerline_ahead(dense_center, f.pose, 10.0));
     s.without_lane_gate += !lane_gate;
@@ -132,14 +215,17 @@ Score score_track(const Track& track, std::uint64_t seed) {
       s.failed_without_lane_gate += !lane_gate;
       if (figure_wanted(s.frames, s.failures.size(), 3))
         draw_view_failure(track, f.pose, f.cones, path, centerline_ahead(dense_center, f.pose, 20.0),
-                          failure_title(r), s.frames);
+                          failure_title(r), s.frames, variant);
       s.failures.push_back(s.frames);
     }
     ++s.frames;
   }
-  std::printf("%-28s %4d/%4d frames pass (%6.2f %%)", track.name.c_str(), s.passed, s.frames,
+  std::printf("%-28s %-6s %4d/%4d frames pass (%6.2f %%)", track.name.c_str(),
+              variant.empty() ? "single" : std::string(variant).c_str(), s.passed, s.frames,
               100.0 * s.passed / std::max(1, s.frames));
   for (std::size_t k = 0; k < s.failures.size() && k < 10; ++k) std::printf(" %d", s.failures[k]);
+  std::printf("\n    of the passes %d follow one boundary, %d have a path shorter than 10 m", s.one_boundary_passes,
+              s.short_passes);
   if (!s.failures.empty())
     std::printf("\n    %d frames have no gate of the lane in view (lane_gate_in_view); %d of the %zu failures are "
                 "among them; the other frames pass %.2f %%",
@@ -150,25 +236,54 @@ Score score_track(const Track& track, std::uint64_t seed) {
   return s;
 }
 
+/// Each frame alone.
+Score score_track(const Track& track, std::uint64_t seed) {
+  return score_frames(track, detector_frames(track, seed), "");
+}
+/// The same frames through the map (mapped_frames): the mapped cones within the detector's
+/// range all around the car (as the stack's mapping lap plans, within its local_view_m).
+Score score_mapped(const Track& track, std::uint64_t seed) {
+  const LocalViewOptions all_round{20.0, 2.0 * pi_v<double>, false};
+  return score_frames(track, mapped_frames(track, detector_frames(track, seed), seed, all_round), "mapped");
+}
+/// The mapped cones inside the camera's own view only (20 m, 125 deg): what the map adds
+/// without the cones beside and behind the car.
+Score score_mapped_camera_view(const Track& track, std::uint64_t seed) {
+  return score_frames(track, mapped_frames(track, detector_frames(track, seed), seed, LocalViewOptions{}), "camera");
+}
+
 Track load(const std::string& rel) {
   auto t = io::read_track(data_dir() + "/tracks/" + rel);
   EXPECT_TRUE(t) << rel << ": " << (t ? std::string() : t.error().message());
   return t ? *t : Track{};
 }
 
-TEST(DetectorView, SimulatedDetectorOnPublicAndGeneratedTracks) {
-  int frames = 0, passed = 0;
-  auto add = [&](const Score& s) {
-    frames += s.frames;
-    passed += s.passed;
-  };
-  add(score_track(load("pacsim/FSG19.yaml"), 1));
-  add(score_track(load("track_database/fsds_competition_1_cones.csv"), 2));
+/// A track and the detector seed of its scored lap.
+struct ScoredTrack {
+  Track track;
+  std::uint64_t seed = 0;
+};
+/// FSG19, EPFL and the generated tracks 0-9 (the rules-conform layouts).
+std::vector<ScoredTrack> rules_conform_tracks() {
+  std::vector<ScoredTrack> out;
+  out.push_back({load("pacsim/FSG19.yaml"), 1});
+  out.push_back({load("track_database/fsds_competition_1_cones.csv"), 2});
   for (std::uint64_t seed = 0; seed < 10; ++seed) {
     auto t = sim::generate_track(seed);
-    ASSERT_TRUE(t) << (t ? std::string() : t.error().message());
+    EXPECT_TRUE(t) << (t ? std::string() : t.error().message());
+    if (!t) continue;
     t->name = "generated seed " + std::to_string(seed);
-    add(score_track(*t, 100 + seed));
+    out.push_back({std::move(*t), 100 + seed});
+  }
+  return out;
+}
+
+TEST(DetectorView, SimulatedDetectorOnPublicAndGeneratedTracks) {
+  int frames = 0, passed = 0;
+  for (const ScoredTrack& t : rules_conform_tracks()) {
+    const Score s = score_track(t.track, t.seed);
+    frames += s.frames;
+    passed += s.passed;
   }
   const double rate = static_cast<double>(passed) / frames;
   std::printf("total %d/%d frames pass (%.2f %%)\n", passed, frames, 100.0 * rate);
@@ -209,6 +324,34 @@ TEST(DetectorView, EufsComp2021IsReportedWithAFloor) {
   const int answerable = s.frames - s.without_lane_gate;
   const int answerable_passed = s.passed - (s.without_lane_gate - s.failed_without_lane_gate);
   EXPECT_GE(static_cast<double>(answerable_passed) / answerable, 0.98);
+}
+
+/// Every track with the frames through the map (the issue's 98 % per track): the planner
+/// sees the mapped cones within 20 m around the car.
+TEST(DetectorView, MappedFramesOnEveryTrack) {
+  std::vector<ScoredTrack> tracks = rules_conform_tracks();
+  tracks.push_back({load("eufs_sim/comp_2021.csv"), 3});
+  int frames = 0, passed = 0;
+  for (const ScoredTrack& t : tracks) {
+    const Score s = score_mapped(t.track, t.seed);
+    frames += s.frames;
+    passed += s.passed;
+    EXPECT_GE(static_cast<double>(s.passed) / s.frames, 0.98);  // measured 100 % on every track (comp_2021: seeds 20-29 too)
+  }
+  std::printf("mapped total %d/%d frames pass (%.2f %%)\n", passed, frames, 100.0 * passed / frames);
+  EXPECT_GE(static_cast<double>(passed) / frames, 0.995);  // measured 100 %
+}
+
+// The same with only the mapped cones inside the camera's 125 deg view: comp_2021's apex
+// frames fail again (the lane turns back beside the car, outside the view), far fewer than
+// single frames (the map has the cones a frame missed, its colours voted, no false
+// positives seen once).
+TEST(DetectorView, MappedFramesInTheCameraViewOnComp2021) {
+  const Score s = score_mapped_camera_view(load("eufs_sim/comp_2021.csv"), 3);
+  // Measured 98.69 % (677/686; detector seeds 20-29: 98.25-98.83 %).
+  EXPECT_GE(static_cast<double>(s.passed) / s.frames, 0.98);
+  // Its failures are apex frames without a gate of the lane in view: measured 8 of 9.
+  EXPECT_LE(s.failures.size() - static_cast<std::size_t>(s.failed_without_lane_gate), 1u);
 }
 
 }  // namespace

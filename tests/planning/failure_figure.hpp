@@ -45,7 +45,7 @@ inline std::string failure_title(const SearchResult& r) {
 inline void draw_view_failure(const Track& track, const Pose2d& pose, const std::vector<Coned>& cones,
                               const std::vector<Eigen::Vector2d>& path,
                               const std::vector<Eigen::Vector2d>& centre_ahead, std::string_view why,
-                              int frame) {
+                              int frame, std::string_view variant = {}) {
 #ifdef FSD_HAVE_CANVAS
   const char* dir = std::getenv("FSD_PLANNING_FIGURES");
   if (!dir) return;
@@ -83,15 +83,19 @@ inline void draw_view_failure(const Track& track, const Pose2d& pose, const std:
   // Tracks read from a file are named by their path: title them by the file's stem.
   const std::string name = std::filesystem::path(track.name).stem().string();
   canvas.title(name + ", frame " + std::to_string(frame) + ": " + std::string(why));
-  canvas.legend({{"true cones", app::colors::grey}, {"cones in view (reported colour)", app::colors::blue},
+  // The title has no room for the variant: the legend names the cones' source (a variant
+  // is a view of a map, DetectorView.MappedFrames*).
+  const std::string cones_label = variant.empty() ? "cones in view (reported colour)" : "mapped cones in view (voted colour)";
+  canvas.legend({{"true cones", app::colors::grey}, {cones_label, app::colors::blue},
                  {"true centerline", app::colors::green}, {"planned path", app::colors::red}});
   std::filesystem::create_directories(dir);
   std::string stem = name;
   for (char& ch : stem)
     if (ch == ' ' || ch == '/' || ch == '.') ch = '_';
+  if (!variant.empty()) stem += "-" + std::string(variant);
   canvas.save(std::filesystem::path(dir) / (stem + "-frame" + std::to_string(frame) + ".png"));
 #else
-  (void)track, (void)pose, (void)cones, (void)path, (void)centre_ahead, (void)why, (void)frame;
+  (void)track, (void)pose, (void)cones, (void)path, (void)centre_ahead, (void)why, (void)frame, (void)variant;
 #endif
 }
 
