@@ -88,6 +88,13 @@ struct Frame {
   std::vector<Coned> cones;
 };
 
+/// A detector reading's cones as the planner takes them (vehicle frame).
+std::vector<Coned> detected_cones(const sim::ConeDetection& reading) {
+  std::vector<Coned> cones;
+  for (const sim::DetectedCone& d : reading.cones) cones.push_back(Coned{d.position_m, d.covariance_m2, d.color, {}});
+  return cones;
+}
+
 /// The detector's frames along one oracle lap of `track`, with the detector seeded `seed`.
 std::vector<Frame> detector_frames(const Track& track, std::uint64_t seed) {
   const std::vector<sim::TruthSample> lap = oracle_lap(track);
@@ -97,15 +104,7 @@ std::vector<Frame> detector_frames(const Track& track, std::uint64_t seed) {
   std::vector<Frame> frames;
   for (const sim::TruthSample& t : lap) {
     if (!detector.poll(t, reading)) continue;
-    Frame f{t.t_s, t.pose, {}};
-    for (const sim::DetectedCone& d : reading.cones) {
-      Coned c;
-      c.position = d.position_m;
-      c.covariance = d.covariance_m2;
-      c.color = d.color;
-      f.cones.push_back(c);
-    }
-    frames.push_back(std::move(f));
+    frames.push_back(Frame{t.t_s, t.pose, detected_cones(reading)});
   }
   return frames;
 }
@@ -136,15 +135,12 @@ std::vector<Frame> mapped_frames(const Track& track, const std::vector<Frame>& f
   };
   sim::ConeDetectorSim grid_detector(issue_detector(), track, seed + 1000);
   sim::ConeDetection reading;
-  std::vector<Coned> cones;
   for (int k = 0; k < 100; ++k) {  // 1 s at the first pose of the lap
     sim::TruthSample standing;
     standing.t_s = 0.01 * k;
     standing.pose = frames.front().pose;
     if (!grid_detector.poll(standing, reading)) continue;
-    cones.clear();
-    for (const sim::DetectedCone& d : reading.cones) cones.push_back(Coned{d.position_m, d.covariance_m2, d.color, {}});
-    observe(cones);
+    observe(detected_cones(reading));
   }
   std::vector<Coned> map;
   std::vector<Frame> out;
