@@ -7,6 +7,13 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# ccache as the compiler launcher when the machine has it: a rebuild on the same machine
+# (CI after a local build, the asan preset after the release one) recompiles only what changed.
+find_program(FSD_CCACHE ccache)
+if(FSD_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${FSD_CCACHE}")
+endif()
+
 # Tests, benchmarks and apps are only on by default when fsd is the top-level
 # project, so a team that adds fsd with add_subdirectory() gets the libraries only.
 option(FSD_BUILD_TESTS "Build the unit tests" ${PROJECT_IS_TOP_LEVEL})
