@@ -1,9 +1,9 @@
 # Unit tests: one gtest binary per module, built from tests/<module>/*_test.cpp.
 # Shared test helpers (allocation counter, data paths) live in tests/support.
-add_library(fsd_test_support STATIC support/alloc_counter.cpp)
+add_library(fsd_test_support STATIC support/alloc_counter.cpp support/source_dir.cpp)
 target_include_directories(fsd_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_link_libraries(fsd_test_support PUBLIC fsd::core)
-target_compile_definitions(fsd_test_support PUBLIC FSD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(fsd_test_support PRIVATE FSD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 get_property(FSD_BUILT_MODULES GLOBAL PROPERTY FSD_BUILT_MODULES)
 foreach(m IN LISTS FSD_BUILT_MODULES)

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "source_dir.hpp"
 #include "car_camera.hpp"
 #include "car_loop.hpp"
 #include "fsd/perception/reference_cameras.hpp"
@@ -367,7 +368,7 @@ TEST(FsdCarRun, ImageDirectoryCamerasWriteTheTrueCones) {
     }
   }
   std::ofstream yaml(dir / "car.yaml");
-  yaml << "can:\n  log: can.log\n  dbc: " << FSD_SOURCE_DIR << "/data/can/fsd.dbc\n"
+  yaml << "can:\n  log: can.log\n  dbc: " << fsd::testing::source_dir() << "/data/can/fsd.dbc\n"
        << "  replay: {original_timing: false}\nmission: {kind: autocross}\ncameras:\n";
   for (int k = 0; k < 2; ++k) {
     const auto& K = camera(k).intrinsics;
@@ -415,7 +416,7 @@ TEST(FsdCarRun, ImageDirectoryCamerasWriteTheTrueCones) {
   // A device camera beside the replayed log is refused before anything is opened, naming
   // the camera (its steady-clock stamps are not the log's time; car_live_camera_test).
   std::ofstream dev(dir / "dev.yaml");
-  dev << "can:\n  log: can.log\n  dbc: " << FSD_SOURCE_DIR << "/data/can/fsd.dbc\ncameras:\n"
+  dev << "can:\n  log: can.log\n  dbc: " << fsd::testing::source_dir() << "/data/can/fsd.dbc\ncameras:\n"
       << "  - {name: front, source: {type: device, path: /dev/video0}}\n";
   dev.close();
   const std::string cmd2 = std::string(FSD_CAR_EXE) + " --run " + (dir / "dev.yaml").string() + " --out " +

@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "source_dir.hpp"
 #include "car_camera.hpp"
 #include "car_loop.hpp"
 #include "fsd/perception/reference_cameras.hpp"
@@ -186,7 +187,7 @@ TEST(FsdCarRunLive, AMissingDeviceIsTheDevicesErrorNotARefusal) {
   // capture thread) before the bus, so its own error is what a missing camera gives.
   const fs::path dir = fs::path(FSD_CAR_CAMERA_WORK) / "live_missing";
   fs::remove_all(dir);
-  const auto r = run_car(dir, std::string("can:\n  interface: can0\n  dbc: ") + FSD_SOURCE_DIR +
+  const auto r = run_car(dir, std::string("can:\n  interface: can0\n  dbc: ") + fsd::testing::source_dir() +
                                   "/data/can/fsd.dbc\ncameras:\n"
                                   "  - {name: front, source: {type: device, path: /dev/fsd-test-no-such-camera}}\n");
   EXPECT_EQ(r.exit_code, 2) << r.output;
@@ -204,7 +205,7 @@ TEST(FsdCarRunLive, ADeviceCameraBesideAReplayedBusIsRefusedForItsClock) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   std::ofstream(dir / "can.log") << "(10.000000) can0 0A2#0000000000000000\n";
-  const auto r = run_car(dir, std::string("can:\n  log: can.log\n  dbc: ") + FSD_SOURCE_DIR +
+  const auto r = run_car(dir, std::string("can:\n  log: can.log\n  dbc: ") + fsd::testing::source_dir() +
                                   "/data/can/fsd.dbc\ncameras:\n"
                                   "  - {name: left, source: {type: images, path: missing_dir}}\n"
                                   "  - {name: front, source: {type: device, path: /dev/fsd-test-no-such-camera}}\n");

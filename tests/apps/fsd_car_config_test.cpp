@@ -11,6 +11,7 @@
 #include <sstream>
 #include <utility>
 
+#include "source_dir.hpp"
 #include "config.hpp"
 #include "config_schema.hpp"
 
@@ -18,7 +19,7 @@ namespace fsd::car {
 namespace {
 namespace fs = std::filesystem;
 
-const fs::path kShipped = fs::path(FSD_SOURCE_DIR) / "config" / "fsd-car.yaml";
+const fs::path kShipped = fs::path(fsd::testing::source_dir()) / "config" / "fsd-car.yaml";
 
 std::map<std::string, std::string> values_of(FsdCarConfig& c) {
   std::map<std::string, std::string> out;
@@ -121,7 +122,7 @@ TEST(FsdCarConfig, ShippedFileLoadsAndEqualsTheDefaults) {
   EXPECT_DOUBLE_EQ(c.cameras[0].intrinsics.fx, 1371.0);
   EXPECT_EQ(c.cameras[0].source.type, vision::FrameSourceType::device);
   EXPECT_EQ(c.cameras[1].source.path, "/dev/video1");
-  EXPECT_EQ(fs::weakly_canonical(c.can.dbc), fs::weakly_canonical(fs::path(FSD_SOURCE_DIR) / "data/can/fsd.dbc"));
+  EXPECT_EQ(fs::weakly_canonical(c.can.dbc), fs::weakly_canonical(fs::path(fsd::testing::source_dir()) / "data/can/fsd.dbc"));
   EXPECT_TRUE(fs::exists(c.can.dbc));
   c.cameras.clear();
   c.can.dbc = defaults.can.dbc;

@@ -6,6 +6,7 @@
 #include <random>
 #include <sstream>
 
+#include "source_dir.hpp"
 #include "data_path.hpp"
 #include "fsd/can/codec.hpp"
 #include "fsd/can/dbc.hpp"
@@ -220,7 +221,7 @@ TEST(Dbc, ErrorsCarryLineAndColumn) {
 
 // tests/can/corpus/*.dbc: broken files; the first line says "// expect LINE:COLUMN text".
 TEST(Dbc, BrokenCorpusGivesTheExpectedPosition) {
-  const auto dir = std::filesystem::path(FSD_SOURCE_DIR) / "tests/can/corpus";
+  const auto dir = std::filesystem::path(fsd::testing::source_dir()) / "tests/can/corpus";
   int files = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     if (entry.path().extension() != ".dbc") continue;

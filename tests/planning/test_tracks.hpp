@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "source_dir.hpp"
 #include "fsd/core/track.hpp"
 #include "fsd/planning/gate_tree.hpp"
 
@@ -19,7 +20,7 @@ namespace fsd::planning::testing {
 
 inline std::string data_dir() {
   const char* d = std::getenv("FSD_DATA_DIR");
-  return d ? std::string(d) : std::string(FSD_SOURCE_DIR) + "/data";
+  return d ? std::string(d) : std::string(fsd::testing::source_dir()) + "/data";
 }
 
 inline std::vector<std::vector<std::string>> read_csv(const std::string& path) {

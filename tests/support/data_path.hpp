@@ -4,10 +4,12 @@
 #include <filesystem>
 #include <string>
 
+#include "source_dir.hpp"
+
 namespace fsd::testing {
 inline std::filesystem::path data_path(const std::string& relative) {
   const char* env = std::getenv("FSD_DATA_DIR");
-  const std::filesystem::path root = env ? env : FSD_SOURCE_DIR "/data";
+  const std::filesystem::path root = env ? std::filesystem::path(env) : std::filesystem::path(source_dir()) / "data";
   return root / relative;
 }
 }  // namespace fsd::testing

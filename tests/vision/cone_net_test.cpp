@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "source_dir.hpp"
 #include "fsd/perception/cone_projection.hpp"
 #include "fsd/vision/centernet_detector.hpp"
 #include "fsd/vision/opencv_views.hpp"
@@ -21,7 +22,7 @@
 namespace fsd::vision {
 namespace {
 
-const std::string kModels = std::string(FSD_SOURCE_DIR) + "/data/models/";
+const std::string kModels = std::string(fsd::testing::source_dir()) + "/data/models/";
 const std::string kModel = kModels + "cone_centernet.onnx";
 
 std::vector<char> read_bytes(const std::string& path) {
