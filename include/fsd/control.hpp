@@ -2,6 +2,7 @@
 // fsd::control: model predictive contouring control with blended vehicle models.
 #include "fsd/control/linearise.hpp"
 #include "fsd/control/lookahead_point.hpp"
+#include "fsd/control/mapping_lap_tracker.hpp"
 #include "fsd/control/mpc_options.hpp"
 #include "fsd/control/mpc_solution.hpp"
 #include "fsd/control/nlopt_solver.hpp"

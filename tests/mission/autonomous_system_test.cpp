@@ -33,15 +33,15 @@ TEST(AutonomousSystem, RejectsImpossibleOptionsWithTheReason) {
   ASSERT_FALSE(s);
   EXPECT_NE(s.error().message().find("mission spec invalid"), std::string::npos) << s.error().message();
   o = AutonomousSystemOptions{};
-  o.mapping_max_speed_mps = std::nan("");
+  o.mapping.max_speed_mps = std::nan("");
   s = AutonomousSystem::create(o);
   ASSERT_FALSE(s);
-  EXPECT_NE(s.error().message().find("speeds"), std::string::npos) << s.error().message();
+  EXPECT_NE(s.error().message().find("mapping.max_speed_mps must be finite and > 0"), std::string::npos) << s.error().message();
   o = AutonomousSystemOptions{};
-  o.gnss_lost_slam_noise_scale = 0.5;
+  o.degraded.gnss_lost_slam_noise_scale = 0.5;
   s = AutonomousSystem::create(o);
   ASSERT_FALSE(s);
-  EXPECT_NE(s.error().message().find("gnss_lost_slam_noise_scale must be finite and >= 1"), std::string::npos)
+  EXPECT_NE(s.error().message().find("degraded.gnss_lost_slam_noise_scale must be finite and >= 1"), std::string::npos)
       << s.error().message();
   // One bad option at a time: refused with a message naming it.
   const auto expect_refused = [](const std::function<void(AutonomousSystemOptions&)>& set, const std::string& why) {
@@ -52,34 +52,29 @@ TEST(AutonomousSystem, RejectsImpossibleOptionsWithTheReason) {
     EXPECT_NE(r.error().message().find(why), std::string::npos) << r.error().message();
   };
   for (double f : {-0.1, 1.5, std::nan("")})
-    expect_refused([f](AutonomousSystemOptions& b) { b.mapping_swept_path_fraction = f; },
-                   "mapping_swept_path_fraction must be in [0, 1]");
+    expect_refused([f](AutonomousSystemOptions& b) { b.mapping.swept_path_fraction = f; },
+                   "mapping.swept_path_fraction must be in [0, 1]");
   for (double k : {0.5, std::nan("")})
-    expect_refused([k](AutonomousSystemOptions& b) { b.racing_slam_noise_scale = k; },
-                   "racing_slam_noise_scale must be finite and >= 1");
+    expect_refused([k](AutonomousSystemOptions& b) { b.degraded.racing_slam_noise_scale = k; },
+                   "degraded.racing_slam_noise_scale must be finite and >= 1");
   for (double k : {0.5, std::numeric_limits<double>::infinity()})
-    expect_refused([k](AutonomousSystemOptions& b) { b.mapping_slam_noise_scale = k; },
-                   "mapping_slam_noise_scale must be finite and >= 1");
-  for (const auto& [decel, lag] : {std::pair{-1.0, 0.5}, std::pair{2.0, std::nan("")}}) {
-    o = AutonomousSystemOptions{};
-    o.mapping_curve_decel_mps2 = decel;
-    o.mapping_curve_lag_s = lag;
-    s = AutonomousSystem::create(o);
-    ASSERT_FALSE(s);
-    EXPECT_NE(s.error().message().find("mapping_curve_decel_mps2 and mapping_curve_lag_s"), std::string::npos)
-        << s.error().message();
-  }
+    expect_refused([k](AutonomousSystemOptions& b) { b.degraded.mapping_slam_noise_scale = k; },
+                   "degraded.mapping_slam_noise_scale must be finite and >= 1");
+  expect_refused([](AutonomousSystemOptions& b) { b.mapping.curve_decel_mps2 = -1.0; },
+                 "mapping.curve_decel_mps2 must be finite and >= 0");
+  expect_refused([](AutonomousSystemOptions& b) { b.mapping.curve_lag_s = std::nan(""); },
+                 "mapping.curve_lag_s must be finite and >= 0");
   o = AutonomousSystemOptions{};
-  o.stall_timeout_s = 0.0;
+  o.supervisor.stall_timeout_s = 0.0;
   s = AutonomousSystem::create(o);
   ASSERT_FALSE(s);
-  EXPECT_NE(s.error().message().find("must be finite and > 0"), std::string::npos) << s.error().message();
+  EXPECT_NE(s.error().message().find("supervisor.stall_timeout_s must be finite and > 0"), std::string::npos) << s.error().message();
   for (const double restart : {-1.0, std::nan("")}) {
     o = AutonomousSystemOptions{};
-    o.mpc_restart_after_s = restart;
+    o.racing.restart_after_s = restart;
     s = AutonomousSystem::create(o);
     ASSERT_FALSE(s);
-    EXPECT_NE(s.error().message().find("mpc_restart_after_s must be finite and >= 0"), std::string::npos)
+    EXPECT_NE(s.error().message().find("racing.restart_after_s must be finite and >= 0"), std::string::npos)
         << s.error().message();
   }
   o = AutonomousSystemOptions{};
@@ -117,7 +112,7 @@ TEST(AutonomousSystem, WithoutGnssTheSupervisorStopsAndTriggersTheEbs) {
     out = s->step(in);
   }
   EXPECT_EQ(out.fault, StackFault::estimator_invalid);
-  EXPECT_STREQ(out.reason, "the EKF is not initialised 1 s after the car may move");
+  EXPECT_STREQ(out.reason, "the EKF is not initialised estimator_timeout_s after the car may move");
   EXPECT_EQ(out.as.state, AsState::emergency);
   EXPECT_TRUE(out.as.trigger_ebs);
   EXPECT_LT(out.force_N, 0.0);
@@ -185,7 +180,7 @@ TEST(AutonomousSystem, ACarThatDoesNotMoveIsStoppedForNoProgress) {
   EXPECT_GT(max_force, 100.0);  // the stack did try to drive
   EXPECT_EQ(out.fault, StackFault::no_progress);
   EXPECT_STREQ(out.reason, "no progress: the car covered less than stall_distance_m in stall_timeout_s");
-  EXPECT_NEAR(t_fault - t_move, o.stall_timeout_s, 0.02);
+  EXPECT_NEAR(t_fault - t_move, o.supervisor.stall_timeout_s, 0.02);
   EXPECT_EQ(out.phase, StackPhase::stopped);
   EXPECT_EQ(out.as.state, AsState::emergency);
   EXPECT_TRUE(out.as.trigger_ebs);
@@ -285,7 +280,7 @@ TEST(AutonomousSystemClosedLoop, MappingLapMapsEachConeOnceWithTheGnssPose) {
   EXPECT_EQ(r.map.false_cones, 0u);
   if (testing::kSanitizerBuild) return;  // the contrast run: release suite only (time)
   const StackRun narrow = drive(*t, sim::Discipline::autocross, 1, 1,
-                                [](AutonomousSystemOptions& o) { o.mapping_slam_noise_scale = 1.0; });
+                                [](AutonomousSystemOptions& o) { o.degraded.mapping_slam_noise_scale = 1.0; });
   std::printf("  1x: map RMSE %.3f m, %zu duplicates\n", narrow.map.rmse_m, narrow.map.duplicates);
   EXPECT_GT(narrow.map.rmse_m, 2.0 * r.map.rmse_m);
   EXPECT_GT(narrow.map.duplicates, 20u);
@@ -305,16 +300,16 @@ TEST(AutonomousSystemClosedLoop, AStalledRacingMpcIsColdStartedAndDrivesOn) {
   auto t = io::read_track(fsd::testing::data_path("tracks/eufs_sim/comp_2021.csv").string());
   ASSERT_TRUE(t) << t.error().message();
   const auto as_found = [](AutonomousSystemOptions& o) {
-    o.mapping_swept_path_fraction = 0.0;
-    o.racing_slam_noise_scale = 1.0;
-    o.mapping_slam_noise_scale = 1.0;
-    o.mapping_path_decel_mps2 = 10.0;
+    o.mapping.swept_path_fraction = 0.0;
+    o.degraded.racing_slam_noise_scale = 1.0;
+    o.degraded.mapping_slam_noise_scale = 1.0;
+    o.mapping.path_decel_mps2 = 10.0;
     o.mpc.planned_steer_fraction = 1.0;
   };
   if (!testing::kSanitizerBuild) {  // the reference run (release suite only: time)
     const StackRun held = drive(*t, sim::Discipline::trackdrive, 2, 881, [&](AutonomousSystemOptions& o) {
       as_found(o);
-      o.mpc_restart_after_s = 0.0;
+      o.racing.restart_after_s = 0.0;
     });
     EXPECT_FALSE(held.run.finished);
     EXPECT_EQ(held.last.fault, StackFault::no_progress) << held.last.reason;

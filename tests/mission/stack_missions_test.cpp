@@ -205,8 +205,8 @@ TEST(StackMissions, InspectionSweepsSteeringSpinsAndFinishes) {
   o.mission = mission_spec(MissionKind::inspection);
   auto s = AutonomousSystem::create(o);
   ASSERT_TRUE(s) << s.error().message();
-  const double amp = o.inspection_steer_fraction * o.vehicle.max_steer_rad;
-  const double w = 2.0 * pi_v<double> / o.inspection_sweep_period_s;
+  const double amp = o.inspection.steer_fraction * o.vehicle.max_steer_rad;
+  const double w = 2.0 * pi_v<double> / o.inspection.sweep_period_s;
   const double t_move = 8.0;  // Go at 5 s (after the 5 s in Ready), may move 3 s later
   double steer_min = 0.0, steer_max = 0.0, t_finished = -1.0, max_sweep_error = 0.0;
   std::size_t allocations = 0, spinning_steps = 0;
@@ -238,7 +238,7 @@ TEST(StackMissions, InspectionSweepsSteeringSpinsAndFinishes) {
     const double ti = t - t_move;
     if (ti < o.mission.duration_s - 0.02) {
       EXPECT_EQ(out.phase, StackPhase::inspecting) << t;
-      EXPECT_DOUBLE_EQ(out.force_N, o.inspection_spin_force_N) << t;
+      EXPECT_DOUBLE_EQ(out.force_N, o.inspection.spin_force_N) << t;
       max_sweep_error = std::max(max_sweep_error, std::abs(out.steer_rad - amp * std::sin(w * ti)));
       steer_min = std::min(steer_min, out.steer_rad);
       steer_max = std::max(steer_max, out.steer_rad);
@@ -327,7 +327,7 @@ TEST(StackMissions, SensorFaultsFinishWithoutHittingCones) {
 TEST(StackMissions, ImpossibleMissionOptionsAreRefusedWithTheReason) {
   AutonomousSystemOptions o;
   o.mission = mission_spec(MissionKind::skidpad);
-  o.skidpad_path.laps_per_side = 3;
+  o.paths.skidpad.laps_per_side = 3;
   auto s = AutonomousSystem::create(o);
   ASSERT_FALSE(s);
   EXPECT_NE(s.error().message().find("laps_per_side"), std::string::npos) << s.error().message();
@@ -339,10 +339,10 @@ TEST(StackMissions, ImpossibleMissionOptionsAreRefusedWithTheReason) {
   EXPECT_NE(s.error().message().find("finish_distance_m"), std::string::npos) << s.error().message();
   o = AutonomousSystemOptions{};
   o.mission = mission_spec(MissionKind::inspection);
-  o.inspection_spin_force_N = -1.0;
+  o.inspection.spin_force_N = -1.0;
   s = AutonomousSystem::create(o);
   ASSERT_FALSE(s);
-  EXPECT_NE(s.error().message().find("inspection_spin_force_N"), std::string::npos) << s.error().message();
+  EXPECT_NE(s.error().message().find("inspection.spin_force_N"), std::string::npos) << s.error().message();
   o = AutonomousSystemOptions{};
   o.mission = mission_spec(MissionKind::trackdrive);
   o.mission.stop = StopRule::after_duration;
