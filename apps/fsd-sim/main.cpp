@@ -28,12 +28,14 @@ constexpr int kExitOk = 0, kExitDnf = 1, kExitBadInput = 2, kExitUsage = 64;
 
 const char* kUsage =
     "usage: fsd-sim [--mission acceleration|skidpad|autocross|trackdrive]\n"
-    "               [--track FILE|builtin:NAME|handbook|random]\n"
+    "               [--track FILE|builtin:NAME|handbook|random|generated:FAMILY:SEED]\n"
     "               [--laps N] [--seed N] [--driver stack|oracle|mpc] [--estimator on|off] [--slam on|off]\n"
     "               [--perception sim|camera [--camera-scale K]] [--out DIR] [--record DIR [--dbc FILE]] [--quiet]\n"
     "Defaults: trackdrive, 10 laps, builtin:FSG19, seed 1, stack driver, --out out.\n"
     "Acceleration and skidpad default to the handbook layouts ('handbook'); 'random'\n"
-    "generates a rules-compliant closed track from --seed.\n"
+    "generates a rules-compliant closed track from --seed; generated:FAMILY:SEED one layout of a\n"
+    "track family (classic, wide, sparse, hairpins, timing_ahead, stray_cones, shuffled, mixed;\n"
+    "docs/sim-tracks.md), independent of the sensor seed --seed.\n"
     "--driver oracle: pure pursuit on the true centerline (a reference). With it:\n"
     "  --estimator on (default): the vehicle EKF runs on the simulated sensors and the\n"
     "  oracle steers on its estimate; off: the oracle steers on the truth.\n"
@@ -188,6 +190,8 @@ int main(int argc, char** argv) {
   } else if (track_arg == "random") {
     track = fsd::sim::generate_track(static_cast<std::uint64_t>(seed));
     if (track) track->name = "random-" + std::to_string(seed);
+  } else if (track_arg.rfind("generated:", 0) == 0) {
+    track = fsd::sim::generated_track(track_arg);
   } else if (track_arg.rfind("builtin:", 0) == 0) {
     track = fsd::io::builtin_track(track_arg.substr(8));
   } else {

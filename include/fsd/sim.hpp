@@ -21,6 +21,8 @@
 #include "fsd/sim/skidpad_scoring.hpp"
 #include "fsd/sim/standard_layouts.hpp"
 #include "fsd/sim/track_centerline.hpp"
+#include "fsd/sim/track_families.hpp"
+#include "fsd/sim/track_features.hpp"
 #include "fsd/sim/track_generator.hpp"
 #include "fsd/sim/track_rules.hpp"
 #include "fsd/sim/truth.hpp"

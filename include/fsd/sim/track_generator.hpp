@@ -60,6 +60,7 @@ struct TrackGeneratorOptions {
   double turn_cone_spacing_m = 3.0;      ///< cone spacing along turns
   double min_cone_spacing_m = 1.0;       ///< closer cones on a boundary are merged
   double big_orange_offset_m = 0.65;     ///< big orange cones at +-this along the lane from the line
+  bool big_orange_cones = true;          ///< false: the line is given by its timing points only
   double timekeeping_overhang_m = 1.0;   ///< timekeeping line extends beyond each boundary
   double start_behind_line_m = 0.3;      ///< start pose this far before the timekeeping line
   double centerline_spacing_m = 1.0;     ///< sample spacing of the true centerline
@@ -141,143 +142,158 @@ inline bool sections_too_close(const std::vector<P2>& pts, double ds, double sep
   return false;
 }
 
-}  // namespace detail
+/// A drawn layout before it is laid out: the polygon of its corners (unscaled), the lane
+/// centre radius of each corner, the lane width and the target lap length.
+struct LayoutCandidate {
+  std::vector<P2> polygon;
+  std::vector<double> radius_m;
+  double width_m = 0.0;
+  double lap_length_m = 0.0;
+  bool scale_to_length = true;  ///< false: the polygon is already in metres
+};
 
-/// A random closed track that passes check_track_rules(track, options.rules),
-/// deterministic in `seed`. Errors: invalid_argument for invalid options,
-/// not_found when no candidate passed within options.max_attempts.
-inline Expected<Track> generate_track(std::uint64_t seed, const TrackGeneratorOptions& options = {},
-                                      TrackGeneratorStats* stats = nullptr) {
-  using namespace detail;
+/// Step 1: a random star-shaped polygon (n vertices at jittered angles around the origin
+/// with random radii; shallow corners removed), its width, lap length and corner radii.
+inline LayoutCandidate draw_star_layout(SplitMix64& rng, const TrackGeneratorOptions& o) {
+  constexpr double kPi = std::numbers::pi;
+  LayoutCandidate c;
+  const int n = rng.uniform_int(o.min_vertices, o.max_vertices);
+  std::vector<P2>& v = c.polygon;
+  for (int k = 0; k < n; ++k) {
+    const double step = 2.0 * kPi / n;
+    const double ang = step * (k + rng.uniform(-0.3, 0.3));
+    const double rad = rng.uniform(0.35, 1.0);
+    v.push_back({rad * std::cos(ang), rad * std::sin(ang)});
+  }
+  if (o.clockwise) std::reverse(v.begin(), v.end());
+  // Drop shallow corners (repeat: dropping one changes its neighbours).
+  for (bool changed = true; changed && v.size() >= 3;) {
+    changed = false;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const P2 a = v[(i + v.size() - 1) % v.size()], b = v[i], cc = v[(i + 1) % v.size()];
+      const double turn = std::atan2(cross(b - a, cc - b), dot(b - a, cc - b));
+      if (std::abs(turn) < o.min_vertex_turn_rad) {
+        v.erase(v.begin() + static_cast<std::ptrdiff_t>(i));
+        changed = true;
+        break;
+      }
+    }
+  }
+  c.width_m = rng.uniform(o.min_lane_width_m, o.max_lane_width_m);
+  c.lap_length_m = rng.uniform(o.min_lap_length_m, o.max_lap_length_m);
+  for (std::size_t i = 0; i < v.size(); ++i) c.radius_m.push_back(rng.uniform(o.min_turn_radius_m, o.max_turn_radius_m));
+  return c;
+}
+
+/// Step 2: the rounded polygon at its lap length (straights and constant-radius turns),
+/// starting in the middle of its longest straight; nullopt (and the reason in `st`) when
+/// the corners do not fit or a straight is too long or the start straight too short.
+inline std::optional<RoundedPath> lay_out(LayoutCandidate& c, const TrackGeneratorOptions& o, TrackGeneratorStats& st) {
+  auto reject = [&](const char* why) -> std::optional<RoundedPath> {
+    ++st.rejected_geometry;
+    st.last_rejection = why;
+    return std::nullopt;
+  };
+  std::vector<P2>& v = c.polygon;
+  if (v.size() < 3) return reject("fewer than 3 corners");
+  if (c.scale_to_length) {
+    // L(s) = s * perimeter - sum(2 t_i - r_i |phi_i|), radii fixed.
+    double perimeter = 0.0, correction = 0.0;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const P2 a = v[(i + v.size() - 1) % v.size()], b = v[i], cc = v[(i + 1) % v.size()];
+      perimeter += dist(b, cc);
+      const double phi = std::abs(std::atan2(cross(b - a, cc - b), dot(b - a, cc - b)));
+      correction += 2.0 * c.radius_m[i] * std::tan(0.5 * phi) - c.radius_m[i] * phi;
+    }
+    const double scale = (c.lap_length_m + correction) / perimeter;
+    if (!(scale > 0.0)) return reject("no positive scale reaches the lap length");
+    for (auto& p : v) p = scale * p;
+  }
+  auto rounded = make_rounded_polygon(v, c.radius_m);
+  if (!rounded) return reject("corner arcs do not fit on the edges");
+  std::size_t longest = 0;
+  bool straights_ok = true;
+  for (std::size_t i = 0; i < rounded->pieces.size(); i += 2) {
+    if (rounded->pieces[i].length_m > o.max_straight_m) straights_ok = false;
+    if (rounded->pieces[i].length_m > rounded->pieces[longest].length_m) longest = i;
+  }
+  if (!straights_ok) return reject("straight too long");
+  if (rounded->pieces[longest].length_m < o.min_start_straight_m) return reject("start straight too short");
+  RoundedPath path;
+  const PathPiece& ls = rounded->pieces[longest];
+  PathPiece second = ls, first = ls;
+  second.start = ls.point_at(0.5 * ls.length_m);
+  second.length_m = 0.5 * ls.length_m;
+  first.length_m = 0.5 * ls.length_m;
+  path.pieces.push_back(second);
+  for (std::size_t k = 1; k < rounded->pieces.size(); ++k)
+    path.pieces.push_back(rounded->pieces[(longest + k) % rounded->pieces.size()]);
+  path.pieces.push_back(first);
+  return path;
+}
+
+/// Step 3: separate parts of the track keep `section_clearance_m` between their boundaries.
+inline bool clear_of_itself(const RoundedPath& path, double width_m, const TrackGeneratorOptions& o,
+                            TrackGeneratorStats& st) {
+  const double total = path.length();
+  const double ds = 1.0;
+  std::vector<P2> samples;
+  for (double s = 0.0; s < total; s += ds) samples.push_back(path.point_at(s));
+  if (!sections_too_close(samples, ds, width_m + o.section_clearance_m)) return true;
+  ++st.rejected_clearance;
+  st.last_rejection = "two parts of the track are too close";
+  return false;
+}
+
+/// Steps 4 and 5: cones on both boundaries, big orange cones and the timekeeping line at
+/// the start of the path, the start pose behind it and the true centerline.
+inline Track place_track(const RoundedPath& path, double width_m, const TrackGeneratorOptions& o, std::uint64_t seed) {
+  Track track;
+  track.name = "generated-" + std::to_string(seed);
+  track.closed = true;
+  const double half = 0.5 * width_m;
+  std::vector<P2> big;
+  if (o.big_orange_cones)
+    for (double lat : {half, -half})
+      for (double off : {-o.big_orange_offset_m, o.big_orange_offset_m}) big.push_back(path.point_at(off, lat));
+  for (double lat : {half, -half}) {
+    const auto cones = place_cones(path, lat, o.straight_cone_spacing_m, o.turn_cone_spacing_m, o.min_cone_spacing_m, true);
+    for (const P2& p : cones) {
+      bool near_big = false;
+      for (const P2& b : big) near_big = near_big || dist(p, b) < 1.0;
+      if (!near_big) track.add(make_cone(p, lat > 0 ? ConeColor::blue : ConeColor::yellow));
+    }
+  }
+  for (const P2& b : big) track.add(make_cone(b, ConeColor::orange_big));
+  double h0 = 0.0;
+  const P2 left_end = path.point_at(0.0, half + o.timekeeping_overhang_m, &h0);
+  const P2 right_end = path.point_at(0.0, -half - o.timekeeping_overhang_m);
+  track.timekeeping.push_back({Eigen::Vector2d(right_end.x, right_end.y), Eigen::Vector2d(left_end.x, left_end.y)});
+  double hs = 0.0;
+  const P2 sp = path.point_at(-o.start_behind_line_m, 0.0, &hs);
+  track.start = Pose2d{sp.x, sp.y, wrap_angle(hs)};
+  track.centerline = sample_centerline(path, o.centerline_spacing_m, half, half, true);
+  return track;
+}
+
+/// The generator loop over any layout drawer: draw, lay out, check clearance, place the
+/// cones, check the rules; a failing candidate is discarded and the next one drawn from
+/// the same random stream (deterministic per seed).
+template <typename Draw>
+Expected<Track> generate_layout(std::uint64_t seed, const TrackGeneratorOptions& options, TrackGeneratorStats* stats,
+                                Draw&& draw) {
   std::string why;
-  if (!options.valid(&why))
-    return Status(StatusCode::invalid_argument, "TrackGeneratorOptions: " + why);
+  if (!options.valid(&why)) return Status(StatusCode::invalid_argument, "TrackGeneratorOptions: " + why);
   TrackGeneratorStats local;
   TrackGeneratorStats& st = stats ? *stats : local;
   st = {};
   SplitMix64 rng(seed ^ 0x5DEECE66DA3B9F1Full);
-  constexpr double kPi = std::numbers::pi;
-
   for (int attempt = 0; attempt < options.max_attempts; ++attempt) {
     ++st.attempts;
-    // 1. Star-shaped polygon.
-    const int n = rng.uniform_int(options.min_vertices, options.max_vertices);
-    std::vector<P2> v;
-    for (int k = 0; k < n; ++k) {
-      const double step = 2.0 * kPi / n;
-      const double ang = step * (k + rng.uniform(-0.3, 0.3));
-      const double rad = rng.uniform(0.35, 1.0);
-      v.push_back({rad * std::cos(ang), rad * std::sin(ang)});
-    }
-    if (options.clockwise) std::reverse(v.begin(), v.end());
-    // Drop shallow corners (repeat: dropping one changes its neighbours).
-    for (bool changed = true; changed && v.size() >= 3;) {
-      changed = false;
-      for (std::size_t i = 0; i < v.size(); ++i) {
-        const P2 a = v[(i + v.size() - 1) % v.size()], b = v[i], c = v[(i + 1) % v.size()];
-        const double turn = std::atan2(cross(b - a, c - b), dot(b - a, c - b));
-        if (std::abs(turn) < options.min_vertex_turn_rad) {
-          v.erase(v.begin() + static_cast<std::ptrdiff_t>(i));
-          changed = true;
-          break;
-        }
-      }
-    }
-    const double width = rng.uniform(options.min_lane_width_m, options.max_lane_width_m);
-    const double target = rng.uniform(options.min_lap_length_m, options.max_lap_length_m);
-    std::vector<double> radius;
-    for (std::size_t i = 0; i < v.size(); ++i)
-      radius.push_back(rng.uniform(options.min_turn_radius_m, options.max_turn_radius_m));
-    if (v.size() < 3) {
-      ++st.rejected_geometry;
-      st.last_rejection = "fewer than 3 corners";
-      continue;
-    }
-    // 2. Scale the unit polygon so the rounded path has the target length:
-    //    L(s) = s * perimeter - sum(2 t_i - r_i |phi_i|), radii fixed.
-    double perimeter = 0.0, correction = 0.0;
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      const P2 a = v[(i + v.size() - 1) % v.size()], b = v[i], c = v[(i + 1) % v.size()];
-      perimeter += dist(b, c);
-      const double phi = std::abs(std::atan2(cross(b - a, c - b), dot(b - a, c - b)));
-      correction += 2.0 * radius[i] * std::tan(0.5 * phi) - radius[i] * phi;
-    }
-    const double scale = (target + correction) / perimeter;
-    if (!(scale > 0.0)) {
-      ++st.rejected_geometry;
-      st.last_rejection = "no positive scale reaches the lap length";
-      continue;
-    }
-    for (auto& p : v) p = scale * p;
-    auto rounded = make_rounded_polygon(v, radius);
-    if (!rounded) {
-      ++st.rejected_geometry;
-      st.last_rejection = "corner arcs do not fit on the edges";
-      continue;
-    }
-    // Straight limits; the start goes in the middle of the longest straight.
-    std::size_t longest = 0;
-    bool straights_ok = true;
-    for (std::size_t i = 0; i < rounded->pieces.size(); i += 2) {
-      if (rounded->pieces[i].length_m > options.max_straight_m) straights_ok = false;
-      if (rounded->pieces[i].length_m > rounded->pieces[longest].length_m) longest = i;
-    }
-    if (!straights_ok || rounded->pieces[longest].length_m < options.min_start_straight_m) {
-      ++st.rejected_geometry;
-      st.last_rejection = straights_ok ? "start straight too short" : "straight too long";
-      continue;
-    }
-    RoundedPath path;
-    {
-      const PathPiece& ls = rounded->pieces[longest];
-      PathPiece second = ls, first = ls;
-      second.start = ls.point_at(0.5 * ls.length_m);
-      second.length_m = 0.5 * ls.length_m;
-      first.length_m = 0.5 * ls.length_m;
-      path.pieces.push_back(second);
-      for (std::size_t k = 1; k < rounded->pieces.size(); ++k)
-        path.pieces.push_back(rounded->pieces[(longest + k) % rounded->pieces.size()]);
-      path.pieces.push_back(first);
-    }
-    // 3. Clearance between separate parts of the track.
-    const double total = path.length();
-    const double ds = 1.0;
-    std::vector<P2> samples;
-    for (double s = 0.0; s < total; s += ds) samples.push_back(path.point_at(s));
-    if (sections_too_close(samples, ds, width + options.section_clearance_m)) {
-      ++st.rejected_clearance;
-      st.last_rejection = "two parts of the track are too close";
-      continue;
-    }
-    // 4./5. Cones, timekeeping, start, centerline.
-    Track track;
-    track.name = "generated-" + std::to_string(seed);
-    track.closed = true;
-    const double half = 0.5 * width;
-    std::vector<P2> big;
-    for (double lat : {half, -half})
-      for (double off : {-options.big_orange_offset_m, options.big_orange_offset_m})
-        big.push_back(path.point_at(off, lat));
-    for (double lat : {half, -half}) {
-      const auto cones = place_cones(path, lat, options.straight_cone_spacing_m,
-                                     options.turn_cone_spacing_m, options.min_cone_spacing_m, true);
-      for (const P2& p : cones) {
-        bool near_big = false;
-        for (const P2& b : big) near_big = near_big || dist(p, b) < 1.0;
-        if (!near_big) track.add(make_cone(p, lat > 0 ? ConeColor::blue : ConeColor::yellow));
-      }
-    }
-    for (const P2& b : big) track.add(make_cone(b, ConeColor::orange_big));
-    double h0 = 0.0;
-    const P2 left_end = path.point_at(0.0, half + options.timekeeping_overhang_m, &h0);
-    const P2 right_end = path.point_at(0.0, -half - options.timekeeping_overhang_m);
-    track.timekeeping.push_back({Eigen::Vector2d(right_end.x, right_end.y),
-                                 Eigen::Vector2d(left_end.x, left_end.y)});
-    double hs = 0.0;
-    const P2 sp = path.point_at(-options.start_behind_line_m, 0.0, &hs);
-    track.start = Pose2d{sp.x, sp.y, wrap_angle(hs)};
-    track.centerline = sample_centerline(path, options.centerline_spacing_m, half, half, true);
-    // 6. Rules.
+    LayoutCandidate c = draw(rng, options);
+    auto path = lay_out(c, options, st);
+    if (!path || !clear_of_itself(*path, c.width_m, options, st)) continue;
+    Track track = place_track(*path, c.width_m, options, seed);
     auto report = check_track_rules(track, options.rules);
     if (!report) return report.error();
     if (!report->ok()) {
@@ -287,10 +303,19 @@ inline Expected<Track> generate_track(std::uint64_t seed, const TrackGeneratorOp
     }
     return track;
   }
-  return Status(StatusCode::not_found,
-                "generate_track: no candidate met the track rules in " +
-                    std::to_string(options.max_attempts) + " attempts (last: " +
-                    st.last_rejection + ")");
+  return Status(StatusCode::not_found, "generate_track: no candidate met the track rules in " +
+                                           std::to_string(options.max_attempts) + " attempts (last: " +
+                                           st.last_rejection + ")");
+}
+
+}  // namespace detail
+
+/// A random closed track that passes check_track_rules(track, options.rules),
+/// deterministic in `seed`. Errors: invalid_argument for invalid options,
+/// not_found when no candidate passed within options.max_attempts.
+inline Expected<Track> generate_track(std::uint64_t seed, const TrackGeneratorOptions& options = {},
+                                      TrackGeneratorStats* stats = nullptr) {
+  return detail::generate_layout(seed, options, stats, detail::draw_star_layout);
 }
 
 }  // namespace fsd::sim
