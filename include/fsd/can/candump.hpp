@@ -38,7 +38,7 @@ struct LineError {
   const char* message = "";
 };
 
-/// Parses one line (without its line break; a trailing '\r' is ignored). Allocation-free.
+/// Parses one line (without its line break; a trailing `\r` is ignored). Allocation-free.
 bool parse_candump_line(std::string_view line, LogRecord* out, LineError* error) noexcept;
 
 /// Appends the log-file form of `r` (no line break). Without an interface, "can0" is written.
