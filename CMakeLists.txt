@@ -1,6 +1,13 @@
-cmake_minimum_required(VERSION 3.25)
+cmake_minimum_required(VERSION 3.22)
 project(fsd VERSION 0.1.0 LANGUAGES CXX
         DESCRIPTION "Formula Student Driverless autonomous stack")
+
+# An optimised build unless told otherwise: colcon and a plain `cmake -S . -B build` pass
+# no build type, and the algorithms are meant to run in real time.
+get_property(FSD_MULTI_CONFIG GLOBAL PROPERTY GENERATOR_IS_MULTI_CONFIG)
+if(PROJECT_IS_TOP_LEVEL AND NOT FSD_MULTI_CONFIG AND NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type (Debug, Release, RelWithDebInfo, MinSizeRel)" FORCE)
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

@@ -1,9 +1,12 @@
 # fsd_add_module(<name> [HEADER_ONLY] [SOURCES ...] [DEPS ...] [PRIVATE_DEPS ...]
 #                [FIND_DEPENDENCIES "<find_dependency args>;..."])
 #
-# Creates target fsd_<name> with alias fsd::<name> and export name <name>,
-# records it as a built component, and remembers which packages the installed
-# config must find for it.
+# Creates target fsd_<name> with alias fsd::<name> and export name <name>, installs it
+# in its own export set fsd_<name>Targets, records it as a built component, and
+# remembers what the installed config needs for it: the fsd modules among DEPS and
+# PRIVATE_DEPS, and the find_dependency() calls of FIND_DEPENDENCIES (one string per
+# call, arguments separated by spaces or "|"). A consumer that asks for some components
+# gets those modules, the modules they depend on, and only their packages.
 include_guard(GLOBAL)
 
 function(fsd_warnings target scope)
@@ -35,13 +38,23 @@ function(fsd_add_module name)
   endif()
   add_library(fsd::${name} ALIAS ${target})
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${name})
-  install(TARGETS ${target} EXPORT fsdTargets
+  install(TARGETS ${target} EXPORT fsd_${name}Targets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   set_property(GLOBAL APPEND PROPERTY FSD_BUILT_MODULES ${name})
-  foreach(dep IN LISTS ARG_FIND_DEPENDENCIES)
-    set_property(GLOBAL APPEND PROPERTY FSD_FIND_DEPENDENCIES "${dep}")
+  set(modules "")
+  foreach(dep IN LISTS ARG_DEPS ARG_PRIVATE_DEPS)
+    if(dep MATCHES "^fsd::(.+)$")
+      list(APPEND modules ${CMAKE_MATCH_1})
+    endif()
   endforeach()
+  set_property(GLOBAL PROPERTY FSD_MODULE_DEPS_${name} "${modules}")
+  set(finds "")
+  foreach(dep IN LISTS ARG_FIND_DEPENDENCIES)
+    string(REPLACE " " "|" dep "${dep}")
+    list(APPEND finds "${dep}")
+  endforeach()
+  set_property(GLOBAL PROPERTY FSD_MODULE_FINDS_${name} "${finds}")
 endfunction()
 
 # fsd_add_test_suite(<module> [PER_FILE] [LIBS ...]): gtest binary fsd_<module>_tests

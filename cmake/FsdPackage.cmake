@@ -1,16 +1,27 @@
 # Install rules and the fsdConfig.cmake package (also exported from the build tree).
+# Each module has its own export set (fsd_<m>Targets.cmake); fsdTargets.cmake holds the
+# umbrella fsd::fsd. fsdConfig.cmake loads only the requested components, the modules
+# they depend on and those modules' packages (FSD_COMPONENT_TABLE below).
 include_guard(GLOBAL)
 
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/fsd DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 set(FSD_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/fsd)
 get_property(FSD_BUILT_MODULES GLOBAL PROPERTY FSD_BUILT_MODULES)
-get_property(FSD_FIND_DEPENDENCIES GLOBAL PROPERTY FSD_FIND_DEPENDENCIES)
-list(REMOVE_DUPLICATES FSD_FIND_DEPENDENCIES)
-set(FSD_FIND_DEPENDENCY_CALLS "")
-foreach(dep IN LISTS FSD_FIND_DEPENDENCIES)
-  string(REPLACE "|" " " dep "${dep}")
-  string(APPEND FSD_FIND_DEPENDENCY_CALLS "find_dependency(${dep})\n")
+
+set(FSD_COMPONENT_TABLE "")
+foreach(m IN LISTS FSD_BUILT_MODULES)
+  get_property(deps GLOBAL PROPERTY FSD_MODULE_DEPS_${m})
+  get_property(finds GLOBAL PROPERTY FSD_MODULE_FINDS_${m})
+  foreach(dep IN LISTS deps)
+    if(NOT dep IN_LIST FSD_BUILT_MODULES)
+      message(FATAL_ERROR "fsd module '${m}' depends on fsd::${dep}, which is not built")
+    endif()
+  endforeach()
+  string(APPEND FSD_COMPONENT_TABLE
+         "set(_fsd_modules_of_${m} \"${deps}\")\nset(_fsd_packages_of_${m} \"${finds}\")\n")
+  install(EXPORT fsd_${m}Targets NAMESPACE fsd:: DESTINATION ${FSD_INSTALL_CMAKEDIR})
+  export(EXPORT fsd_${m}Targets NAMESPACE fsd:: FILE ${PROJECT_BINARY_DIR}/fsd_${m}Targets.cmake)
 endforeach()
 
 install(EXPORT fsdTargets NAMESPACE fsd:: DESTINATION ${FSD_INSTALL_CMAKEDIR})
