@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs fsd's build dependencies from Debian/Ubuntu packages. Idempotent:
 # packages already present are skipped, and apt is not touched if nothing is missing.
+#   scripts/install-deps.sh [GROUP...]   GROUP: colcon (colcon with its CMake and ROS
+#                                         package support), doxygen
+# CI installs the groups its stages need.
 set -euo pipefail
 
 PACKAGES=(
@@ -8,6 +11,16 @@ PACKAGES=(
   libeigen3-dev libceres-dev libnlopt-cxx-dev libopencv-dev
   libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev ccache
 )
+for group in "$@"; do
+  case "$group" in
+    colcon) PACKAGES+=(colcon python3-colcon-cmake python3-colcon-ros python3-colcon-recursive-crawl
+                       python3-colcon-bash python3-colcon-parallel-executor python3-colcon-library-path
+                       python3-colcon-package-selection python3-colcon-package-information
+                       python3-colcon-output python3-colcon-defaults) ;;
+    doxygen) PACKAGES+=(doxygen) ;;
+    *) echo "install-deps: unknown group '$group' (known: colcon, doxygen)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${PACKAGES[@]}"; do
