@@ -37,7 +37,7 @@ done
 colcon build --event-handlers console_cohesion+ --parallel-workers 1 \
   --cmake-args -G Ninja -DCMAKE_BUILD_TYPE=Release \
                -DFSD_BUILD_TESTS=OFF -DFSD_BUILD_BENCHMARKS=OFF -DFSD_BUILD_APPS=OFF "${extra_args[@]}" \
-  -- 2>&1 | tail -n 40
+  2>&1 | tail -n 40
 [ -f "$WS/install/fsd/lib/cmake/fsd/fsdConfig.cmake" ] || { echo "colcon: FAIL - fsd not installed" >&2; exit 1; }
 [ -x "$WS/install/fsd_colcon_consumer/bin/fsd_colcon_consumer" ] || { echo "colcon: FAIL - consumer not built" >&2; exit 1; }
 
