@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
       continue;
     }
     if (const fsd::Status s = can::decode_message(*m, f, &values); !s.ok()) {
-      std::printf("%s:%zu: %s: %s\n", log_path.c_str(), log.record_lines[i], m->name.c_str(), s.message().c_str());
+      std::printf("%s:%zu: %s: %s\n", log_path.c_str(), log.record_lines[i], m->name.c_str(), s.to_string().c_str());
       ++failed;
       continue;
     }
