@@ -314,6 +314,8 @@ std::string summary_json(const sim::Scenario& sc, const sim::RunResult& r, const
   }
   if (sc.discipline == sim::Discipline::acceleration || sc.discipline == sim::Discipline::skidpad)
     o.add("stopped_in_exit_lane", r.stopped_in_exit_lane);
+  if (sc.discipline == sim::Discipline::trackdrive || sc.discipline == sim::Discipline::autocross)
+    o.add("stop_past_line_m", r.stop_past_line_m);
   return o.str() + "\n";
 }
 
@@ -365,6 +367,8 @@ std::string results_table(const sim::RunResult& r, const RunInfo& info) {
                                : "skidpad: " + r.skidpad.error + "\n";
   if (r.discipline == sim::Discipline::acceleration || r.discipline == sim::Discipline::skidpad)
     t += std::string("stopped inside the exit lane: ") + (r.stopped_in_exit_lane ? "yes" : "no") + "\n";
+  if (r.discipline == sim::Discipline::trackdrive || r.discipline == sim::Discipline::autocross)
+    t += fmt("stopped %.1f m past the line\n", r.stop_past_line_m);
   return t;
 }
 

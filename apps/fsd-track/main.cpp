@@ -12,6 +12,7 @@
 #include "canvas.hpp"
 #include "fsd/io/track_io.hpp"
 #include "fsd/planning/centerline.hpp"
+#include "fsd/sim/track_families.hpp"
 #include "fsd/sim/track_generator.hpp"
 #include "fsd/sim/track_rules.hpp"
 #include "json_writer.hpp"
@@ -30,6 +31,7 @@ const char* kUsage =
     "       fsd-track plot [FILE] -o OUT.png\n"
     "       fsd-track check [FILE]            FS track rules (exit 3 when violated)\n"
     "       fsd-track generate SEED OUT       random rules-compliant closed track\n"
+    "       fsd-track generate generated:FAMILY:SEED OUT   one layout of a track family (docs/sim-tracks.md)\n"
     "       fsd-track centerline [FILE] [--json] [-o OUT.png]   gate-tree centerline search\n"
     "       fsd-track plan-local [FILE] --poses POSES.csv [--range-m 20] [--fov-deg 125]\n"
     "                 [--colour-blind] [--json]   plan on the cones seen from each pose\n"
@@ -326,16 +328,18 @@ int main(int argc, char** argv) {
   if (a.positional.size() > max_pos) return usage("too many arguments");
   if (a.command == "convert" && a.positional.size() != 2) return usage("convert needs IN and OUT");
   if (a.command == "generate") {
-    if (a.positional.size() != 2) return usage("generate needs SEED and OUT");
+    if (a.positional.size() != 2) return usage("generate needs SEED (or generated:FAMILY:SEED) and OUT");
+    const bool family = a.positional[0].rfind("generated:", 0) == 0;
     char* end = nullptr;
-    const unsigned long long seed = std::strtoull(a.positional[0].c_str(), &end, 10);
-    if (a.positional[0].empty() || *end != '\0') return usage("SEED must be a non-negative integer");
-    auto t = fsd::sim::generate_track(seed);
+    const unsigned long long seed = family ? 0 : std::strtoull(a.positional[0].c_str(), &end, 10);
+    if (!family && (a.positional[0].empty() || *end != '\0'))
+      return usage("SEED must be a non-negative integer or generated:FAMILY:SEED");
+    auto t = family ? fsd::sim::generated_track(a.positional[0]) : fsd::sim::generate_track(seed);
     if (!t) {
       std::cerr << "fsd-track: " << t.error().message() << "\n";
       return kExitFailure;
     }
-    t->name = "generated-" + a.positional[0];
+    if (!family) t->name = "generated-" + a.positional[0];
     const fsd::Status s = fsd::io::write_track(*t, a.positional[1]);
     if (!s.ok()) {
       std::cerr << "fsd-track: " << s.message() << "\n";

@@ -136,7 +136,7 @@ void AutonomousSystem::start(const estimation::VehicleEstimate& e, double t) noe
   t_start_ = t;
   start_pose_ = e.pose();
   supervisor_.restart_progress({start_pose_.x, start_pose_.y}, t);  // the no-progress clock starts with the mission
-  lap_counter_.start(start_pose_, {start_pose_.x, start_pose_.y});
+  lap_counter_.start(fallback_finish_line(start_pose_, o_.laps.finish_line), {start_pose_.x, start_pose_.y});
   phase_ = StackPhase::mapping;
   say("mapping lap");
   last_path_t_ = t;
@@ -300,19 +300,7 @@ void AutonomousSystem::drive(const StackInput& in, const estimation::VehicleEsti
   switch (phase_) {
     case StackPhase::mapping: drive_mapping(in.t_s, e, steer, force); break;
     case StackPhase::racing: drive_racing(in, e, steer, force); break;
-    case StackPhase::stopping:
-      // End of the mission: the MPC brakes itself under a speed limit just below the
-      // measured speed. A fault, or the mapping lap: steer as before (the failed MPC's
-      // last command, or the tracker) and brake at the supervisor's deceleration.
-      if (racing_.active() && supervisor_.fault() == StackFault::none) {
-        drive_racing(in, e, steer, force);
-        if (e.vx_mps() < o_.brake_below_mps) brake(e, force);
-      } else {
-        if (racing_.active()) steer = racing_.steer_rad();
-        else drive_mapping(in.t_s, e, steer, force);
-        brake(e, force);
-      }
-      break;
+    case StackPhase::stopping: drive_stopping(in, e, steer, force); break;
     case StackPhase::stopped: brake(e, force); break;
     case StackPhase::inspecting: {
       const InspectionCommand c = inspection_command(o_.inspection, vehicle(), in.t_s - t_start_);
@@ -324,10 +312,39 @@ void AutonomousSystem::drive(const StackInput& in, const estimation::VehicleEsti
   }
 }
 
+/// End of the mission: the MPC brakes itself under a speed limit just below the measured
+/// speed; after the last lap not before the car is stop_past_line_m past the line. A
+/// fault, or the mapping lap: steer as before (the failed MPC's last command, or the
+/// tracker) and brake at the supervisor's deceleration.
+void AutonomousSystem::drive_stopping(const StackInput& in, const estimation::VehicleEstimate& e, double& steer,
+                                      double& force) noexcept {
+  const bool faulted = supervisor_.fault() != StackFault::none;
+  const bool short_of_stop = !faulted && o_.mission.path == PathSource::gate_tree &&
+                             lap_counter_.distance_since_lap_m() < o_.laps.stop_past_line_m;
+  if (racing_.active() && !faulted) {
+    drive_racing(in, e, steer, force, short_of_stop ? o_.laps.stop_creep_mps : 0.0);
+    if (e.vx_mps() < o_.brake_below_mps && !short_of_stop) brake(e, force);
+    return;
+  }
+  if (racing_.active()) steer = racing_.steer_rad();
+  else drive_mapping(in.t_s, e, steer, force, short_of_stop ? o_.laps.stop_creep_mps : DegradedSensors::kNoLimit);
+  if (!short_of_stop) brake(e, force);
+}
+
+/// The timekeeping line from the big orange cones around the start, while the car is in
+/// its first min_lap_distance_m (it has not come back to the line yet).
+void AutonomousSystem::locate_finish_line() noexcept {
+  if (o_.mission.path != PathSource::gate_tree || lap_counter_.laps() > 0 ||
+      lap_counter_.distance_since_lap_m() >= o_.laps.min_lap_distance_m)
+    return;
+  if (const auto line = finish_line_from_cones(map_, start_pose_, o_.laps.finish_line)) lap_counter_.set_line(*line);
+}
+
 /// Mapping lap: the gate tree on the mapped cones around the car.
 void AutonomousSystem::plan_local(double t) noexcept {
   const Clock::time_point t0 = Clock::now();
   slam_->copy_best_map(map_);
+  locate_finish_line();
   local_.clear();
   const Eigen::Vector2d p(pose_.x, pose_.y);
   for (const auto& c : map_)
@@ -344,8 +361,8 @@ void AutonomousSystem::plan_local(double t) noexcept {
   timings_.planning.record(seconds_since(t0), !found);
 }
 
-void AutonomousSystem::drive_mapping(double t, const estimation::VehicleEstimate& e, double& steer,
-                                            double& force) noexcept {
+void AutonomousSystem::drive_mapping(double t, const estimation::VehicleEstimate& e, double& steer, double& force,
+                                     double speed_limit_mps) noexcept {
   if (t >= next_plan_t_) {
     plan_local(t);
     next_plan_t_ = t + o_.planning_period_s;
@@ -355,7 +372,8 @@ void AutonomousSystem::drive_mapping(double t, const estimation::VehicleEstimate
     return;  // the caller brakes (phase stopping)
   }
   const Clock::time_point t0 = Clock::now();
-  const control::MappingLapTracker::Command c = tracker_.command(pose_, e.vx_mps(), degraded_.speed_limit_mps());
+  const control::MappingLapTracker::Command c =
+      tracker_.command(pose_, e.vx_mps(), std::min(speed_limit_mps, degraded_.speed_limit_mps()));
   timings_.control.record(seconds_since(t0));
   steer = c.steer_rad;
   force = c.force_N;
@@ -366,7 +384,7 @@ void AutonomousSystem::drive_mapping(double t, const estimation::VehicleEstimate
 
 /// Racing (and path missions): the MPC on its spline, with the SLAM pose.
 void AutonomousSystem::drive_racing(const StackInput& in, const estimation::VehicleEstimate& e, double& steer,
-                                           double& force) noexcept {
+                                    double& force, double stop_floor_mps) noexcept {
   RacingMpc::Inputs x;
   x.t_s = in.t_s;
   x.pose = pose_;
@@ -374,6 +392,7 @@ void AutonomousSystem::drive_racing(const StackInput& in, const estimation::Vehi
   x.steer_rad = in.steer_rad;
   x.speed_limit_mps = degraded_.speed_limit_mps();
   x.stopping = phase_ == StackPhase::stopping;
+  x.stop_floor_mps = stop_floor_mps;
   x.racing = phase_ == StackPhase::racing;
   x.progress_time_s = supervisor_.progress_time_s();
   const RacingMpc::Tick tick = racing_.step(x);

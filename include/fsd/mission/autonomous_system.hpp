@@ -92,8 +92,12 @@ class AutonomousSystem {
   void closed_loop_points(std::span<const planning::PathPoint> path, std::vector<Eigen::Vector2d>& out) const;
   void drive(const StackInput& in, const estimation::VehicleEstimate& e, double& steer, double& force) noexcept;
   void plan_local(double t) noexcept;
-  void drive_mapping(double t, const estimation::VehicleEstimate& e, double& steer, double& force) noexcept;
-  void drive_racing(const StackInput& in, const estimation::VehicleEstimate& e, double& steer, double& force) noexcept;
+  void drive_stopping(const StackInput& in, const estimation::VehicleEstimate& e, double& steer, double& force) noexcept;
+  void locate_finish_line() noexcept;
+  void drive_mapping(double t, const estimation::VehicleEstimate& e, double& steer, double& force,
+                     double speed_limit_mps = DegradedSensors::kNoLimit) noexcept;
+  void drive_racing(const StackInput& in, const estimation::VehicleEstimate& e, double& steer, double& force,
+                    double stop_floor_mps = 0.0) noexcept;
   void brake(const estimation::VehicleEstimate& e, double& force) noexcept;
   void fault(StackFault f, const char* why) noexcept;
   void say(const char* reason) noexcept {

@@ -65,6 +65,8 @@ struct AutonomousSystemOptions {
         .nested(degraded)
         .nested(racing)
         .nested(laps)
+        .require(laps.stop_past_line_m >= vehicle.wheelbase_m() + vehicle.front_overhang_m + vehicle.rear_overhang_m,
+                 "laps.stop_past_line_m must be at least the car's length")
         .satisfies([&](std::string* w) { return paths.valid(mission, w); })
         .satisfies([&](std::string* w) { return inspection.valid(vehicle, w); })
         .positive("planning_period_s", planning_period_s)

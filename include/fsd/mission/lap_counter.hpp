@@ -21,6 +21,7 @@ struct LapCounterOptions {
   /// After the last lap the car stops at least this far past the line (rules: it must cross
   /// it; at least the car's length) [m].
   double stop_past_line_m = 4.0;
+  double stop_creep_mps = 2.0;  ///< until then the car keeps at least this speed [m/s]
   FinishLineOptions finish_line{};
 
   bool valid(std::string* why) const {
@@ -28,6 +29,7 @@ struct LapCounterOptions {
         .positive("line_half_length_m", line_half_length_m)
         .positive("min_lap_distance_m", min_lap_distance_m)
         .non_negative("stop_past_line_m", stop_past_line_m)
+        .positive("stop_creep_mps", stop_creep_mps)
         .nested(finish_line)
         .ok();
   }

@@ -43,6 +43,7 @@ class RacingMpc {
     double steer_rad = 0.0;              ///< measured steering angle
     double speed_limit_mps = 1e9;        ///< degraded-sensor limit
     bool stopping = false;               ///< the mission is over: brake to a standstill
+    double stop_floor_mps = 0.0;         ///< while stopping, the speed limit stays at least this
     bool racing = false;                 ///< racing (not stopping): a cold start is allowed
     double progress_time_s = 0.0;        ///< when the car last made progress
   };
@@ -73,7 +74,8 @@ class RacingMpc {
     const estimation::VehicleEstimate& e = *in.estimate;
     control::MpcMeasurement m;
     m.state << in.pose.x, in.pose.y, in.pose.yaw, std::max(e.vx_mps(), 0.0), e.vy_mps(), e.yaw_rate_radps();
-    if (in.stopping) (void)solver_->set_speed_limit(std::max(0.0, e.vx_mps() - o_.stop_speed_margin_mps));
+    if (in.stopping)
+      (void)solver_->set_speed_limit(std::max(in.stop_floor_mps, std::max(0.0, e.vx_mps() - o_.stop_speed_margin_mps)));
     else if (in.speed_limit_mps != limit_) {
       limit_ = in.speed_limit_mps;
       (void)solver_->set_speed_limit(std::min(limit_, max_speed_mps_));

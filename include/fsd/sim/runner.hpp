@@ -96,6 +96,9 @@ struct RunResult {
   double penalised_time_s = 0.0;
   SkidpadResult skidpad;            ///< skidpad only
   bool stopped_in_exit_lane = false;  ///< acceleration and skidpad
+  /// Lap events: where the car came to rest, along the lane from the timekeeping line
+  /// (negative: before it; rules: after the last lap it crosses the line, then stops).
+  double stop_past_line_m = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::size_t> hit_cones;  ///< indices into world_cones(track)
   std::vector<LogRow> log;
 };
@@ -307,6 +310,10 @@ RunResult run(const Scenario& sc, D& driver, const RunOptions& opt,
     }
   } else {
     for (const auto& l : res.laps) res.time_s += l.time_s;
+  }
+  if (lap_event) {
+    const double d = path.normalise(path.project(car.truth().pose.translation(), s_hint).s_m - sc.timing.front().s_m);
+    res.stop_past_line_m = d > 0.5 * path.length_m() ? d - path.length_m() : d;
   }
   if (sc.discipline == Discipline::acceleration || sc.discipline == Discipline::skidpad) {
     // Stopped inside the exit lane: at rest, within the lane, before the path ends.

@@ -11,6 +11,7 @@
 #include "fsd/sim/discipline.hpp"
 #include "fsd/sim/qss_profile.hpp"
 #include "fsd/sim/reference_path.hpp"
+#include "fsd/sim/timing_cones.hpp"
 #include "fsd/sim/track_centerline.hpp"
 
 namespace fsd::sim {
@@ -46,9 +47,15 @@ inline TimingLine orient(const ReferencePath& path, const TimekeepingLine& l) {
 }
 }  // namespace detail
 
+struct ScenarioOptions {
+  /// Lap events: big orange cones at timekeeping lines that have none (timing_cones.hpp).
+  bool mark_timing_lines = true;
+};
+
 /// Prepares `track` for `discipline`. Fails with a message when the track
 /// cannot host it (an open track for trackdrive, no way to find a centerline...).
-inline Expected<Scenario> make_scenario(Track track, Discipline discipline, const VehicleParams& vehicle) {
+inline Expected<Scenario> make_scenario(Track track, Discipline discipline, const VehicleParams& vehicle,
+                                        const ScenarioOptions& options = {}) {
   std::string why;
   if (!vehicle.valid(&why)) return Status(StatusCode::invalid_argument, "vehicle parameters: " + why);
   const bool lap_event = discipline == Discipline::trackdrive || discipline == Discipline::autocross;
@@ -95,6 +102,7 @@ inline Expected<Scenario> make_scenario(Track track, Discipline discipline, cons
     }
     sc.timing.push_back(detail::timing_line_at(*sc.path, s, 4.0));
   }
+  if (lap_event && options.mark_timing_lines) mark_timing_lines(track, *sc.path);
   sc.track = std::move(track);
   return sc;
 }
