@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fsd/core/cone.hpp"
+#include "fsd/core/kd_tree.hpp"
 #include "fsd/core/pose2.hpp"
 
 namespace fsd {
@@ -46,8 +47,9 @@ inline double polyline_length(const std::vector<Eigen::Vector2d>& pts, bool clos
 
 struct Track {
   std::string name;
-  /// Cones indexed by ConeColor. Order within a class is the file's order: for
-  /// blue (left) and yellow (right) it is the boundary order along the lap.
+  /// Cones indexed by ConeColor. Order within a class is the file's order,
+  /// usually the boundary order along the lap; fsd/core/boundary_order.hpp puts
+  /// lists that are not in driving order into it.
   std::array<std::vector<Coned>, kConeColorCount> cones{};
   /// Virtual boundary points (PacSim "invisible"): shape the lane, are not cones.
   std::vector<Eigen::Vector2d> virtual_boundary;
@@ -77,18 +79,20 @@ struct Track {
   double right_length_m() const { return polyline_length(positions(ConeColor::yellow), closed); }
 
   /// Lane width range: for every blue cone the distance to the nearest yellow
-  /// cone and vice versa; {min, max} over all of them. {0, 0} without both sides.
+  /// cone and vice versa; {min, max} over all of them. {0, 0} without both
+  /// sides. O(n log n) (k-d tree).
   std::pair<double, double> lane_width_range_m() const {
-    const auto& blue = of(ConeColor::blue);
-    const auto& yellow = of(ConeColor::yellow);
+    const auto blue = positions(ConeColor::blue);
+    const auto yellow = positions(ConeColor::yellow);
     if (blue.empty() || yellow.empty()) return {0.0, 0.0};
     double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
-    auto scan = [&](const std::vector<Coned>& from, const std::vector<Coned>& to) {
+    auto scan = [&](const std::vector<Eigen::Vector2d>& from, const std::vector<Eigen::Vector2d>& to) {
+      const KdTree2d tree(to);
       for (const auto& a : from) {
-        double nearest = std::numeric_limits<double>::infinity();
-        for (const auto& b : to) nearest = std::min(nearest, (a.position - b.position).norm());
-        lo = std::min(lo, nearest);
-        hi = std::max(hi, nearest);
+        double d2 = 0.0;
+        tree.nearest(a, &d2);
+        lo = std::min(lo, std::sqrt(d2));
+        hi = std::max(hi, std::sqrt(d2));
       }
     };
     scan(blue, yellow);
