@@ -31,5 +31,7 @@ configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/fsdConfig.cmake.in
   ${PROJECT_BINARY_DIR}/fsdConfig.cmake INSTALL_DESTINATION ${FSD_INSTALL_CMAKEDIR})
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/fsdConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+# The config finds libyaml with the find module shipped beside it (build tree too).
+configure_file(${PROJECT_SOURCE_DIR}/cmake/FindLibYAML.cmake ${PROJECT_BINARY_DIR}/FindLibYAML.cmake COPYONLY)
 install(FILES ${PROJECT_BINARY_DIR}/fsdConfig.cmake ${PROJECT_BINARY_DIR}/fsdConfigVersion.cmake
-        DESTINATION ${FSD_INSTALL_CMAKEDIR})
+        ${PROJECT_SOURCE_DIR}/cmake/FindLibYAML.cmake DESTINATION ${FSD_INSTALL_CMAKEDIR})

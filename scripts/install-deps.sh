@@ -9,7 +9,7 @@ set -euo pipefail
 PACKAGES=(
   g++ cmake ninja-build pkg-config
   libeigen3-dev libceres-dev libnlopt-cxx-dev libopencv-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev ccache
+  libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev libyaml-dev ccache
 )
 for group in "$@"; do
   case "$group" in

@@ -194,8 +194,11 @@ int main(int argc, char** argv) {
     track = fsd::sim::generated_track(track_arg);
   } else if (track_arg.rfind("builtin:", 0) == 0) {
     track = fsd::io::builtin_track(track_arg.substr(8));
+  } else if (auto file = fsd::io::read_track_file(track_arg); file) {
+    for (const auto& w : file->warnings) std::cerr << "fsd-sim: warning: " << w << "\n";
+    track = std::move(file->track);
   } else {
-    track = fsd::io::read_track(track_arg);
+    track = file.error();
   }
   if (!track) return bad_input(track.error().message());
 

@@ -49,7 +49,10 @@ int usage(const std::string& why) {
 fsd::Expected<fsd::Track> load(const std::string& arg) {
   if (arg.empty()) return fsd::io::builtin_track("FSG19");
   if (arg.rfind("builtin:", 0) == 0) return fsd::io::builtin_track(arg.substr(8));
-  return fsd::io::read_track(arg);
+  auto file = fsd::io::read_track_file(arg);
+  if (!file) return file.error();
+  for (const auto& w : file->warnings) std::cerr << "fsd-track: warning: " << w << "\n";
+  return std::move(file->track);
 }
 
 struct Args {

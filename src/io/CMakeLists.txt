@@ -1,4 +1,5 @@
-find_package(yaml-cpp REQUIRED)
+# Track YAML is read with libyaml's event parser (fast, memory proportional to the file).
+find_package(LibYAML REQUIRED)
 
 # Compile the PacSim layouts into the library so apps work without data files.
 set(_tracks ${PROJECT_SOURCE_DIR}/data/tracks/pacsim)
@@ -10,9 +11,10 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 configure_file(builtin_tracks.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_tracks.cpp @ONLY)
 
 fsd_add_module(io
-  SOURCES track_io.cpp csv_readers.cpp yaml_readers.cpp parse_error.cpp
+  SOURCES track_io.cpp track_format.cpp track_writer.cpp csv_readers.cpp yaml_readers.cpp yaml_tree.cpp
+          parse_error.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/builtin_tracks.cpp
   DEPS fsd::core
-  PRIVATE_DEPS yaml-cpp
-  FIND_DEPENDENCIES "yaml-cpp")
+  PRIVATE_DEPS LibYAML::LibYAML
+  FIND_DEPENDENCIES "LibYAML")
 target_include_directories(fsd_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -65,4 +65,41 @@ double parse_number_or_nan(std::string_view field, std::size_t line, std::string
   return parse_finite(field, line, what);
 }
 
+void check_coordinate(double v, std::size_t line, std::string_view what, const GeometryLimits& limits) {
+  if (auto m = coordinate_violation(v, what, limits); !m.empty()) throw ParseError(line, m);
+}
+
+double parse_coordinate(std::string_view field, std::size_t line, std::string_view what,
+                        const GeometryLimits& limits) {
+  const double v = parse_finite(field, line, what);
+  check_coordinate(v, line, what, limits);
+  return v;
+}
+
+double parse_nonnegative(std::string_view field, std::size_t line, std::string_view what) {
+  const double v = parse_finite(field, line, what);
+  if (v < 0.0)
+    throw ParseError(line, std::string(what) + ": '" + std::string(field) + "' is negative (must be >= 0)");
+  return v;
+}
+
+void check_covariance(double xx, double xy, double yy, std::size_t line) {
+  if (xx < 0.0 || yy < 0.0)
+    throw ParseError(line, "covariance: a variance is negative (must be >= 0)");
+  // Rounding of the printed values may put xy^2 a hair above xx yy.
+  if (xy * xy > xx * yy * (1.0 + 1e-9) + 1e-300)
+    throw ParseError(line, "covariance: xy^2 exceeds xx * yy (not a covariance matrix)");
+}
+
+std::string_view strip_bom(std::string_view content) {
+  constexpr std::string_view kBom = "\xEF\xBB\xBF";
+  if (content.starts_with(kBom)) content.remove_prefix(kBom.size());
+  return content;
+}
+
+std::string_view uncomment(std::string_view line) {
+  const auto first = line.find_first_not_of("# \t");
+  return first == std::string_view::npos ? std::string_view{} : trim(line.substr(first));
+}
+
 }  // namespace fsd::io::detail

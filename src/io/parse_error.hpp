@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "fsd/core/geometry_checks.hpp"
+
 namespace fsd::io::detail {
 
 struct ParseError : std::runtime_error {
@@ -39,5 +41,27 @@ double parse_finite(std::string_view field, std::size_t line, std::string_view w
 
 /// Like parse_finite but also accepts "nan" (an explicitly unknown value).
 double parse_number_or_nan(std::string_view field, std::size_t line, std::string_view what);
+
+/// A coordinate: finite and within the limits' extent (fsd/core/geometry_checks.hpp).
+double parse_coordinate(std::string_view field, std::size_t line, std::string_view what,
+                        const GeometryLimits& limits);
+
+/// Throws the extent/finite ParseError for an already parsed coordinate.
+void check_coordinate(double v, std::size_t line, std::string_view what, const GeometryLimits& limits);
+
+/// A variance or standard deviation: finite and >= 0.
+double parse_nonnegative(std::string_view field, std::size_t line, std::string_view what);
+
+/// Throws unless [[xx, xy], [xy, yy]] is a covariance (xx, yy >= 0, xy^2 <= xx yy).
+void check_covariance(double xx, double xy, double yy, std::size_t line);
+
+/// The content without a leading UTF-8 byte order mark.
+std::string_view strip_bom(std::string_view content);
+
+/// A line (already trimmed) that starts with '#'.
+inline bool is_comment(std::string_view line) { return !line.empty() && line.front() == '#'; }
+
+/// A comment line's text: the leading '#'s and spaces removed.
+std::string_view uncomment(std::string_view line);
 
 }  // namespace fsd::io::detail

@@ -139,11 +139,12 @@ TEST(TrackIo, CanonicalFormatRoundTripsEveryUpstreamFileExactly) {
     // Exercise the colour belief and an awkward double as well.
     t->cones[0].front().belief.add(ConeColor::blue, 0.1f);
     t->start.yaw = 0.1 + 0.2;
-    const std::string text = fsd::io::format_track(*t);
-    const auto back = fsd::io::parse_track(text, "roundtrip");
+    const auto text = fsd::io::format_track(*t);
+    ASSERT_TRUE(text) << f << ": " << text.error().to_string();
+    const auto back = fsd::io::parse_track(*text, "roundtrip");
     ASSERT_TRUE(back) << f << ": " << back.error().to_string();
     EXPECT_TRUE(same(*t, *back)) << f;
-    EXPECT_EQ(fsd::io::format_track(*back), text) << f;
+    EXPECT_EQ(*fsd::io::format_track(*back), *text) << f;
   }
 }
 

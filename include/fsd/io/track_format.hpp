@@ -1,6 +1,7 @@
 #pragma once
 // The track file formats fsd reads, and content-based format detection.
 #include <optional>
+#include <string>
 #include <string_view>
 
 namespace fsd::io {
@@ -24,8 +25,14 @@ constexpr std::string_view to_string(TrackFormat f) noexcept {
   return "invalid";
 }
 
-/// Detects the format from the content (header line or YAML keys), not the file
-/// name. nullopt when the content matches none of them.
+/// Detects the format from the content, not the file name, as leniently as the
+/// readers read: a UTF-8 byte order mark, comment lines before the header (or a
+/// commented header), columns in any order with spaces after the commas, YAML
+/// keys anywhere in the file (quoted or not). nullopt when nothing matches.
 std::optional<TrackFormat> detect_track_format(std::string_view content);
+
+/// Why detect_track_format found nothing: what it looked for and the first line
+/// it found (non-printable bytes escaped), e.g. for an error message.
+std::string describe_unknown_format(std::string_view content);
 
 }  // namespace fsd::io
