@@ -51,6 +51,11 @@ class ReferencePath {
       p.push_back(p.front());  // segment back to the start
     }
     if (p.size() < 3) return Status(StatusCode::invalid_argument, "centerline is degenerate");
+    // Bounded memory for any input: 10^7 samples is a 5000 km path at 0.5 m.
+    if (!(s.back() / spacing_m < 1e7))
+      return Status(StatusCode::invalid_argument, "centerline of " + std::to_string(s.back()) +
+                                                      " m is too long to resample every " +
+                                                      std::to_string(spacing_m) + " m");
     ReferencePath path;
     path.closed_ = closed;
     path.length_ = s.back();

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "fsd/core/duplicate_cones.hpp"
+#include "fsd/core/geometry_checks.hpp"
 #include "fsd/core/status.hpp"
 #include "fsd/core/track.hpp"
 #include "fsd/sim/discipline.hpp"
@@ -45,19 +47,41 @@ inline TimingLine orient(const ReferencePath& path, const TimekeepingLine& l) {
   const double h = path.heading_at(p.s_m);
   return {l, Eigen::Vector2d(std::cos(h), std::sin(h)), p.s_m};
 }
+
+/// The geometry rules on a centerline given with the track: finite, within
+/// the extent (checked with the track), >= 3 distinct points, bounded gaps and length.
+inline Status check_given_centerline(const std::vector<CenterlinePoint>& cl, bool closed,
+                                     const GeometryLimits& limits) {
+  std::vector<Eigen::Vector2d> pts;
+  pts.reserve(cl.size());
+  for (const auto& p : cl) pts.emplace_back(p.x, p.y);
+  if (Status s = check_distinct_points(pts, "centerline", limits); !s.ok()) return s;
+  return check_polyline(pts, closed, "centerline", limits);
+}
 }  // namespace detail
 
 struct ScenarioOptions {
   /// Lap events: big orange cones at timekeeping lines that have none (timing_cones.hpp).
   bool mark_timing_lines = true;
+  /// What the track must meet (fsd/core/geometry_checks.hpp); the simulator's
+  /// default allows at most 20 000 cones.
+  GeometryLimits geometry = simulation_geometry_limits();
 };
 
 /// Prepares `track` for `discipline`. Fails with a message when the track
-/// cannot host it (an open track for trackdrive, no way to find a centerline...).
+/// cannot host it (an open track for trackdrive, no way to find a centerline,
+/// geometry outside `options.geometry`: fsd/core/geometry_checks.hpp). Cones listed twice
+/// are merged; the boundary lists may be in any order.
 inline Expected<Scenario> make_scenario(Track track, Discipline discipline, const VehicleParams& vehicle,
                                         const ScenarioOptions& options = {}) {
   std::string why;
   if (!vehicle.valid(&why)) return Status(StatusCode::invalid_argument, "vehicle parameters: " + why);
+  const GeometryLimits& limits = options.geometry;
+  if (!limits.valid(&why)) return Status(StatusCode::invalid_argument, "ScenarioOptions::geometry: " + why);
+  auto bad_track = [&](const Status& s) {
+    return Status(s.code(), "track '" + track.name + "': " + s.message());
+  };
+  if (Status s = check_track_coordinates(track, limits); !s.ok()) return bad_track(s);
   const bool lap_event = discipline == Discipline::trackdrive || discipline == Discipline::autocross;
   if (lap_event && !track.closed)
     return Status(StatusCode::invalid_argument, std::string(to_string(discipline)) + " needs a closed track, '" +
@@ -68,11 +92,13 @@ inline Expected<Scenario> make_scenario(Track track, Discipline discipline, cons
   std::vector<CenterlinePoint> centerline;
   if (track.centerline) {
     centerline = *track.centerline;
+    if (Status s = detail::check_given_centerline(centerline, lap_event, limits); !s.ok()) return bad_track(s);
   } else {
-    auto derived = centerline_from_cones(track);
-    if (!derived) return derived.error();
+    auto derived = centerline_from_cones(track, 0.5, limits);
+    if (!derived) return bad_track(derived.error());
     centerline = std::move(*derived);
   }
+  merge_duplicate_cones(track, limits.duplicate_distance_m);
   auto path = ReferencePath::create(centerline, lap_event);
   if (!path) return Status(path.error().code(), "centerline of '" + track.name + "': " + path.error().message());
 
