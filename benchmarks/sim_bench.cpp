@@ -9,12 +9,20 @@
 // Closed loop: a full 10-lap Trackdrive on FSG19 with the oracle driver and all
 // sensors (counter realtime_factor = simulated seconds / CPU seconds; goal
 // >= 200x), beside the same run without sensor simulation.
+//
+// Track input at scale (rings of n cones, 1 m apart per side): reading an EUFS
+// file, ordering shuffled boundary lists, the whole rules checker, and the
+// checker's kernels beside the all-pairs versions they replaced (lane width,
+// boundary crossings, Track::lane_width_range_m).
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <limits>
+#include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "bench_ratio.hpp"
@@ -26,6 +34,7 @@
 #include "fsd/sim/oracle_driver.hpp"
 #include "fsd/sim/runner.hpp"
 #include "fsd/sim/scenario.hpp"
+#include "fsd/sim/track_rules.hpp"
 
 namespace {
 
@@ -203,5 +212,157 @@ void BM_Trackdrive(benchmark::State& state) {
   state.counters["realtime_factor"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Trackdrive)->ArgName("sensors")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// ------------------------------------------------------------ track input at scale
+
+namespace {
+
+/// A closed ring of n cones (n/2 per side, 1 m apart, lane 4 m), in driving order.
+Track ring(std::size_t n) {
+  Track t;
+  t.name = "ring";
+  t.closed = true;
+  const std::size_t per_side = n / 2;
+  const double r = static_cast<double>(per_side) / (2.0 * 3.141592653589793);
+  for (std::size_t i = 0; i < per_side; ++i)
+    for (auto [color, radius] : {std::pair{ConeColor::blue, r - 2.0}, std::pair{ConeColor::yellow, r + 2.0}}) {
+      Coned c;
+      c.color = color;
+      const double a = 2.0 * 3.141592653589793 * static_cast<double>(i) / static_cast<double>(per_side);
+      c.position = {radius * std::cos(a), radius * std::sin(a)};
+      t.add(c);
+    }
+  t.start = {r, 0.0, 0.5 * 3.141592653589793};
+  return t;
+}
+
+Track shuffled(Track t) {
+  detail::SplitMix64 rng(1);
+  for (ConeColor c : {ConeColor::blue, ConeColor::yellow}) {
+    auto& v = t.of(c);
+    for (std::size_t i = v.size() - 1; i > 0; --i)
+      std::swap(v[i], v[static_cast<std::size_t>(rng.uniform_int(0, static_cast<int>(i)))]);
+  }
+  return t;
+}
+
+void BM_ParseEufs(benchmark::State& state) {
+  const Track t = ring(static_cast<std::size_t>(state.range(0)));
+  std::string text = "tag,x,y,direction,x_variance,y_variance,xy_covariance\n";
+  for (const auto& c : t.of(ConeColor::blue)) text += "blue," + std::to_string(c.position.x()) + "," + std::to_string(c.position.y()) + ",0,0,0,0\n";
+  for (const auto& c : t.of(ConeColor::yellow)) text += "yellow," + std::to_string(c.position.x()) + "," + std::to_string(c.position.y()) + ",0,0,0,0\n";
+  for (auto _ : state) {
+    auto f = io::parse_track_file(text, "ring.csv");
+    if (!f) state.SkipWithError(f.error().message().c_str());
+    benchmark::DoNotOptimize(f);
+  }
+}
+
+void BM_OrderShuffledBoundaries(benchmark::State& state) {
+  const Track t = shuffled(ring(static_cast<std::size_t>(state.range(0))));
+  const auto left = t.positions(ConeColor::blue), right = t.positions(ConeColor::yellow);
+  for (auto _ : state) benchmark::DoNotOptimize(order_boundaries(left, right, t.start));
+}
+
+void BM_CheckTrackRules(benchmark::State& state) {
+  const Track t = ring(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(check_track_rules(t));
+}
+
+detail::Sides ring_sides(std::size_t n) {
+  const Track t = ring(n);
+  detail::Sides s{detail::make_boundary(t.of(ConeColor::blue), true), detail::make_boundary(t.of(ConeColor::yellow), true)};
+  detail::compute_segment_curvature(s[0]);
+  detail::compute_segment_curvature(s[1]);
+  return s;
+}
+
+void BM_LaneWidth(benchmark::State& state) {
+  detail::Sides s = ring_sides(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) {
+    detail::compute_width(s[0], s[1], 0.2, 50.0);
+    benchmark::DoNotOptimize(s[0].width.data());
+  }
+}
+
+/// Baseline: every cone against every opposite segment in the lap window.
+void BM_LaneWidthAllPairs(benchmark::State& state) {
+  detail::Sides s = ring_sides(static_cast<std::size_t>(state.range(0)));
+  const detail::Boundary &a = s[0], &o = s[1];
+  std::vector<double> w(a.n());
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < a.n(); ++i) {
+      w[i] = std::numeric_limits<double>::infinity();
+      for (std::size_t j = 0; j < o.segments(); ++j) {
+        double df = std::abs(a.s[i] / a.length - o.s[j] / o.length);
+        df = std::min(df, 1.0 - df);
+        if (df > 0.2) continue;
+        w[i] = std::min(w[i], detail::point_arc_distance(a.p[i], o.p[j], o.p[o.next(j)], o.seg_kappa[j]));
+      }
+    }
+    benchmark::DoNotOptimize(w.data());
+  }
+}
+
+void BM_Crossings(benchmark::State& state) {
+  const detail::Sides s = ring_sides(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(detail::find_crossings(s, 20));
+}
+
+/// Baseline: every segment pair of both boundaries.
+void BM_CrossingsAllPairs(benchmark::State& state) {
+  const detail::Sides s = ring_sides(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) {
+    std::size_t n = 0;
+    for (int k = 0; k < 2; ++k)
+      for (int m = k; m < 2; ++m)
+        for (std::size_t i = 0; i < s[k].segments(); ++i)
+          for (std::size_t j = k == m ? i + 2 : 0; j < s[m].segments(); ++j)
+            n += detail::segments_intersect(s[k].p[i], s[k].p[s[k].next(i)], s[m].p[j], s[m].p[s[m].next(j)]);
+    benchmark::DoNotOptimize(n);
+  }
+}
+
+void BM_LaneWidthRange(benchmark::State& state) {
+  const Track t = ring(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(t.lane_width_range_m());
+}
+
+/// Baseline: Track::lane_width_range_m before the k-d tree (nearest by scanning).
+void BM_LaneWidthRangeAllPairs(benchmark::State& state) {
+  const Track t = ring(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) {
+    double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+    for (ConeColor from : {ConeColor::blue, ConeColor::yellow})
+      for (const auto& a : t.of(from)) {
+        double nearest = std::numeric_limits<double>::infinity();
+        for (const auto& b : t.of(from == ConeColor::blue ? ConeColor::yellow : ConeColor::blue))
+          nearest = std::min(nearest, (a.position - b.position).norm());
+        lo = std::min(lo, nearest);
+        hi = std::max(hi, nearest);
+      }
+    benchmark::DoNotOptimize(lo + hi);
+  }
+}
+
+}  // namespace
+
+BENCHMARK(BM_ParseEufs)->Arg(2'000)->Arg(100'000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OrderShuffledBoundaries)->Arg(2'000)->Arg(100'000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CheckTrackRules)->Arg(200)->Arg(2'000)->Arg(20'000)->Arg(100'000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LaneWidth)->Arg(200)->Arg(2'000)->Arg(20'000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LaneWidthAllPairs)->Arg(200)->Arg(2'000)->Arg(20'000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Crossings)->Arg(200)->Arg(2'000)->Arg(20'000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CrossingsAllPairs)->Arg(200)->Arg(2'000)->Arg(20'000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LaneWidthRange)->Arg(200)->Arg(20'000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LaneWidthRangeAllPairs)->Arg(200)->Arg(20'000)->Unit(benchmark::kMillisecond);
+FSD_COMPARE("BM_LaneWidth/200", "BM_LaneWidthAllPairs/200");
+FSD_COMPARE("BM_LaneWidth/2000", "BM_LaneWidthAllPairs/2000");
+FSD_COMPARE("BM_LaneWidth/20000", "BM_LaneWidthAllPairs/20000");
+FSD_COMPARE("BM_Crossings/200", "BM_CrossingsAllPairs/200");
+FSD_COMPARE("BM_Crossings/2000", "BM_CrossingsAllPairs/2000");
+FSD_COMPARE("BM_Crossings/20000", "BM_CrossingsAllPairs/20000");
+FSD_COMPARE("BM_LaneWidthRange/200", "BM_LaneWidthRangeAllPairs/200");
+FSD_COMPARE("BM_LaneWidthRange/20000", "BM_LaneWidthRangeAllPairs/20000");
 
 FSD_BENCHMARK_MAIN();
