@@ -15,6 +15,12 @@ if(TARGET fsd-sim AND TARGET fsd-track)
            -DTRACK_EXE=$<TARGET_FILE:fsd-track> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_sim_report
            -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_sim_report.cmake)
 endif()
+if(TARGET fsd-sim AND TARGET fsd-track)
+  # Track input end to end: absurd geometry refused, plausible files read, warnings printed.
+  add_test(NAME app.track_input COMMAND ${CMAKE_COMMAND} -DTRACK_EXE=$<TARGET_FILE:fsd-track>
+           -DSIM_EXE=$<TARGET_FILE:fsd-sim> -DDATA=${PROJECT_SOURCE_DIR}/data -DSRC=${PROJECT_SOURCE_DIR}
+           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/track_input -P ${CMAKE_CURRENT_SOURCE_DIR}/track_input_cli.cmake)
+endif()
 if(TARGET fsd-ebs)
   add_test(NAME app.fsd_ebs COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fsd-ebs>
            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_ebs
