@@ -4,6 +4,7 @@
 #include "fsd/models/dynamic_bicycle.hpp"
 #include "fsd/models/integrators.hpp"
 #include "fsd/models/kinematic_bicycle.hpp"
+#include "fsd/models/qss_speed.hpp"
 #include "fsd/models/resistance.hpp"
 #include "fsd/models/rigid_body_model.hpp"
 #include "fsd/models/tire.hpp"

@@ -1,15 +1,15 @@
 #pragma once
-// Quasi-steady-state speed profile along a path: the fastest speed at every
-// point such that the car can follow the path's curvature and still accelerate
-// (forward pass) and brake (backward pass) within the friction ellipse, the
-// motor force and the power limit of VehicleParams, with drag and downforce.
-// Its lap time is the bound every simulated lap is compared with. It is a bound
-// for driving *the centerline*; a racing line can beat it slightly.
+// Quasi-steady-state speed profile along the simulator's reference path (the
+// computation is fsd/models/qss_speed.hpp, shared with the planner's racing lines).
+// Its lap time is the centerline reference every simulated lap is compared with. It
+// is a bound for driving *the centerline*; a racing line beats it (the minimum-time
+// reference, fsd/planning/min_time_line.hpp, is the bound for the lane).
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
 
+#include "fsd/models/qss_speed.hpp"
 #include "fsd/models/vehicle_params.hpp"
 #include "fsd/sim/reference_path.hpp"
 
@@ -35,89 +35,33 @@ struct QssProfile {
 };
 
 namespace detail {
-struct GripModel {
-  const VehicleParams& p;
-  /// Total grip acceleration available at speed v (friction x (g + downforce/m)).
-  double grip(double v) const {
-    const double mu = p.friction_scale * std::min(p.tire_front.D, p.tire_rear.D);
-    return mu * (p.gravity_mps2 + 0.5 * p.air_density_kgpm3 * p.downforce_area_m2 * v * v / p.mass_kg);
-  }
-  double drag(double v) const {
-    return (0.5 * p.air_density_kgpm3 * p.drag_area_m2 * v * v) / p.mass_kg +
-           p.rolling_resistance * p.gravity_mps2;
-  }
-  /// Longitudinal acceleration left after cornering at curvature k.
-  double remaining(double v, double k) const {
-    const double g = grip(v), ay = v * v * std::abs(k);
-    return ay >= g ? 0.0 : std::sqrt(g * g - ay * ay);
-  }
-  double drive(double v, double k) const {
-    const double motor = std::min(p.max_drive_force_N, p.max_power_W / std::max(v, 1.0)) / p.mass_kg;
-    return std::min(motor, remaining(v, k)) - drag(v);
-  }
-  double brake(double v, double k) const {
-    const double hw = (p.max_brake_force_N + p.max_recuperation_force_N) / p.mass_kg;
-    return std::min(hw, remaining(v, k)) + drag(v);
-  }
-  /// Highest speed at which curvature k can be followed at all.
-  double corner_limit(double k, double vmax) const {
-    double lo = 0.0, hi = vmax;
-    if (hi * hi * std::abs(k) <= grip(hi)) return vmax;
-    for (int it = 0; it < 60; ++it) {
-      const double m = 0.5 * (lo + hi);
-      (m * m * std::abs(k) <= grip(m) ? lo : hi) = m;
-    }
-    return lo;
-  }
-};
+using GripModel = QssGripModel;
 inline double profile_time(const std::vector<double>& v, double ds, bool closed) {
-  double t = 0.0;
-  const std::size_t n = v.size();
-  const std::size_t segs = closed ? n : n - 1;
-  for (std::size_t i = 0; i < segs; ++i) {
-    const double a = v[i], b = v[(i + 1) % n];
-    t += 2.0 * ds / std::max(a + b, 1e-3);
-  }
-  return t;
+  const std::vector<double> seg(v.size(), ds);
+  return qss_profile_time(v, seg, closed);
 }
 }  // namespace detail
 
 inline QssProfile qss_profile(const ReferencePath& path, const VehicleParams& p,
                               const QssOptions& opt = {}) {
-  const detail::GripModel m{p};
+  const QssGripModel m{p};
   const std::size_t n = path.size();
   const double ds = path.spacing_m();
-  std::vector<double> limit(n);
-  for (std::size_t i = 0; i < n; ++i) limit[i] = m.corner_limit(path.curvature(i), opt.max_speed_mps);
-
-  auto passes = [&](std::vector<double> v, bool periodic, bool standing) {
-    // Forward (acceleration) then backward (braking); periodic paths go round
-    // twice so the profile wraps consistently across s = 0.
-    const int rounds = periodic ? 2 : 1;
-    if (standing) v[0] = std::min(v[0], opt.start_speed_mps);
-    for (int r = 0; r < rounds; ++r)
-      for (std::size_t k = 1; k < n + (periodic ? 1 : 0); ++k) {
-        const std::size_t i = k % n, im = k - 1;
-        if (standing && i == 0) continue;
-        const double a = std::max(0.0, m.drive(v[im], path.curvature(im)));
-        v[i] = std::min(v[i], std::sqrt(v[im] * v[im] + 2.0 * a * ds));
-      }
-    for (int r = 0; r < rounds; ++r)
-      for (std::size_t k = n - 1 + (periodic ? 1 : 0); k-- > 0;) {
-        const std::size_t i = k % n, ip = (k + 1) % n;
-        const double b = std::max(0.0, m.brake(v[ip], path.curvature(ip)));
-        v[i] = std::min(v[i], std::sqrt(v[ip] * v[ip] + 2.0 * b * ds));
-      }
-    return v;
-  };
-
+  std::vector<double> limit(n), kappa(n);
+  const std::vector<double> seg(n, ds);
+  for (std::size_t i = 0; i < n; ++i) {
+    kappa[i] = path.curvature(i);
+    limit[i] = m.corner_limit(kappa[i], opt.max_speed_mps);
+  }
   QssProfile out;
   const bool closed = path.closed();
-  out.speed_mps = passes(limit, closed, false);
-  out.flying_lap_s = detail::profile_time(out.speed_mps, ds, closed);
-  out.standing_speed_mps = passes(limit, false, true);
+  out.speed_mps = limit;
+  qss_passes(kappa, seg, m, closed, false, opt.start_speed_mps, out.speed_mps);
+  out.flying_lap_s = qss_profile_time(out.speed_mps, seg, closed);
+  out.standing_speed_mps = limit;
+  qss_passes(kappa, seg, m, false, true, opt.start_speed_mps, out.standing_speed_mps);
   const auto& standing = out.standing_speed_mps;
-  out.standing_lap_s = detail::profile_time(standing, ds, false);
+  out.standing_lap_s = qss_profile_time(standing, seg, false);
   if (closed) out.standing_lap_s += ds / std::max(standing.back(), 1e-3);  // segment back to s = 0
   return out;
 }
