@@ -10,6 +10,7 @@
 #include "fsd/sim/imu_sim.hpp"
 #include "fsd/sim/lap_timer.hpp"
 #include "fsd/sim/oracle_driver.hpp"
+#include "fsd/sim/paperclip_layout.hpp"
 #include "fsd/sim/qss_profile.hpp"
 #include "fsd/sim/reference_path.hpp"
 #include "fsd/sim/runner.hpp"

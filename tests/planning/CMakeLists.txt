@@ -14,4 +14,5 @@ endif()
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/detector_view_test.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/generated_tracks_test.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/local_view_test.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/race_line_test.cpp
                             PROPERTIES COMPILE_OPTIONS "-O2")

@@ -60,7 +60,10 @@ struct QssGripModel {
 struct QssUpdate {
   std::size_t to = 0, from = 0, segment = 0;  ///< samples and the segment between them
   bool braking = false;                       ///< backward pass
-  bool limited = false;                       ///< the pass lowered v[to] (the min's second branch won)
+  /// The pass lowered v[to] (the min's second branch won) by more than a relative 1e-12 (rounding):
+  /// ties count as not limited, so on a constant-radius arc, where every sample is at its
+  /// own corner limit, each sample's speed follows its own curvature.
+  bool limited = false;
   double v_from = 0.0;                        ///< v[from] at the time of the update
 };
 struct QssNoRecord {
@@ -84,7 +87,7 @@ void qss_passes(std::span<const double> kappa, std::span<const double> ds, const
       if (standing && i == 0) continue;
       const double a = std::max(0.0, m.drive(v[im], kappa[im]));
       const double reach = std::sqrt(v[im] * v[im] + 2.0 * a * ds[im]);
-      record(QssUpdate{i, im, im, false, reach < v[i], v[im]});
+      record(QssUpdate{i, im, im, false, reach < v[i] * (1.0 - 1e-12), v[im]});
       v[i] = std::min(v[i], reach);
     }
   for (int r = 0; r < rounds; ++r)
@@ -92,7 +95,7 @@ void qss_passes(std::span<const double> kappa, std::span<const double> ds, const
       const std::size_t i = k % n, ip = (k + 1) % n;
       const double b = std::max(0.0, m.brake(v[ip], kappa[ip]));
       const double reach = std::sqrt(v[ip] * v[ip] + 2.0 * b * ds[i]);
-      record(QssUpdate{i, ip, i, true, reach < v[i], v[ip]});
+      record(QssUpdate{i, ip, i, true, reach < v[i] * (1.0 - 1e-12), v[ip]});
       v[i] = std::min(v[i], reach);
     }
 }
