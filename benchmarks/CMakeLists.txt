@@ -25,3 +25,13 @@ if(TARGET fsd_perception_bench)
   # The CenterNet benchmark loads the committed model from the source tree.
   target_compile_definitions(fsd_perception_bench PRIVATE FSD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+# Racing lines: the layouts come from the simulator (FSG19, a generated track) and the
+# minimum-curvature baseline is NLopt's L-BFGS with bounds.
+if(TARGET fsd_planning_bench AND TARGET fsd_sim AND TARGET fsd_io)
+  find_package(NLopt REQUIRED)
+  add_executable(fsd_raceline_bench ${CMAKE_CURRENT_SOURCE_DIR}/raceline_bench.cpp)
+  target_link_libraries(fsd_raceline_bench PRIVATE fsd::planning fsd::sim fsd::io NLopt::nlopt benchmark::benchmark)
+  target_include_directories(fsd_raceline_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  fsd_warnings(fsd_raceline_bench PRIVATE)
+  set_property(GLOBAL APPEND PROPERTY FSD_BENCHMARKS fsd_raceline_bench)
+endif()
