@@ -69,6 +69,7 @@ bool is_selected(const Message& m, const Signal& s, std::span<const std::uint8_t
   std::size_t guard = 0;
   while (cur->mux_switch >= 0 && guard++ <= m.signals.size()) {
     const Signal& sw = m.signals[static_cast<std::size_t>(cur->mux_switch)];
+    if (!signal_fits(sw, data.size())) return false;
     const std::uint64_t raw = extract_raw(data, sw);
     bool hit = false;
     for (const MuxRange& r : cur->mux_values) hit = hit || (raw >= r.low && raw <= r.high);
@@ -86,6 +87,7 @@ Status decode_message(const Message& m, const Frame& frame, std::vector<SignalVa
   const std::span<const std::uint8_t> data(frame.data.data(), frame.length);
   for (std::size_t k = 0; k < m.signals.size(); ++k) {
     const Signal& s = m.signals[k];
+    if (!signal_fits(s, data.size())) continue;
     if (s.mux_switch >= 0 && !is_selected(m, s, data)) continue;
     const std::uint64_t raw = extract_raw(data, s);
     out->push_back({static_cast<int>(k), raw, raw_to_physical(s, raw)});
@@ -98,7 +100,10 @@ Expected<Frame> encode_message(const Message& m, std::span<const NamedValue> val
   f.id = m.id;
   f.extended = m.extended;
   f.fd = m.fd;
-  f.length = m.length;
+  f.length = static_cast<std::uint8_t>(m.fd ? dlc_to_length(length_to_dlc(m.length)) : m.length);
+  if (!is_valid(f))
+    return Status(StatusCode::invalid_argument,
+                  "message " + m.name + " (" + std::to_string(m.length) + " bytes) cannot be sent as a CAN frame");
   const std::span<std::uint8_t> data(f.data.data(), f.length);
   std::vector<int> given;
   for (const NamedValue& v : values) {
@@ -109,6 +114,9 @@ Expected<Frame> encode_message(const Message& m, std::span<const NamedValue> val
       return Status(StatusCode::invalid_argument, "signal '" + std::string(v.name) + "' given twice");
     given.push_back(k);
     const Signal& s = m.signals[static_cast<std::size_t>(k)];
+    if (!signal_fits(s, m.length))
+      return Status(StatusCode::invalid_argument, "signal '" + s.name + "' does not fit the " +
+                                                      std::to_string(m.length) + "-byte message " + m.name);
     auto raw = physical_to_raw(s, v.physical, check_limits);
     if (!raw) return raw.error();
     insert_raw(data, s, *raw);

@@ -61,7 +61,8 @@ const std::unordered_set<std::string_view> kKeywords = {
 
 class Parser {
  public:
-  Parser(std::vector<Token> tokens, bool cp1252) : t_(std::move(tokens)), cp1252_(cp1252) {}
+  Parser(std::vector<Token> tokens, bool cp1252, const DbcOptions& options)
+      : t_(std::move(tokens)), cp1252_(cp1252), lenient_(options.lenient) {}
 
   Database run() {
     while (peek().kind != TokenKind::end) statement();
@@ -79,6 +80,11 @@ class Parser {
   }
   [[noreturn]] static void fail(const Token& at, const std::string& msg) {
     throw DbcError(at.line, at.column, msg);
+  }
+  // A layout problem: an error when strict, a warning saying what was kept when lenient.
+  void problem(const Token& at, const std::string& msg, const std::string& kept) {
+    if (!lenient_) fail(at, msg);
+    warn(at, msg + " (lenient: " + kept + ")");
   }
   bool at_punct(char c) const {
     return peek().kind == TokenKind::punct && peek().text[0] == c;
@@ -242,16 +248,24 @@ class Parser {
     const Token& len_tok = peek();
     m.length = static_cast<std::uint8_t>(expect_integer("message length", 0, 64));
     if (!is_valid_fd_length(m.length))
-      fail(len_tok, "message length " + std::to_string(m.length) +
-                        " is not a CAN FD length (0..8, 12, 16, 20, 24, 32, 48, 64)");
+      problem(len_tok,
+              "message length " + std::to_string(m.length) +
+                  " is not a CAN FD length (0..8, 12, 16, 20, 24, 32, 48, 64)",
+              "kept as " + std::to_string(m.length) + " bytes, sent as a " +
+                  std::to_string(dlc_to_length(length_to_dlc(m.length))) + "-byte CAN FD frame");
     if (peek().kind == TokenKind::identifier && !kKeywords.count(peek().text) && peek().line == len_tok.line)
       m.transmitter = std::string(next().text);
     while (at_keyword("SG_")) m.signals.push_back(signal(m));
     if (dbc_id == kIndependentSignalsId) return;  // Vector's holder of unassigned signals
     m.extended = (dbc_id & kExtendedFlag) != 0;
     m.id = dbc_id & ~kExtendedFlag;
+    if (!m.extended && m.id > kMaxStandardId && m.id <= kMaxExtendedId) {
+      problem(id_tok, "standard id " + hex(m.id) + " exceeds 0x7FF (set bit 31 for an extended id)",
+              "read as the extended id " + hex(m.id));
+      m.extended = true;
+    }
     if (!m.extended && m.id > kMaxStandardId)
-      fail(id_tok, "standard id " + hex(m.id) + " exceeds 0x7FF (set bit 31 for an extended id)");
+      fail(id_tok, "standard id " + hex(m.id) + " exceeds 0x7FF and is no extended id either (above 0x1FFFFFFF)");
     if (m.extended && m.id > kMaxExtendedId)
       fail(id_tok, "extended id " + hex(m.id) + " exceeds 0x1FFFFFFF");
     if (db_.find_message(m.name)) fail(bo, "duplicate message name '" + m.name + "'");
@@ -327,8 +341,12 @@ class Parser {
 
   Message* message_by_dbc_id(std::uint32_t dbc_id) {
     const bool ext = (dbc_id & kExtendedFlag) != 0;
+    const std::uint32_t id = dbc_id & ~kExtendedFlag;
+    // A standard id above 0x7FF became extended (lenient); later statements still name it
+    // without bit 31. Strict mode never holds such a message, so this cannot mismatch.
+    const bool promoted = !ext && id > kMaxStandardId;
     for (Message& m : db_.messages)
-      if (m.id == (dbc_id & ~kExtendedFlag) && m.extended == ext) return &m;
+      if (m.id == id && (m.extended == ext || promoted)) return &m;
     return nullptr;
   }
   void warn(const Token& at, std::string msg) {
@@ -580,16 +598,25 @@ class Parser {
       std::vector<std::uint16_t> bits;
       for (std::size_t k = 0; k < m.signals.size(); ++k) {
         const Signal& s = m.signals[k];
-        if (!signal_bits(s, m.length, &bits))
-          fail(at(s), "signal '" + s.name + "' (start bit " + std::to_string(s.start_bit) + ", " +
-                          std::to_string(s.length) + " bits) does not fit the " +
-                          std::to_string(m.length) + "-byte message " + m.name);
+        if (!signal_bits(s, m.length, &bits)) {
+          problem(at(s),
+                  "signal '" + s.name + "' (start bit " + std::to_string(s.start_bit) + ", " +
+                      std::to_string(s.length) + " bits) does not fit the " + std::to_string(m.length) +
+                      "-byte message " + m.name,
+                  "decoded only from frames long enough to hold it");
+          continue;
+        }
         for (std::uint16_t b : bits) occupied[k].set(b);
         for (std::size_t j = 0; j < k; ++j)
-          if ((occupied[j] & occupied[k]).any() && may_coexist(m.signals[j], s))
-            fail(at(s), "signal '" + s.name + "' overlaps signal '" + m.signals[j].name + "' in " + m.name);
+          if ((occupied[j] & occupied[k]).any() && may_coexist(m.signals[j], s)) {
+            problem(at(s), "signal '" + s.name + "' overlaps signal '" + m.signals[j].name + "' in " + m.name,
+                    "both decoded from the shared bits");
+            break;
+          }
       }
     }
+    if (db_.messages.empty())
+      problem(peek(), "no messages (BO_) in the file: nothing to decode", "loaded without messages");
     // CAN FD from the VFrameFormat attribute (an enum whose FD entries end in "CAN_FD").
     if (const AttributeDefinition* d = definition("VFrameFormat")) {
       for (const Attribute& a : db_.attributes) {
@@ -609,6 +636,7 @@ class Parser {
   std::vector<Token> t_;
   std::size_t i_ = 0;
   bool cp1252_;
+  bool lenient_;
   Database db_;
 };
 
@@ -634,9 +662,10 @@ bool signal_bits(const Signal& s, std::size_t length_bytes, std::vector<std::uin
   return true;
 }
 
-Expected<Database> parse_dbc(std::string_view text, std::string_view source_name, TextError* error) {
+Expected<Database> parse_dbc(std::string_view text, std::string_view source_name, TextError* error,
+                             const DbcOptions& options) {
   try {
-    Parser p(detail::tokenize_dbc(text), !is_valid_utf8(text));
+    Parser p(detail::tokenize_dbc(text), !is_valid_utf8(text), options);
     return p.run();
   } catch (const DbcError& e) {
     TextError te{e.line, e.column, e.what()};
@@ -645,7 +674,7 @@ Expected<Database> parse_dbc(std::string_view text, std::string_view source_name
   }
 }
 
-Expected<Database> read_dbc_file(const std::string& path, TextError* error) {
+Expected<Database> read_dbc_file(const std::string& path, TextError* error, const DbcOptions& options) {
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     if (error) *error = {0, 0, "cannot open file"};
@@ -653,7 +682,7 @@ Expected<Database> read_dbc_file(const std::string& path, TextError* error) {
   }
   std::ostringstream ss;
   ss << in.rdbuf();
-  return parse_dbc(ss.str(), path, error);
+  return parse_dbc(ss.str(), path, error, options);
 }
 
 }  // namespace fsd::can

@@ -1,6 +1,7 @@
 // DBC parser: the car's database, the features real files use, and line:column errors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -217,6 +218,168 @@ TEST(Dbc, ErrorsCarryLineAndColumn) {
     EXPECT_NE(err.message.find(c.contains), std::string::npos) << err.message;
     EXPECT_EQ(r.error().message().rfind("bad.dbc:" + std::to_string(c.line) + ":", 0), 0u) << r.error().message();
   }
+}
+
+// Vendor files that cantools' non-strict mode loads (its Message(strict=False) skips the
+// overlap and fit checks and takes any length): strict refuses each with its position,
+// lenient loads it with one warning at that position, and the frames decode as the
+// layout says (values worked out by hand from the bytes).
+struct LenientCase {
+  const char* text;
+  std::size_t line, column;
+  const char* strict_error;
+  const char* warning;
+};
+
+TEST(Dbc, LenientLoadsWhatStrictRefusesWithAWarningAtThePosition) {
+  const std::string head = "VERSION \"\"\nBU_: A\n";  // two lines
+  const LenientCase cases[] = {
+      {"BO_ 2365 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" A\n", 3, 5, "exceeds 0x7FF",
+       "read as the extended id 0x93D"},
+      {"BO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" A\n SG_ T : 4|8@1+ (1,0) [0|0] \"\" A\n", 5, 6,
+       "overlaps signal 'S'", "both decoded from the shared bits"},
+      {"BO_ 100 M: 10 A\n SG_ S : 72|8@1+ (1,0) [0|0] \"\" A\n", 3, 12, "not a CAN FD length",
+       "kept as 10 bytes, sent as a 12-byte CAN FD frame"},
+      {"BO_ 1 M: 1 A\n SG_ S : 8|1@1+ (1,0) [0|1] \"\" A\n", 4, 6, "does not fit the 1-byte message M",
+       "decoded only from frames long enough"},
+  };
+  for (const LenientCase& c : cases) {
+    TextError err;
+    auto strict = parse_dbc(head + c.text, "v.dbc", &err);
+    ASSERT_FALSE(strict) << c.text;
+    EXPECT_EQ(err.line, c.line) << err.message;
+    EXPECT_EQ(err.column, c.column) << err.message;
+    EXPECT_NE(err.message.find(c.strict_error), std::string::npos) << err.message;
+
+    auto lenient = parse_dbc(head + c.text, "v.dbc", nullptr, DbcOptions{.lenient = true});
+    ASSERT_TRUE(lenient) << lenient.error().message();
+    ASSERT_EQ(lenient->messages.size(), 1u);
+    ASSERT_EQ(lenient->warnings.size(), 1u) << c.text;
+    EXPECT_EQ(lenient->warnings[0].line, c.line);
+    EXPECT_EQ(lenient->warnings[0].column, c.column);
+    EXPECT_NE(lenient->warnings[0].message.find(c.strict_error), std::string::npos) << lenient->warnings[0].message;
+    EXPECT_NE(lenient->warnings[0].message.find(c.warning), std::string::npos) << lenient->warnings[0].message;
+  }
+}
+
+Frame frame_of(std::uint32_t id, bool extended, std::initializer_list<std::uint8_t> bytes, bool fd = false) {
+  Frame f;
+  f.id = id;
+  f.extended = extended;
+  f.fd = fd;
+  f.length = static_cast<std::uint8_t>(bytes.size());
+  std::copy(bytes.begin(), bytes.end(), f.data.begin());
+  return f;
+}
+
+std::vector<std::pair<std::string, double>> decoded(const Message& m, const Frame& f) {
+  std::vector<SignalValue> out;
+  std::vector<std::pair<std::string, double>> named;
+  if (!decode_message(m, f, &out).ok()) return {{"<error>", 0.0}};
+  for (const SignalValue& v : out) named.emplace_back(m.signals[static_cast<std::size_t>(v.signal)].name, v.physical);
+  return named;
+}
+using Named = std::vector<std::pair<std::string, double>>;
+
+TEST(Dbc, LenientStandardIdAboveTheRangeIsTheExtendedIdEverywhere) {
+  // Later statements name the message by the id as written (without bit 31).
+  const char* text =
+      "BU_: A\nBO_ 419361024 EEC1: 8 A\n SG_ Speed : 24|16@1+ (0.125,0) [0|8031.875] \"rpm\" A\n"
+      "CM_ BO_ 419361024 \"engine\";\nCM_ SG_ 419361024 Speed \"shaft\";\n"
+      "VAL_ 419361024 Speed 65535 \"n/a\" ;\n";
+  auto db = parse_dbc(text, "j1939.dbc", nullptr, DbcOptions{.lenient = true});
+  ASSERT_TRUE(db) << db.error().message();
+  ASSERT_EQ(db->warnings.size(), 1u);  // the id; the comments and values found their message
+  const Message* m = db->find_message(0x18FEF100u, true);
+  ASSERT_NE(m, nullptr);
+  EXPECT_EQ(m->comment, "engine");
+  EXPECT_EQ(m->signals[0].comment, "shaft");
+  EXPECT_EQ(value_name(m->signals[0], 65535), "n/a");
+  // 0x1F40 * 0.125 = 1000 rpm.
+  EXPECT_EQ(decoded(*m, frame_of(0x18FEF100u, true, {0, 0, 0, 0x40, 0x1F, 0, 0, 0})), (Named{{"Speed", 1000.0}}));
+  // Above 29 bits it is no CAN id at all, in either mode.
+  EXPECT_FALSE(parse_dbc("BU_: A\nBO_ 1073741824 M: 8 A\n", "x.dbc", nullptr, DbcOptions{.lenient = true}));
+}
+
+TEST(Dbc, LenientLayoutsDecodeAndEncodeWithinTheFrame) {
+  const DbcOptions lenient{.lenient = true};
+  auto overlap = parse_dbc("BU_: A\nBO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" A\n SG_ T : 4|8@1+ (1,0) [0|0] \"\" A\n",
+                           "o.dbc", nullptr, lenient);
+  ASSERT_TRUE(overlap) << overlap.error().message();
+  // S = 0xAB; T = bits 4..11 = 0xA | 0xD << 4 = 0xDA.
+  EXPECT_EQ(decoded(overlap->messages[0], frame_of(100, false, {0xAB, 0xCD, 0, 0, 0, 0, 0, 0})),
+            (Named{{"S", 171.0}, {"T", 218.0}}));
+
+  auto ten = parse_dbc("BU_: A\nBO_ 100 M: 10 A\n SG_ S : 72|8@1+ (1,0) [0|0] \"\" A\n", "t.dbc", nullptr, lenient);
+  ASSERT_TRUE(ten) << ten.error().message();
+  const Message& m10 = ten->messages[0];
+  EXPECT_EQ(m10.length, 10);
+  EXPECT_TRUE(m10.fd);
+  const NamedValue s5[] = {{"S", 5.0}};
+  auto f = encode_message(m10, s5);
+  ASSERT_TRUE(f) << f.error().message();
+  EXPECT_TRUE(is_valid(*f));
+  EXPECT_EQ(f->length, 12);  // the next CAN FD length, zero padded
+  EXPECT_EQ(f->data[9], 5);
+  EXPECT_EQ(decoded(m10, *f), (Named{{"S", 5.0}}));
+  EXPECT_EQ(decoded(m10, frame_of(100, false, {1, 2, 3, 4, 5, 6, 7, 8})), (Named{{"<error>", 0.0}}));  // too short
+
+  // A signal past the end (cantools' bad_message_length.dbc) and a Motorola one past byte 63.
+  auto past = parse_dbc("BU_: A\nBO_ 1 M: 1 A\n SG_ S : 8|1@1+ (1,0) [0|1] \"\" A\n"
+                        "BO_ 2 W: 64 A\n SG_ Wide : 507|64@0+ (1,0) [0|0] \"\" A\n SG_ Ok : 0|8@1+ (1,0) [0|0] \"\" A\n",
+                        "p.dbc", nullptr, lenient);
+  ASSERT_TRUE(past) << past.error().message();
+  EXPECT_EQ(past->warnings.size(), 2u);
+  const Message& m1 = *past->find_message("M");
+  EXPECT_EQ(decoded(m1, frame_of(1, false, {0xFF})), Named{});            // S lies past the frame
+  EXPECT_EQ(decoded(m1, frame_of(1, false, {0x00, 0x01})), (Named{{"S", 1.0}}));  // a longer frame holds it
+  const NamedValue s1[] = {{"S", 1.0}};
+  auto refused = encode_message(m1, s1);
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().message().find("does not fit the 1-byte message M"), std::string::npos);
+  Frame full;
+  full.id = 2;
+  full.fd = true;
+  full.length = 64;
+  full.data.fill(0x11);
+  EXPECT_EQ(decoded(*past->find_message("W"), full), (Named{{"Ok", 17.0}}));  // Wide is never read
+}
+
+TEST(Dbc, EmptyFileIsAnErrorWhenStrictAndAWarningWhenLenient) {
+  for (const std::string& text : {std::string(), std::string("VERSION \"\"\nBU_: A\n"),
+                                 std::string("BO_ 3221225472 VECTOR__INDEPENDENT_SIG_MSG: 0 Vector__XXX\n")}) {
+    TextError err;
+    auto strict = parse_dbc(text, "e.dbc", &err);
+    ASSERT_FALSE(strict) << text;
+    const std::size_t lines = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')) + 1;
+    EXPECT_EQ(err.line, lines);  // the end of the file, where a message was still missing
+    EXPECT_EQ(err.column, 1u);
+    EXPECT_NE(err.message.find("no messages"), std::string::npos) << err.message;
+    auto lenient = parse_dbc(text, "e.dbc", nullptr, DbcOptions{.lenient = true});
+    ASSERT_TRUE(lenient) << lenient.error().message();
+    EXPECT_TRUE(lenient->messages.empty());
+    ASSERT_EQ(lenient->warnings.size(), 1u);
+    EXPECT_NE(lenient->warnings[0].message.find("no messages"), std::string::npos);
+  }
+}
+
+// signal_fits is signal_bits' answer without the bit list, for every start, length and order.
+TEST(Dbc, SignalFitsAgreesWithSignalBits) {
+  std::vector<std::uint16_t> bits;
+  int fitting = 0;
+  for (ByteOrder order : {ByteOrder::little_endian, ByteOrder::big_endian})
+    for (std::size_t bytes : {0u, 1u, 2u, 3u, 8u, 12u, 64u})
+      for (unsigned start = 0; start < 512; ++start)
+        for (unsigned len = 1; len <= 64; ++len) {
+          Signal s;
+          s.byte_order = order;
+          s.start_bit = static_cast<std::uint16_t>(start);
+          s.length = static_cast<std::uint16_t>(len);
+          const bool fits = signal_bits(s, bytes, &bits);
+          ASSERT_EQ(signal_fits(s, bytes), fits) << start << "|" << len << " in " << bytes;
+          fitting += fits;
+        }
+  EXPECT_GT(fitting, 10000);
 }
 
 // tests/can/corpus/*.dbc: broken files; the first line says "// expect LINE:COLUMN text".

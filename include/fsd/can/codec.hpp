@@ -3,8 +3,9 @@
 //
 // Raw bits are read a byte at a time (not bit by bit): Intel signals run from the start
 // bit towards higher bits and bytes; Motorola signals start at their most significant bit
-// and continue in the next byte at bit 7 (DBC "sawtooth" numbering). The functions
-// assume the signal fits the payload, which parse_dbc guarantees for its messages.
+// and continue in the next byte at bit 7 (DBC "sawtooth" numbering). extract_raw and
+// insert_raw assume the signal fits the payload (signal_fits); decode_message and
+// encode_message check it, since a leniently parsed DBC may hold signals that do not.
 #include <cmath>
 #include <cstdint>
 #include <span>
@@ -20,6 +21,16 @@ namespace fsd::can {
 /// Bit positions (Intel numbering: byte * 8 + bit, bit 0 = LSB) the signal occupies, from
 /// its least significant bit up; returns false when a bit would fall outside `length_bytes`.
 bool signal_bits(const Signal& s, std::size_t length_bytes, std::vector<std::uint16_t>* bits);
+
+/// Whether every bit of `s` lies in the first `length_bytes` bytes: signal_bits' answer in O(1).
+constexpr bool signal_fits(const Signal& s, std::size_t length_bytes) noexcept {
+  if (s.length == 0 || s.length > 64) return false;
+  if (s.byte_order == ByteOrder::little_endian) return std::size_t{s.start_bit} + s.length <= 8 * length_bytes;
+  // Motorola: the start byte holds the bits from the start bit down to bit 0, then whole bytes.
+  const unsigned in_first = s.start_bit % 8u + 1u;
+  const std::size_t more = s.length > in_first ? (s.length - in_first + 7u) / 8u : 0u;
+  return s.start_bit / 8u + more < length_bytes;
+}
 
 /// The raw (unsigned, unscaled) bits of `s` in `data`.
 inline std::uint64_t extract_raw(std::span<const std::uint8_t> data, const Signal& s) noexcept {
@@ -89,9 +100,9 @@ struct SignalValue {
 };
 
 /// Decodes the signals of `m` present in `frame` (multiplexed signals only when their
-/// switch selects them) into `out`, which is cleared first; allocation-free once `out`
-/// has capacity for all signals. Fails (invalid_argument) when the frame is shorter than
-/// the message.
+/// switch selects them, signals only when they fit the frame) into `out`, which is cleared
+/// first; allocation-free once `out` has capacity for all signals. Fails (invalid_argument)
+/// when the frame is shorter than the message.
 Status decode_message(const Message& m, const Frame& frame, std::vector<SignalValue>* out) noexcept;
 
 struct NamedValue {
@@ -100,7 +111,9 @@ struct NamedValue {
 };
 
 /// Builds a frame of `m` from physical values. Unnamed signals are raw 0; multiplexed
-/// signals must be selected by the values given for their switches.
+/// signals must be selected by the values given for their switches. A CAN FD message whose
+/// length is no FD length (lenient DBC) is padded with zeros to the next one; a named
+/// signal that does not fit the message is an error.
 Expected<Frame> encode_message(const Message& m, std::span<const NamedValue> values,
                                bool check_limits = true);
 

@@ -6,8 +6,13 @@
 // attribute definitions, defaults and values, global and per-signal value tables, signal
 // groups, float signals (SIG_VALTYPE_), extended ids (bit 31 of the DBC id), CAN FD
 // lengths, plain and extended multiplexing (SG_MUL_VAL_), CRLF line endings and cp1252
-// text (converted to UTF-8). Errors carry line and column; a signal that does not fit its
-// message and signals that overlap while both can be present are rejected.
+// text (converted to UTF-8). Errors carry line and column.
+//
+// Strict (the default, what the car loads): a signal that does not fit its message, signals
+// that overlap while both can be present, a length that no CAN FD frame has, a standard id
+// above 0x7FF and a file without messages are errors. Lenient (DbcOptions::lenient, what
+// vendor files often need): each of these problems is a warning with its line and column
+// (Database::warnings) and the file loads.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -124,13 +129,27 @@ struct Database {
   const Message* find_message(std::uint32_t id, bool extended) const noexcept;
 };
 
+/// How strictly parse_dbc checks a file's layout.
+struct DbcOptions {
+  /// false: layout problems are errors (the car's database must be exact). true: they are
+  /// warnings; what cantools' non-strict mode loads is loaded (overlapping signals; a
+  /// signal past its message's end, decoded only from frames long enough to hold it; any
+  /// length of 0..64 bytes, more than 8 being CAN FD), and beyond cantools a standard id
+  /// above 0x7FF is read as the extended id it must be and a file without messages loads.
+  bool lenient = false;
+
+  /// Every combination is valid; present so DbcOptions follows the Options convention.
+  bool valid(std::string* /*why*/) const { return true; }
+};
+
 /// Parses DBC text. On failure the status message is "source:line:column: what" and
 /// `*error` (when given) receives the position and the bare message.
 Expected<Database> parse_dbc(std::string_view text, std::string_view source_name = "<dbc>",
-                             TextError* error = nullptr);
+                             TextError* error = nullptr, const DbcOptions& options = {});
 
 /// Reads and parses a DBC file (for apps; the library itself does no I/O elsewhere).
-Expected<Database> read_dbc_file(const std::string& path, TextError* error = nullptr);
+Expected<Database> read_dbc_file(const std::string& path, TextError* error = nullptr,
+                                 const DbcOptions& options = {});
 
 /// Converts cp1252 (Windows-1252) text to UTF-8; valid UTF-8 input is returned unchanged.
 std::string to_utf8(std::string_view text);
