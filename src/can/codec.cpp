@@ -82,8 +82,8 @@ bool is_selected(const Message& m, const Signal& s, std::span<const std::uint8_t
 
 Status decode_message(const Message& m, const Frame& frame, std::vector<SignalValue>* out) noexcept {
   out->clear();
-  if (frame.length < m.length)
-    return Status(StatusCode::invalid_argument, {});  // no message text: stays allocation-free
+  // No message text: stays allocation-free.
+  if (frame.rtr || frame.length < m.length) return Status(StatusCode::invalid_argument, {});
   const std::span<const std::uint8_t> data(frame.data.data(), frame.length);
   for (std::size_t k = 0; k < m.signals.size(); ++k) {
     const Signal& s = m.signals[k];

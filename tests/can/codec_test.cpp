@@ -8,6 +8,7 @@
 
 #include "alloc_counter.hpp"
 #include "data_path.hpp"
+#include "fsd/can/candump.hpp"
 #include "fsd/can/codec.hpp"
 
 namespace fsd::can {
@@ -216,6 +217,25 @@ TEST(Codec, DecodeIsAllocationFreeAndRejectsShortFrames) {
   EXPECT_NEAR(sum, 1000 * 12.34, 1e-6);
   f.length = 4;
   EXPECT_EQ(decode_message(m, f, &out).code(), StatusCode::invalid_argument);
+}
+
+// A remote frame ("100#R8" in a candump log) asks for the message; its 8 bytes of length
+// carry no data and must not come out as all-zero signal values.
+TEST(Codec, RemoteFrameIsNotDecodedAsData) {
+  auto db = read_dbc_file(fsd::testing::data_path("can/fsd.dbc").string());
+  ASSERT_TRUE(db) << db.error().message();
+  const Message& m = *db->find_message("GSS_Velocity");
+  LogRecord r;
+  LineError e;
+  ASSERT_TRUE(parse_candump_line("(1.0) can0 100#R8", &r, &e)) << e.message;
+  ASSERT_TRUE(r.frame.rtr);
+  ASSERT_EQ(db->find_message(r.frame.id, r.frame.extended), &m);
+  std::vector<SignalValue> out{{0, 1, 1.0}};
+  EXPECT_EQ(decode_message(m, r.frame, &out).code(), StatusCode::invalid_argument);
+  EXPECT_TRUE(out.empty());
+  r.frame.rtr = false;  // the same bytes as a data frame decode
+  EXPECT_TRUE(decode_message(m, r.frame, &out).ok());
+  EXPECT_EQ(out.size(), m.signals.size());
 }
 
 }  // namespace

@@ -101,8 +101,9 @@ struct SignalValue {
 
 /// Decodes the signals of `m` present in `frame` (multiplexed signals only when their
 /// switch selects them, signals only when they fit the frame) into `out`, which is cleared
-/// first; allocation-free once `out` has capacity for all signals. Fails (invalid_argument)
-/// when the frame is shorter than the message.
+/// first; allocation-free once `out` has capacity for all signals. Fails (invalid_argument,
+/// no message text) for a remote frame, which carries no data, and when the frame is
+/// shorter than the message.
 Status decode_message(const Message& m, const Frame& frame, std::vector<SignalValue>* out) noexcept;
 
 struct NamedValue {
