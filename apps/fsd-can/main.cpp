@@ -24,6 +24,8 @@ const char* kUsage =
     "       fsd-can decode FILE.dbc LOG             each frame of a candump log as physical values\n"
     "       fsd-can encode FILE.dbc MESSAGE NAME=VALUE ... [--interface IF]\n"
     "                                               one candump line (VALUE: number or value name)\n"
+    "--lenient: load a DBC as cantools' non-strict mode does (overlaps, signals past the end,\n"
+    "           odd lengths, standard ids above 0x7FF), each problem a warning.\n"
     "Errors name file:line:column on stderr. Exit codes: 0 ok, 2 bad input, 64 usage error.\n";
 
 int usage(const std::string& why) {
@@ -31,8 +33,10 @@ int usage(const std::string& why) {
   return kExitUsage;
 }
 
+fsd::can::DbcOptions dbc_options;  // --lenient
+
 bool load_dbc(const std::string& path, fsd::can::Database* db) {
-  auto r = fsd::can::read_dbc_file(path);
+  auto r = fsd::can::read_dbc_file(path, nullptr, dbc_options);
   if (!r) {
     std::cerr << r.error().message() << "\n";
     return false;
@@ -129,6 +133,10 @@ int decode(const std::string& dbc_path, const std::string& log_path) {
       std::cout << head << buf << " (unknown id)\n";
       continue;
     }
+    if (r.frame.rtr) {  // a request for the message: it carries no signal values
+      std::cout << head << m->name << ": remote request (no data)\n";
+      continue;
+    }
     const fsd::Status st = fsd::can::decode_message(*m, r.frame, &values);
     if (!st.ok()) {
       std::cerr << log_path << ":" << log.record_lines[k] << ":1: frame of " << m->name << " has "
@@ -214,6 +222,7 @@ int main(int argc, char** argv) {
   std::string interface = "can0";
   for (std::size_t i = 1; i < args.size(); ++i) {
     if (args[i] == "--json") json = true;
+    else if (args[i] == "--lenient") dbc_options.lenient = true;
     else if (args[i] == "--interface" && i + 1 < args.size()) interface = args[++i];
     else if (args[i].rfind("--", 0) == 0) return usage("unknown option '" + args[i] + "'");
     else pos.push_back(args[i]);

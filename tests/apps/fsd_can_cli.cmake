@@ -58,6 +58,27 @@ expect_contains("${e}" "cp1252_bad_number.dbc:4:26: malformed number")
 run(2 o e info ${WORK}/missing.dbc)
 expect_contains("${e}" "cannot open file")
 
+# --lenient loads what cantools' non-strict mode loads, each problem a warning at its position.
+run(0 o e decode ${WORK}/overlap.dbc ${WORK}/drive.log --lenient)
+expect_contains("${e}" "overlap.dbc:4:6: warning: signal 'T' overlaps signal 'S' in M (lenient:")
+file(WRITE ${WORK}/wide_id.dbc "BU_: A\nBO_ 2365 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" A\n")
+run(2 o e info ${WORK}/wide_id.dbc)
+expect_contains("${e}" "wide_id.dbc:2:5: standard id 0x93D exceeds 0x7FF")
+run(0 o e info ${WORK}/wide_id.dbc --lenient)
+expect_contains("${e}" "wide_id.dbc:2:5: warning: standard id 0x93D exceeds 0x7FF")
+expect_contains("${o}" "0x0000093D  M")
+file(WRITE ${WORK}/empty.dbc "VERSION \"\"\n")
+run(2 o e info ${WORK}/empty.dbc)
+expect_contains("${e}" "empty.dbc:2:1: no messages (BO_) in the file")
+run(0 o e info ${WORK}/empty.dbc --lenient)
+expect_contains("${o}" "0 messages")
+
+# A remote frame is a request, reported as such: never decoded as all-zero values.
+file(WRITE ${WORK}/remote.log "(1.0) can0 100#R8\n(1.1) ${gss}\n")
+run(0 o e decode ${DBC} ${WORK}/remote.log)
+expect_contains("${o}" "(1.000000) can0 GSS_Velocity: remote request (no data)")
+expect_contains("${o}" "(1.100000) can0 GSS_Velocity: GSS_Vx=12.34 m/s")
+
 # Encode errors: unknown message/signal, out of range, mux page mismatch.
 run(2 o e encode ${DBC} NoSuchMessage)
 run(2 o e encode ${DBC} GSS_Velocity Nope=1)
