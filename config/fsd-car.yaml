@@ -130,6 +130,10 @@ can:
   log: ""
   # the car's DBC file (relative to this file); default "data/can/fsd.dbc"
   dbc: "../data/can/fsd.dbc"
+  # how strictly the DBC is read
+  dbc_options:
+    # load what cantools' non-strict mode loads (overlaps, signals past the end, odd lengths, standard ids above 0x7FF), each problem a warning; false: every problem is an error; default false
+    lenient: false
   # SocketCAN socket options
   socketcan:
     # enable CAN FD frames (CAN_RAW_FD_FRAMES); default true

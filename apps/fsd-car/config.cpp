@@ -353,6 +353,11 @@ void describe(Builder& b, CanConfig& c) {
   FSD_OPT(b, c, interface, "SocketCAN interface of the car's bus (used when log is empty)");
   FSD_OPT(b, c, log, "candump log to replay instead of the bus (relative to this file); empty = live bus");
   FSD_OPT(b, c, dbc, "the car's DBC file (relative to this file)");
+  b.group("dbc_options", "how strictly the DBC is read", [&] {
+    FSD_OPT(b, c.dbc_options, lenient,
+            "load what cantools' non-strict mode loads (overlaps, signals past the end, odd lengths, "
+            "standard ids above 0x7FF), each problem a warning; false: every problem is an error");
+  });
   b.group("socketcan", "SocketCAN socket options", [&] {
     FSD_OPT(b, c.socketcan, fd_frames, "enable CAN FD frames (CAN_RAW_FD_FRAMES)");
     FSD_OPT(b, c.socketcan, receive_own, "receive the frames this socket sends (CAN_RAW_RECV_OWN_MSGS)");

@@ -10,6 +10,7 @@
 #include <string_view>
 #include <vector>
 
+#include "fsd/can/dbc.hpp"
 #include "fsd/can/replay.hpp"
 #include "fsd/can/socketcan.hpp"
 #include "fsd/control/mpc_options.hpp"
@@ -89,6 +90,7 @@ struct CanConfig {
   std::string interface = "can0";  ///< SocketCAN interface (used when `log` is empty)
   std::string log;                 ///< candump log to replay instead of the bus
   std::string dbc = "data/can/fsd.dbc";
+  can::DbcOptions dbc_options;     ///< strict by default: the car's database must be exact
   can::SocketCanOptions socketcan;
   can::ReplayOptions replay;
 };

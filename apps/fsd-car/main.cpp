@@ -53,11 +53,13 @@ int check_config(const std::string& file) {
   }
   // The DBC is part of a working configuration: a broken one is reported here, not on the grid.
   fsd::can::TextError where;
-  auto dbc = fsd::can::read_dbc_file(config->can.dbc, &where);
+  auto dbc = fsd::can::read_dbc_file(config->can.dbc, &where, config->can.dbc_options);
   if (!dbc) {
     std::cerr << file << ": can.dbc: " << dbc.error().message() << "\n";
     return 2;
   }
+  for (const fsd::can::TextError& w : dbc->warnings)
+    std::cerr << config->can.dbc << ":" << w.line << ":" << w.column << ": warning: " << w.message << "\n";
   std::cout << file << ": ok\n" << fsd::car::summary(*config);
   std::cout << "dbc: " << dbc->messages.size() << " messages\n";
   return 0;
@@ -313,7 +315,7 @@ int run(const std::string& config_file, const std::filesystem::path& out, double
   auto config = fsd::car::load_config(config_file);
   if (!config) return fail(config.error().message());
   fsd::can::TextError where;
-  auto db = fsd::can::read_dbc_file(config->can.dbc, &where);
+  auto db = fsd::can::read_dbc_file(config->can.dbc, &where, config->can.dbc_options);
   if (!db) return fail(config_file + ": can.dbc: " + db.error().message());
   fsd::mission::AutonomousSystemOptions o;
   o.mission = config->mission.spec;

@@ -31,6 +31,16 @@ expect_contains("${e}" "invalid.yaml:3:3: mission.laps: MissionSpec: skidpad dri
 file(WRITE ${WORK}/nodbc.yaml "can: {dbc: missing.dbc}\n")
 run(2 o e --check-config ${WORK}/nodbc.yaml)
 expect_contains("${e}" "can.dbc")
+# A vendor DBC with overlapping signals: refused by default, loaded with a warning when
+# the configuration asks for lenient reading.
+file(WRITE ${WORK}/vendor.dbc "BU_: A\nBO_ 100 M: 8 A\n SG_ S : 0|8@1+ (1,0) [0|0] \"\" A\n SG_ T : 4|8@1+ (1,0) [0|0] \"\" A\n")
+file(WRITE ${WORK}/vendor_strict.yaml "can: {dbc: vendor.dbc}\n")
+run(2 o e --check-config ${WORK}/vendor_strict.yaml)
+expect_contains("${e}" "vendor.dbc:4:6: signal 'T' overlaps signal 'S' in M")
+file(WRITE ${WORK}/vendor_lenient.yaml "can: {dbc: vendor.dbc, dbc_options: {lenient: true}}\n")
+run(0 o e --check-config ${WORK}/vendor_lenient.yaml)
+expect_contains("${e}" "vendor.dbc:4:6: warning: signal 'T' overlaps signal 'S' in M")
+expect_contains("${o}" "dbc: 1 messages")
 run(2 o e --check-config ${WORK}/does-not-exist.yaml)
 expect_contains("${e}" "cannot open the configuration file")
 # Usage errors.

@@ -98,6 +98,7 @@ TEST(FsdCarConfig, EveryOptionsFieldHasAKey) {
   EXPECT_EQ(schema_children(s, "perception.dedup"), member_count<perception::DedupOptions>());
   EXPECT_EQ(schema_children(s, "can.replay"), member_count<can::ReplayOptions>());
   EXPECT_EQ(schema_children(s, "can.socketcan"), member_count<can::SocketCanOptions>());
+  EXPECT_EQ(schema_children(s, "can.dbc_options"), member_count<can::DbcOptions>());
   EXPECT_EQ(schema_children(s, "cameras[0].intrinsics"), member_count<perception::CameraIntrinsics>());
   // Members the counting trick cannot see (std::string / Eigen members): counted by hand.
   EXPECT_EQ(schema_children(s, "perception.ground_plane"), 9u);  // GroundPlaneOptions
