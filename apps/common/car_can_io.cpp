@@ -72,6 +72,7 @@ std::string_view to_string(FrameStatus s) noexcept {
     case FrameStatus::too_short: return "too_short";
     case FrameStatus::out_of_order: return "out_of_order";
     case FrameStatus::no_fix: return "no_fix";
+    case FrameStatus::remote_request: return "remote_request";
   }
   return "invalid";
 }
@@ -196,6 +197,7 @@ FrameStatus CarCanIo::decode(const can::Frame& f, std::int64_t time_ns, CarInput
   last_time_ns_ = std::max(last_time_ns_, time_ns);
   const can::Message* m = db_->find_message(f.id, f.extended);
   if (!m) return FrameStatus::unknown_id;
+  if (f.rtr) return FrameStatus::remote_request;
   if (f.length < m->length) return FrameStatus::too_short;
   if (m == steer_cmd_.m || m == torque_.m || m == as_status_.m || m->transmitter == "DCU")
     return FrameStatus::own_message;
@@ -309,7 +311,7 @@ bool CarCanIo::decode_command(const can::Frame& f, CommandValues& out) const {
   const Msg* msg = nullptr;
   for (const Msg* m : {&steer_cmd_, &torque_, &as_status_})
     if (m->m->id == f.id && m->m->extended == f.extended) msg = m;
-  if (!msg || f.length < msg->m->length) return false;
+  if (!msg || f.rtr || f.length < msg->m->length) return false;
   out.message = msg->m->name;
   out.signals.clear();
   for (const can::Signal* s : msg->s) out.signals.emplace_back(s->name, can::decode_signal(f.payload(), *s));

@@ -102,8 +102,9 @@ enum class FrameStatus : std::uint8_t {
   too_short,     ///< shorter than the DBC's message length
   out_of_order,  ///< stamped before the previous frame: decoded anyway (the EKF sorts late samples), counted
   no_fix,        ///< GNSS position without a fix (GNSS_Fix_Type NONE): no sample
+  remote_request,  ///< a remote frame asks for the message; it carries no values
 };
-inline constexpr std::size_t kFrameStatusCount = 7;
+inline constexpr std::size_t kFrameStatusCount = 8;
 std::string_view to_string(FrameStatus s) noexcept;
 
 /// Counts of every FrameStatus (a replay prints them; nothing is dropped silently).

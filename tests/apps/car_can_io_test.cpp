@@ -164,12 +164,16 @@ TEST(CarCanIo, UnknownShortLateAndOwnFramesHaveTheirStatusAndAreCounted) {
   unknown.length = 8;
   can::Frame short_gss = frames[0];
   short_gss.length = 4;
+  can::Frame remote = frames[0];  // "100#R8": a request for GSS_Velocity, no values
+  remote.rtr = true;
+  remote.data.fill(0);
   std::vector<can::Frame> cmds;
   io.encode_commands(0.1, 100.0, true, mission::AsState::driving, mission::MissionKind::autocross, 0, cmds);
 
   EXPECT_EQ(loop->receive(frames[0], 2'000'000), FrameStatus::decoded);
   EXPECT_EQ(loop->receive(unknown, 2'100'000), FrameStatus::unknown_id);
   EXPECT_EQ(loop->receive(short_gss, 2'200'000), FrameStatus::too_short);
+  EXPECT_EQ(loop->receive(remote, 2'250'000), FrameStatus::remote_request);  // no zero-speed sample
   EXPECT_EQ(loop->receive(frames[0], 1'000'000), FrameStatus::out_of_order);  // still decoded
   for (const auto& c : cmds) EXPECT_EQ(loop->receive(c, 2'300'000), FrameStatus::own_message);
   const FrameCounts& n = loop->counts();
@@ -178,9 +182,13 @@ TEST(CarCanIo, UnknownShortLateAndOwnFramesHaveTheirStatusAndAreCounted) {
   EXPECT_EQ(n[FrameStatus::too_short], 1u);
   EXPECT_EQ(n[FrameStatus::out_of_order], 1u);
   EXPECT_EQ(n[FrameStatus::own_message], 3u);
-  EXPECT_EQ(n.total(), 7u);
+  EXPECT_EQ(n[FrameStatus::remote_request], 1u);
+  EXPECT_EQ(n.total(), 8u);
   EXPECT_NE(n.summary().find("1 unknown_id"), std::string::npos) << n.summary();
   EXPECT_NE(n.summary().find("1 out_of_order"), std::string::npos) << n.summary();
+  CarInputs in;
+  EXPECT_EQ(io.decode(remote, 3'000'000, in), FrameStatus::remote_request);
+  EXPECT_TRUE(in.samples.empty());
 }
 
 TEST(CarCanIo, AsSignalsBecomeAsInputs) {
