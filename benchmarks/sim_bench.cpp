@@ -95,21 +95,21 @@ void run_per_step(benchmark::State& state, Sensor& sensor) {
 }
 
 void BM_GnssPerStep(benchmark::State& state) {
-  GnssSim s({}, 1);
+  GnssSim s = GnssSim::create({}, 1).value();
   run_per_step(state, s);
 }
 void BM_ImuPerStep(benchmark::State& state) {
-  ImuSim s({}, 1);
+  ImuSim s = ImuSim::create({}, 1).value();
   run_per_step(state, s);
 }
 void BM_GssPerStep(benchmark::State& state) {
-  GssSim s({}, 1);
+  GssSim s = GssSim::create({}, 1).value();
   run_per_step(state, s);
 }
 void BM_ConeDetectorPerStep(benchmark::State& state) {
   ConeDetectorSimOptions o;
   o.occlusion = state.range(0) != 0;
-  ConeDetectorSim s(o, fsg19(), 1);
+  ConeDetectorSim s = ConeDetectorSim::create(o, fsg19(), 1).value();
   run_per_step(state, s);
 }
 BENCHMARK(BM_GnssPerStep);
@@ -122,7 +122,7 @@ void BM_ConeDetectorFrame(benchmark::State& state) {
   ConeDetectorSimOptions o;
   o.occlusion = state.range(0) != 0;
   o.schedule.rate_hz = 1000.0;  // every 1 ms step is a frame
-  ConeDetectorSim det(o, fsg19(), 1);
+  ConeDetectorSim det = ConeDetectorSim::create(o, fsg19(), 1).value();
   ConeDetection out;
   det.reserve(out);
   const auto& poses = lap_poses();
@@ -142,7 +142,7 @@ BENCHMARK(BM_ConeDetectorFrame)->ArgName("occlusion")->Arg(0)->Arg(1);
 void BM_ConeSightings(benchmark::State& state) {
   ConeDetectorSimOptions o;
   o.occlusion = state.range(0) != 0;
-  ConeDetectorSim det(o, fsg19(), 1);
+  ConeDetectorSim det = ConeDetectorSim::create(o, fsg19(), 1).value();
   std::vector<ConeSighting> out;
   out.reserve(2 * det.world().size());
   const auto& poses = lap_poses();
@@ -194,7 +194,7 @@ void BM_Trackdrive(benchmark::State& state) {
   }
   double sim_s = 0.0;
   for (auto _ : state) {
-    fsd::sim::OracleDriver oracle(*sc->path, sc->profile, opt.vehicle);
+    auto oracle = fsd::sim::OracleDriver::create(*sc->path, sc->profile, opt.vehicle).value();
     const auto r = fsd::sim::run(*sc, oracle, opt);
     if (!r.finished) state.SkipWithError("oracle did not finish");
     sim_s += r.sim_time_s;

@@ -207,7 +207,7 @@ int main(int argc, char** argv) {
   auto scenario = fsd::sim::make_scenario(*track, *discipline, opt.vehicle);
   if (!scenario) return bad_input(scenario.error().message());
 
-  fsd::sim::OracleDriver oracle(*scenario->path, scenario->profile, opt.vehicle);
+  auto oracle = fsd::sim::OracleDriver::create(*scenario->path, scenario->profile, opt.vehicle).value();
   // FastSLAM maps trackdrive/autocross (the acceleration/skidpad priors are not wired here yet).
   const bool mapping_event = !handbook_event;
   if (slam && slam_given && (!estimator || !mapping_event))

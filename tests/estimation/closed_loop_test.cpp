@@ -27,7 +27,7 @@ Outcome drive(const fsd::Track& track, int laps, const fsd::sim::SensorSuiteOpti
   opt.seed = seed;
   auto sc = fsd::sim::make_scenario(track, fsd::sim::Discipline::trackdrive, opt.vehicle);
   EXPECT_TRUE(sc) << sc.error().message();
-  fsd::sim::OracleDriver oracle(*sc->path, sc->profile, opt.vehicle);
+  auto oracle = fsd::sim::OracleDriver::create(*sc->path, sc->profile, opt.vehicle).value();
   fsd::app::EstimatingDriver<fsd::sim::OracleDriver> driver(oracle, sensors, {}, steer_on_estimate);
   Outcome o;
   o.run = fsd::sim::run(*sc, driver, opt);
@@ -81,7 +81,7 @@ TEST(EkfClosedLoop, GnssOutageThirtySeconds) {
   const auto track = fsg19();
   auto sc = fsd::sim::make_scenario(track, fsd::sim::Discipline::trackdrive, opt.vehicle);
   ASSERT_TRUE(sc);
-  fsd::sim::OracleDriver oracle(*sc->path, sc->profile, opt.vehicle);
+  auto oracle = fsd::sim::OracleDriver::create(*sc->path, sc->profile, opt.vehicle).value();
   struct Probe {
     fsd::app::EstimatingDriver<fsd::sim::OracleDriver> inner;
     double drift_m = -1, start_s = -1;

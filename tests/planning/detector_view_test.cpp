@@ -53,7 +53,7 @@ std::vector<sim::TruthSample> oracle_lap(const Track& track) {
   auto sc = sim::make_scenario(track, sim::Discipline::autocross, vehicle);
   EXPECT_TRUE(sc) << (sc ? std::string() : sc.error().message());
   if (!sc) return {};
-  sim::OracleDriver oracle(*sc->path, sc->profile, vehicle);
+  auto oracle = sim::OracleDriver::create(*sc->path, sc->profile, vehicle).value();
   sim::RunOptions opt;
   opt.simulate_sensors = false;
   opt.log_rate_hz = 20.0;
@@ -98,8 +98,7 @@ std::vector<Coned> detected_cones(const sim::ConeDetection& reading) {
 /// The detector's frames along one oracle lap of `track`, with the detector seeded `seed`.
 std::vector<Frame> detector_frames(const Track& track, std::uint64_t seed) {
   const std::vector<sim::TruthSample> lap = oracle_lap(track);
-  sim::ConeDetectorSim detector(issue_detector(), track, seed);
-  EXPECT_TRUE(detector.status().ok()) << detector.status().message();
+  sim::ConeDetectorSim detector = sim::ConeDetectorSim::create(issue_detector(), track, seed).value();
   sim::ConeDetection reading;
   std::vector<Frame> frames;
   for (const sim::TruthSample& t : lap) {
@@ -133,7 +132,7 @@ std::vector<Frame> mapped_frames(const Track& track, const std::vector<Frame>& f
     for (const Coned& c : cones) observations.push_back({c.position, c.covariance, c.color});
     EXPECT_EQ(slam.update(observations).status, StatusCode::ok) << track.name;
   };
-  sim::ConeDetectorSim grid_detector(issue_detector(), track, seed + 1000);
+  sim::ConeDetectorSim grid_detector = sim::ConeDetectorSim::create(issue_detector(), track, seed + 1000).value();
   sim::ConeDetection reading;
   for (int k = 0; k < 100; ++k) {  // 1 s at the first pose of the lap
     sim::TruthSample standing;

@@ -70,8 +70,7 @@ TEST(ConeDetectorSim, FovAndRangeLimitsMatchBruteForce) {
   const Pose2d pose{12.0, -3.0, 2.2};
   const auto world = polar_grid(pose);
   ConeDetectorSimOptions o = ideal_options();
-  ConeDetectorSim det(o, world, 1);
-  ASSERT_TRUE(det.status().ok()) << det.status().to_string();
+  ConeDetectorSim det = ConeDetectorSim::create(o, world, 1).value();
   ConeDetection out;
   ASSERT_TRUE(det.poll(truth_at(0.0, pose), out));
   std::set<int> seen;
@@ -101,7 +100,7 @@ TEST(ConeDetectorSim, OffsetAndRotatedCamerasMatchBruteForce) {
   o.near_camera.fov_rad = deg_to_rad(250.0);  // wider than 180 deg: the other branch of the FOV test
   o.stereo_camera.mount_m = Eigen::Vector2d(-0.2, -0.15);
   o.stereo_camera.heading_rad = deg_to_rad(30.0);
-  ConeDetectorSim det(o, world, 1);
+  ConeDetectorSim det = ConeDetectorSim::create(o, world, 1).value();
   ConeDetection out;
   ASSERT_TRUE(det.poll(truth_at(0.0, pose), out));
   std::set<int> seen;
@@ -122,7 +121,7 @@ TEST(ConeDetectorSim, SightingsMatchReferenceOnFsg19) {
   for (bool occlusion : {false, true}) {
     ConeDetectorSimOptions o = ideal_options();
     o.occlusion = occlusion;
-    ConeDetectorSim det(o, world, 1);
+    ConeDetectorSim det = ConeDetectorSim::create(o, world, 1).value();
     std::size_t total = 0, hidden_total = 0;
     for (int trial = 0; trial < 200; ++trial) {
       const WorldCone& anchor = world[rng.uniform_index(world.size())];
@@ -176,7 +175,7 @@ TEST(ConeDetectorSim, NoiseSigmaGrowsWithRangeAsConfigured) {
                      ConeColor::yellow));
   }
   EXPECT_NEAR(o.stereo_camera.range_sigma_m(20.0), 0.4, 1e-15);
-  ConeDetectorSim det(o, world, 5);
+  ConeDetectorSim det = ConeDetectorSim::create(o, world, 5).value();
   constexpr std::size_t kProbes = std::size(probes);
   std::array<Moments, kProbes> radial, tangential;
   // Sample covariance in the vehicle frame, accumulated as scalars (Debug speed).
@@ -237,7 +236,7 @@ TEST(ConeDetectorSim, ColourConfusionAndUnknownRates) {
   const ConeColor classes[] = {ConeColor::blue, ConeColor::yellow, ConeColor::orange_small, ConeColor::orange_big};
   for (int i = 0; i < 20; ++i) world.push_back(wc(Eigen::Vector2d(4.0 + 0.5 * i, -4.0 + 0.4 * i), classes[i % 4]));
   world.push_back(wc(Eigen::Vector2d(5.0, 1.0), ConeColor::unknown));  // truth unknown stays unknown
-  ConeDetectorSim det(o, world, 6);
+  ConeDetectorSim det = ConeDetectorSim::create(o, world, 6).value();
   ConeDetection out;
   std::array<std::array<double, kConeColorCount>, kConeColorCount> counts{};  // [true][reported]
   double n = 0;
@@ -278,7 +277,7 @@ TEST(ConeDetectorSim, BlueYellowSwapRate) {
   std::vector<WorldCone> world;
   const ConeColor classes[] = {ConeColor::blue, ConeColor::yellow, ConeColor::orange_big};
   for (int i = 0; i < 18; ++i) world.push_back(wc(Eigen::Vector2d(4.0 + 0.5 * i, -4.0 + 0.4 * i), classes[i % 3]));
-  ConeDetectorSim det(o, world, 11);
+  ConeDetectorSim det = ConeDetectorSim::create(o, world, 11).value();
   ConeDetection out;
   double blue_yellow = 0, swapped = 0;
   for (int k = 0; k < 4000; ++k) {
@@ -306,7 +305,7 @@ TEST(ConeDetectorSim, MissProbabilityPerCameraAndDedup) {
   const std::vector<WorldCone> world = {wc(Eigen::Vector2d(25.0, 0.0), ConeColor::blue),
                                         wc(Eigen::Vector2d(8.0, 0.0), ConeColor::blue),
                                         wc(Eigen::Vector2d(5.0 * std::cos(0.87), 5.0 * std::sin(0.87)), ConeColor::blue)};
-  ConeDetectorSim det(o, world, 7);
+  ConeDetectorSim det = ConeDetectorSim::create(o, world, 7).value();
   ConeDetection out;
   std::array<double, 3> hits{};
   const int frames = 40000;
@@ -324,7 +323,7 @@ TEST(ConeDetectorSim, FalsePositivesPoissonMeanAndInsideTheFov) {
   ConeDetectorSimOptions o = ideal_options();
   o.false_positive_mean_per_frame = 1.7;
   o.max_false_positives_per_frame = 50;
-  ConeDetectorSim det(o, std::vector<WorldCone>{}, 8);
+  ConeDetectorSim det = ConeDetectorSim::create(o, std::vector<WorldCone>{}, 8).value();
   ConeDetection out;
   det.reserve(out);
   Moments count;
@@ -354,7 +353,7 @@ TEST(ConeDetectorSim, FalsePositivesPoissonMeanAndInsideTheFov) {
   // The clamp bounds the output size.
   o.false_positive_mean_per_frame = 20.0;
   o.max_false_positives_per_frame = 3;
-  ConeDetectorSim clamped(o, std::vector<WorldCone>{}, 8);
+  ConeDetectorSim clamped = ConeDetectorSim::create(o, std::vector<WorldCone>{}, 8).value();
   for (int k = 0; k < 100; ++k) {
     ASSERT_TRUE(clamped.poll(truth_at(k / 20.0, Pose2d{}), out));
     EXPECT_LE(out.cones.size(), 3u);
@@ -377,7 +376,7 @@ TEST(ConeDetectorSim, OcclusionHidesTheFarConeInAHandMadeScene) {
                                         wc(Eigen::Vector2d(8.0 + 0.26 / std::sqrt(2.0), 8.0 - 0.26 / std::sqrt(2.0)),
                                          ConeColor::blue)};
   auto indices = [&](const ConeDetectorSimOptions& opt) {
-    ConeDetectorSim det(opt, world, 9);
+    ConeDetectorSim det = ConeDetectorSim::create(opt, world, 9).value();
     ConeDetection out;
     EXPECT_TRUE(det.poll(truth_at(0.0, Pose2d{}), out));
     std::set<int> s;
@@ -392,7 +391,7 @@ TEST(ConeDetectorSim, OcclusionHidesTheFarConeInAHandMadeScene) {
   const Pose2d pose{30.0, -7.0, 1.1};
   std::vector<WorldCone> moved = world;
   for (auto& w : moved) w.position = pose.transform(w.position);
-  ConeDetectorSim det(o, moved, 9);
+  ConeDetectorSim det = ConeDetectorSim::create(o, moved, 9).value();
   ConeDetection out;
   ASSERT_TRUE(det.poll(truth_at(0.0, pose), out));
   std::set<int> s;
@@ -419,7 +418,7 @@ TEST(ConeDetectorSim, WorldConeOrderAndTrueIndex) {
   EXPECT_EQ(w[1].position, Eigen::Vector2d(6, 2.5));
   EXPECT_EQ(w[2].color, ConeColor::yellow);
   EXPECT_EQ(w[3].color, ConeColor::orange_big);
-  ConeDetectorSim det(ideal_options(), t, 1);
+  ConeDetectorSim det = ConeDetectorSim::create(ideal_options(), t, 1).value();
   ConeDetection out;
   ASSERT_TRUE(det.poll(truth_at(0.0, Pose2d{}), out));
   ASSERT_EQ(out.cones.size(), 4u);
@@ -437,7 +436,7 @@ TEST(ConeDetectorSim, SameSeedSameOutputDifferentSeedDifferent) {
   o.occlusion = true;
   o.false_positive_mean_per_frame = 0.5;
   auto run = [&](std::uint64_t seed) {
-    ConeDetectorSim det(o, *track, seed);
+    ConeDetectorSim det = ConeDetectorSim::create(o, *track, seed).value();
     ConeDetection out;
     std::vector<double> v;
     for (int n = 0; n < 2000; ++n) {
@@ -462,7 +461,7 @@ TEST(ConeDetectorSim, PollIsAllocationFreeAfterReserve) {
   ConeDetectorSimOptions o;
   o.occlusion = true;
   o.false_positive_mean_per_frame = 2.0;
-  ConeDetectorSim det(o, *track, 3);
+  ConeDetectorSim det = ConeDetectorSim::create(o, *track, 3).value();
   ConeDetection out;
   det.reserve(out);
   std::vector<ConeSighting> sightings;
@@ -528,11 +527,11 @@ TEST(ConeDetectorSim, InvalidOptionsNameTheField) {
     std::string why;
     EXPECT_FALSE(o.valid(&why)) << c.field;
     EXPECT_EQ(why.rfind(c.field, 0), 0u) << "expected '" << c.field << "' in: " << why;
-    ConeDetectorSim dead(o, std::vector<WorldCone>{wc(Eigen::Vector2d(5, 0), ConeColor::blue)}, 1);
-    EXPECT_EQ(dead.status().code(), StatusCode::invalid_argument);
-    ConeDetection out;
-    EXPECT_FALSE(dead.poll(truth_at(0.0, Pose2d{}), out));
-    EXPECT_EQ(dead.last_error(), PollError::invalid_options);
+    // No detector is made from them (it used to be a detector that never fired).
+    const auto refused = ConeDetectorSim::create(o, std::vector<WorldCone>{wc(Eigen::Vector2d(5, 0), ConeColor::blue)}, 1);
+    ASSERT_FALSE(refused) << c.field;
+    EXPECT_EQ(refused.error().code(), StatusCode::invalid_argument);
+    EXPECT_NE(refused.error().message().find(c.field), std::string::npos) << refused.error().message();
   }
   ConeDetectorSimOptions o;
   o.near_camera.miss_probability = nan;
@@ -544,7 +543,7 @@ TEST(ConeDetectorSim, InvalidOptionsNameTheField) {
   ASSERT_FALSE(bad.has_value());
   EXPECT_NE(bad.error().message().find("world cone 1"), std::string::npos) << bad.error().message();
   // Non-finite truth pose: no frame, state unchanged.
-  ConeDetectorSim det(ideal_options(), std::vector<WorldCone>{wc(Eigen::Vector2d(5, 0), ConeColor::blue)}, 1);
+  ConeDetectorSim det = ConeDetectorSim::create(ideal_options(), std::vector<WorldCone>{wc(Eigen::Vector2d(5, 0), ConeColor::blue)}, 1).value();
   ConeDetection out;
   EXPECT_FALSE(det.poll(truth_at(0.0, Pose2d{nan, 0.0, 0.0}), out));
   EXPECT_EQ(det.last_error(), PollError::non_finite_input);

@@ -32,7 +32,7 @@ TEST(GnssSim, RtkNoiseMatchesConfiguredSigmas) {
   o.position_sigma_m = 0.02;
   o.yaw_sigma_rad = deg_to_rad(0.2);
   o.velocity_sigma_mps = 0.05;
-  GnssSim gnss(o, 11);
+  GnssSim gnss = GnssSim::create(o, 11).value();
   const TruthSample t0 = truth_at(0.0);
   const double c = std::cos(t0.pose.yaw), s = std::sin(t0.pose.yaw);
   const Eigen::Vector2d v_enu(c * 12.0 + s * 0.8, s * 12.0 - c * 0.8);  // R(yaw) v_body, by hand
@@ -62,7 +62,7 @@ TEST(GnssSim, RtkNoiseMatchesConfiguredSigmas) {
 TEST(GnssSim, HeadingNoiseWrapsAroundPi) {
   GnssSimOptions o;
   o.yaw_sigma_rad = 0.05;
-  GnssSim gnss(o, 2);
+  GnssSim gnss = GnssSim::create(o, 2).value();
   Moments yaw;
   GnssReading r;
   for (int k = 0; k < kSamples; ++k) {
@@ -82,7 +82,7 @@ TEST(GnssSim, DegradedIntervalsUseDegradedSigmas) {
   o.degraded_position_sigma_m = 0.7;
   o.degraded_yaw_sigma_rad = 0.02;
   o.degraded_velocity_sigma_mps = 0.15;
-  GnssSim gnss(o, 3);
+  GnssSim gnss = GnssSim::create(o, 3).value();
   Moments px, py, yaw, vx, vy;
   GnssReading r;
   int rtk = 0;
@@ -115,7 +115,7 @@ TEST(GnssSim, OutageAndDegradedScheduleTogether) {
   GnssSimOptions o;
   o.schedule.outages = {{1.0, 2.0}};
   o.degraded = {{1.5, 3.0}};
-  GnssSim gnss(o, 4);
+  GnssSim gnss = GnssSim::create(o, 4).value();
   GnssReading r;
   std::vector<double> rtk, degraded;
   for (int n = 0; n < 4000; ++n)  // 1 kHz over 4 s
@@ -128,7 +128,7 @@ TEST(GnssSim, OutageAndDegradedScheduleTogether) {
 
 TEST(GnssSim, SameSeedSameOutputDifferentSeedDifferent) {
   auto sequence = [](std::uint64_t seed) {
-    GnssSim g({}, seed);
+    GnssSim g = GnssSim::create({}, seed).value();
     GnssReading r;
     std::vector<double> v;
     for (int k = 0; k < 200; ++k)
@@ -143,7 +143,7 @@ TEST(GnssSim, SameSeedSameOutputDifferentSeedDifferent) {
 TEST(GnssSim, ZeroSigmaReproducesTruth) {
   GnssSimOptions o;
   o.position_sigma_m = o.yaw_sigma_rad = o.velocity_sigma_mps = 0.0;
-  GnssSim g(o, 1);
+  GnssSim g = GnssSim::create(o, 1).value();
   GnssReading r;
   TruthSample t = truth_at(0.0);
   t.pose.yaw = 0.0;

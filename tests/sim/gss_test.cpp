@@ -32,7 +32,7 @@ TEST(GssSim, LeverArmMatchesRigidBodyKinematics) {
   GssSimOptions o;
   o.velocity_sigma_mps = 0.0;
   o.lever_arm_m = Eigen::Vector2d(-0.6, 0.25);
-  GssSim gss(o, 1);
+  GssSim gss = GssSim::create(o, 1).value();
   GssReading out;
   int k = 0;
   for (double vx : {0.0, 5.0, 20.0})
@@ -52,7 +52,7 @@ TEST(GssSim, LeverArmMatchesRigidBodyKinematics) {
 TEST(GssSim, NoiseMatchesConfiguredSigma) {
   GssSimOptions o;
   o.velocity_sigma_mps = 0.03;
-  GssSim gss(o, 31);
+  GssSim gss = GssSim::create(o, 31).value();
   Moments vx, vy;
   GssReading out;
   const Eigen::Vector2d expected = gss_velocity(Eigen::Vector2d(15.0, 0.4), 0.6, o.lever_arm_m);
@@ -68,7 +68,7 @@ TEST(GssSim, NoiseMatchesConfiguredSigma) {
 TEST(GssSim, WetTrackOutage) {
   GssSimOptions o;
   o.schedule.outages = {{5.0, 12.0}};
-  GssSim gss(o, 2);
+  GssSim gss = GssSim::create(o, 2).value();
   GssReading out;
   std::vector<double> stamps;
   for (int n = 0; n < 20000; ++n)  // 1 kHz, 20 s
@@ -83,7 +83,7 @@ TEST(GssSim, WetTrackOutage) {
 
 TEST(GssSim, SameSeedSameOutputDifferentSeedDifferent) {
   auto sequence = [](std::uint64_t seed) {
-    GssSim gss({}, seed);
+    GssSim gss = GssSim::create({}, seed).value();
     GssReading r;
     std::vector<double> v;
     for (int k = 0; k < 500; ++k)
@@ -108,10 +108,11 @@ TEST(GssSim, InvalidOptionsNameTheField) {
   o.schedule.outages = {{std::numeric_limits<double>::quiet_NaN(), 1.0}};
   EXPECT_FALSE(o.valid(&why));
   EXPECT_EQ(why.rfind("schedule.outages[0]", 0), 0u) << why;
-  GssSim dead(o, 1);
-  EXPECT_EQ(dead.status().code(), StatusCode::invalid_argument);
-  GssReading r;
-  EXPECT_FALSE(dead.poll(truth(0.0, 1.0, 0.0, 0.0), r));
+  const auto refused = GssSim::create(o, 1);  // no sensor, instead of one that never fires
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code(), StatusCode::invalid_argument);
+  EXPECT_NE(refused.error().message().find("GssSimOptions: schedule.outages[0]"), std::string::npos)
+      << refused.error().message();
   EXPECT_TRUE(GssSimOptions{}.valid(&why));
 }
 

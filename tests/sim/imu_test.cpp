@@ -31,7 +31,7 @@ TEST(ImuSim, NoiseAndBiasMatchConfiguration) {
   o.yaw_rate_sigma_radps = 0.004;
   o.accel_bias_mps2 = Eigen::Vector2d(0.05, -0.1);
   o.yaw_rate_bias_radps = 0.002;
-  ImuSim imu(o, 21);
+  ImuSim imu = ImuSim::create(o, 21).value();
   Moments ax, ay, r;
   ImuReading out;
   for (int k = 0; k < 100000; ++k) {
@@ -46,7 +46,7 @@ TEST(ImuSim, NoiseAndBiasMatchConfiguration) {
 }
 
 TEST(ImuSim, DefaultsAreUnbiasedAt200Hz) {
-  ImuSim imu({}, 22);
+  ImuSim imu = ImuSim::create({}, 22).value();
   EXPECT_EQ(imu.options().schedule.rate_hz, 200.0);
   Moments ax, r;
   ImuReading out;
@@ -64,7 +64,7 @@ TEST(ImuSim, ZeroNoiseIsTruthPlusBias) {
   o.accel_sigma_mps2 = o.yaw_rate_sigma_radps = 0.0;
   o.accel_bias_mps2 = Eigen::Vector2d(0.5, 0.25);
   o.yaw_rate_bias_radps = -0.125;
-  ImuSim imu(o, 1);
+  ImuSim imu = ImuSim::create(o, 1).value();
   ImuReading out;
   ASSERT_TRUE(imu.poll(truth_at(0.0), out));
   EXPECT_EQ(out.accel_mps2, Eigen::Vector2d(-1.5, 7.75));
@@ -73,7 +73,7 @@ TEST(ImuSim, ZeroNoiseIsTruthPlusBias) {
 
 TEST(ImuSim, SameSeedSameOutputDifferentSeedDifferent) {
   auto sequence = [](std::uint64_t seed) {
-    ImuSim imu({}, seed);
+    ImuSim imu = ImuSim::create({}, seed).value();
     ImuReading r;
     std::vector<double> v;
     for (int n = 0; n < 1000; ++n)

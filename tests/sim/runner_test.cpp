@@ -1,6 +1,9 @@
 // The closed loop: oracle driver on real layouts, determinism, bad input.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <vector>
+
 #include "data_path.hpp"
 #include "fsd/io/track_io.hpp"
 #include "fsd/sim.hpp"
@@ -16,7 +19,7 @@ fsd::sim::RunResult run_oracle(const fsd::Track& track, Discipline d, int laps =
   auto sc = fsd::sim::make_scenario(track, d, opt.vehicle);
   EXPECT_TRUE(sc) << sc.error().message();
   if (!sc) return {};
-  fsd::sim::OracleDriver oracle(*sc->path, sc->profile, opt.vehicle);
+  auto oracle = fsd::sim::OracleDriver::create(*sc->path, sc->profile, opt.vehicle).value();
   return fsd::sim::run(*sc, oracle, opt);
 }
 
@@ -158,6 +161,54 @@ TEST(Runner, OracleDrivesOneHundredGeneratedTracksCleanly) {
                     << r.laps.size() << ", DOO " << r.doo_total << ", off-course " << r.off_course_total;
   }
   EXPECT_EQ(failures, 0);
+}
+
+// Impossible options never run: every part of the world refuses them when it is made,
+// naming the field, and run() reports it as the reason instead of running on them.
+TEST(Runner, ImpossibleOptionsAreRefusedNamingTheField) {
+  const auto track = fsd::sim::acceleration_layout();
+  ASSERT_TRUE(track) << track.error().message();
+  fsd::sim::RunOptions opt;
+  auto sc = fsd::sim::make_scenario(*track, Discipline::acceleration, opt.vehicle);
+  ASSERT_TRUE(sc) << sc.error().message();
+
+  fsd::sim::OracleOptions slow;
+  slow.speed_scale = 0.0;
+  const auto oracle = fsd::sim::OracleDriver::create(*sc->path, sc->profile, opt.vehicle, slow);
+  ASSERT_FALSE(oracle);
+  EXPECT_NE(oracle.error().message().find("speed_scale"), std::string::npos) << oracle.error().message();
+  fsd::sim::QssProfile empty;
+  EXPECT_FALSE(fsd::sim::OracleDriver::create(*sc->path, empty, opt.vehicle));
+
+  fsd::VehicleParams heavy = opt.vehicle;
+  heavy.mass_kg = -1.0;
+  const auto car = fsd::sim::TruthVehicle::create(heavy, fsd::Pose2d{});
+  ASSERT_FALSE(car);
+  EXPECT_NE(car.error().message().find("mass_kg"), std::string::npos) << car.error().message();
+  EXPECT_FALSE(fsd::sim::TruthVehicle::create(opt.vehicle, fsd::Pose2d{NAN, 0.0, 0.0}));
+  EXPECT_TRUE(fsd::sim::TruthVehicle::create(opt.vehicle, fsd::Pose2d{}));
+
+  fsd::sim::SensorSuiteOptions sensors;
+  sensors.gss.schedule.rate_hz = 0.0;
+  const auto suite = fsd::sim::SensorSuite::create(sensors, fsd::sim::world_cones(sc->track), 1);
+  ASSERT_FALSE(suite);
+  EXPECT_NE(suite.error().message().find("gss.schedule.rate_hz"), std::string::npos) << suite.error().message();
+  std::vector<fsd::sim::WorldCone> nan_world = fsd::sim::world_cones(sc->track);
+  nan_world.at(3).position.x() = NAN;
+  const auto blind = fsd::sim::SensorSuite::create({}, nan_world, 1);
+  ASSERT_FALSE(blind);
+  EXPECT_NE(blind.error().message().find("world cone 3"), std::string::npos) << blind.error().message();
+
+  auto driver = fsd::sim::OracleDriver::create(*sc->path, sc->profile, opt.vehicle).value();
+  opt.sensors = sensors;
+  const auto refused = fsd::sim::run(*sc, driver, opt);
+  EXPECT_TRUE(refused.dnf);
+  EXPECT_FALSE(refused.finished);
+  EXPECT_EQ(refused.sim_time_s, 0.0);
+  EXPECT_NE(refused.dnf_reason.find("sensors.gss.schedule.rate_hz"), std::string::npos) << refused.dnf_reason;
+  opt = {};
+  opt.vehicle = heavy;
+  EXPECT_NE(fsd::sim::run(*sc, driver, opt).dnf_reason.find("mass_kg"), std::string::npos);
 }
 
 }  // namespace

@@ -62,24 +62,24 @@ void expect_exact_timing(Sensor sensor, double dt) {
 TEST(SensorSchedule, EverySensorFiresExactlyAtItsRateWithItsLatency) {
   for (double physics_hz : {1000.0, 600.0, 250.0}) {  // 600 Hz: sample times between steps
     const double dt = 1.0 / physics_hz;
-    expect_exact_timing(GnssSim({}, 1), dt);
+    expect_exact_timing(GnssSim::create({}, 1).value(), dt);
     GnssSimOptions g;
     g.schedule.rate_hz = 10.0;
     g.schedule.latency_s = 0.037;
     g.schedule.first_sample_s = 0.013;
-    expect_exact_timing(GnssSim(g, 1), dt);
+    expect_exact_timing(GnssSim::create(g, 1).value(), dt);
     ImuSimOptions i;
     i.schedule.rate_hz = 100.0;
-    expect_exact_timing(ImuSim(i, 1), dt);
-    if (physics_hz >= 200.0) expect_exact_timing(ImuSim({}, 1), dt);
-    expect_exact_timing(GssSim({}, 1), dt);
-    expect_exact_timing(ConeDetectorSim({}, std::vector<WorldCone>{}, 1), dt);
+    expect_exact_timing(ImuSim::create(i, 1).value(), dt);
+    if (physics_hz >= 200.0) expect_exact_timing(ImuSim::create({}, 1).value(), dt);
+    expect_exact_timing(GssSim::create({}, 1).value(), dt);
+    expect_exact_timing(ConeDetectorSim::create({}, std::vector<WorldCone>{}, 1).value(), dt);
   }
 }
 
 TEST(SensorSchedule, AccumulatedPhysicsClockStillGivesExactCount) {
   // t += dt drifts below the exact sample times; the tolerance absorbs it.
-  ImuSim imu({}, 3);
+  ImuSim imu = ImuSim::create({}, 3).value();
   ImuReading r;
   double t = 0.0;
   std::size_t n = 0;
@@ -107,7 +107,7 @@ TEST(SensorSchedule, PhysicsSlowerThanSensorSkipsAndCountsSamples) {
 TEST(SensorSchedule, OutagesHonouredAndReadingsResume) {
   GssSimOptions o;
   o.schedule.outages = {{2.0, 3.5}, {7.25, 7.5}};
-  GssSim gss(o, 5);
+  GssSim gss = GssSim::create(o, 5).value();
   const auto readings = run(gss, 0.001, 10.0);
   EXPECT_EQ(readings.size(), 1000u - 150u - 25u);
   for (const auto& [t, arrival] : readings) {
@@ -141,7 +141,7 @@ TEST(SensorSchedule, SampleTimesAreComputedFromTheIndex) {
 }
 
 TEST(SensorSchedule, RejectsNonFiniteAndBackwardsTimeWithoutStateChange) {
-  GnssSim gnss({}, 9);
+  GnssSim gnss = GnssSim::create({}, 9).value();
   GnssReading r;
   ASSERT_TRUE(gnss.poll(truth_at(0.0), r));
   EXPECT_EQ(gnss.last_error(), PollError::none);
@@ -183,25 +183,24 @@ TEST(SensorSchedule, InvalidOptionsNameTheField) {
   EXPECT_NE(why.find("outages[1]"), std::string::npos) << why;
   EXPECT_TRUE(ScheduleOptions{}.valid(&why));
 
-  // A sensor built from invalid options never fires and says why.
+  // No sensor is made from invalid options; the error names the field.
   ImuSimOptions io;
   io.schedule.rate_hz = -1.0;
-  ImuSim imu(io, 1);
-  EXPECT_FALSE(imu.status().ok());
-  EXPECT_NE(imu.status().message().find("schedule.rate_hz"), std::string::npos) << imu.status().message();
-  ImuReading r;
-  EXPECT_FALSE(imu.poll(truth_at(0.0), r));
-  EXPECT_EQ(imu.last_error(), PollError::invalid_options);
   auto created = ImuSim::create(io, 1);
   ASSERT_FALSE(created.has_value());
   EXPECT_EQ(created.error().code(), StatusCode::invalid_argument);
+  EXPECT_NE(created.error().message().find("ImuSimOptions: schedule.rate_hz"), std::string::npos)
+      << created.error().message();
+  GnssSimOptions go;
+  go.position_sigma_m = -1.0;
+  EXPECT_FALSE(GnssSim::create(go, 1));
   EXPECT_TRUE(ImuSim::create({}, 1).has_value());
 }
 
 TEST(SensorSchedule, PollIsAllocationFree) {
-  GnssSim gnss({}, 1);
-  ImuSim imu({}, 1);
-  GssSim gss({}, 1);
+  GnssSim gnss = GnssSim::create({}, 1).value();
+  ImuSim imu = ImuSim::create({}, 1).value();
+  GssSim gss = GssSim::create({}, 1).value();
   GnssReading g;
   ImuReading i;
   GssReading s;

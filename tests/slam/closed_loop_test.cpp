@@ -25,7 +25,7 @@ Outcome drive(const fsd::Track& track, int laps, std::uint64_t seed, bool use_gn
   opt.seed = seed;
   auto sc = fsd::sim::make_scenario(track, fsd::sim::Discipline::trackdrive, opt.vehicle);
   EXPECT_TRUE(sc) << sc.error().message();
-  fsd::sim::OracleDriver oracle(*sc->path, sc->profile, opt.vehicle);
+  auto oracle = fsd::sim::OracleDriver::create(*sc->path, sc->profile, opt.vehicle).value();
   fsd::app::SimSlamOptions so;
   so.filter.particles = particles;
   so.filter.seed = seed;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fsd/core/assert.hpp"
 #include "fsd/models/vehicle_params.hpp"
 
 namespace fsd::sim {
@@ -17,8 +18,11 @@ struct VehicleCommand {
 
 class SteeringActuator {
  public:
+  /// `p` must be valid (FSD_ASSERT); TruthVehicle::create() checks it, naming the field.
   explicit SteeringActuator(const VehicleParams& p) noexcept
-      : max_(p.max_steer_rad), rate_(p.max_steer_rate_radps()), tau_(p.steer_time_constant_s) {}
+      : max_(p.max_steer_rad), rate_(p.max_steer_rate_radps()), tau_(p.steer_time_constant_s) {
+    FSD_ASSERT(p.valid(), "invalid VehicleParams (VehicleParams::valid(&why) says why)");
+  }
 
   /// Advances the wheel angle by dt towards the request.
   double step(double request_rad, double dt_s) noexcept {
@@ -39,7 +43,10 @@ class SteeringActuator {
 
 class Drivetrain {
  public:
-  explicit Drivetrain(const VehicleParams& p) noexcept : p_(p) {}
+  /// `p` must be valid (FSD_ASSERT); TruthVehicle::create() checks it, naming the field.
+  explicit Drivetrain(const VehicleParams& p) noexcept : p_(p) {
+    FSD_ASSERT(p.valid(), "invalid VehicleParams (VehicleParams::valid(&why) says why)");
+  }
 
   /// Force the tyres actually deliver for a request at speed vx. Drive force is
   /// limited by the motors and their power; braking uses recuperation first,

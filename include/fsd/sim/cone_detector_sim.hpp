@@ -214,55 +214,24 @@ class ConeDetectorSim {
   using Reading = ConeDetection;
   static constexpr std::uint64_t kSeedStream = 0x434F4E45;  // "CONE"
 
-  /// `world` is the list true_index points into (see world_cones()).
-  /// Invalid options or a non-finite cone give a detector that never fires;
-  /// status() says why.
-  ConeDetectorSim(Options options, std::vector<WorldCone> world, std::uint64_t seed)
-      : options_(std::move(options)),
-        schedule_(options_.schedule),
-        rng_(derive_seed(seed, kSeedStream)),
-        world_(std::move(world)) {
-    std::string why;
-    if (!options_.valid(&why)) {
-      status_ = Status(StatusCode::invalid_argument, "ConeDetectorSimOptions: " + why);
-      schedule_.disable();
-    }
-    for (std::size_t i = 0; i < world_.size() && status_.ok(); ++i) {
-      const WorldCone& w = world_[i];
-      if (!w.position.allFinite() || !detail::finite_nonneg(w.radius_m) ||
-          static_cast<unsigned>(w.color) >= kConeColorCount) {
-        status_ = Status(StatusCode::invalid_argument,
-                         "ConeDetectorSim: world cone " + std::to_string(i) +
-                             " has a non-finite position, a negative radius or an invalid colour");
-        schedule_.disable();
-      }
-    }
-    cull_radius_m_ = 0.0;
-    double fp_area_total = 0.0;
-    for (int ci = 0; ci < kConeCameraCount; ++ci) {
-      const ConeCameraOptions& cam = options_.camera(ci);
-      Camera& c = cameras_[static_cast<std::size_t>(ci)];
-      c.axis = Eigen::Vector2d(std::cos(cam.heading_rad), std::sin(cam.heading_rad));
-      c.cos_half_fov = std::cos(0.5 * cam.fov_rad);
-      c.max_range2 = cam.max_range_m * cam.max_range_m;
-      c.min_range2 = cam.min_range_m * cam.min_range_m;
-      c.candidates.reserve(world_.size());
-      if (cam.enabled && status_.ok()) {
-        cull_radius_m_ = std::max(cull_radius_m_, cam.mount_m.norm() + cam.max_range_m);
-        c.fp_area = 0.5 * cam.fov_rad * (c.max_range2 - c.min_range2);
-        fp_area_total += c.fp_area;
-      }
-    }
-    fp_area_total_ = fp_area_total;
-    best_.assign(world_.size(), Best{});
-  }
-  ConeDetectorSim(Options options, const Track& track, std::uint64_t seed)
-      : ConeDetectorSim(std::move(options), world_cones(track), seed) {}
-
+  /// The only way to build the detector. `world` is the list true_index points into (see
+  /// world_cones()). Invalid options (the error names the field) or a cone with a
+  /// non-finite position, a negative radius or an invalid colour are an error.
   static Expected<ConeDetectorSim> create(Options options, std::vector<WorldCone> world, std::uint64_t seed) {
-    ConeDetectorSim s(std::move(options), std::move(world), seed);
-    if (!s.status().ok()) return s.status();
-    return s;
+    std::string why;
+    if (!options.valid(&why)) return Status(StatusCode::invalid_argument, "ConeDetectorSimOptions: " + why);
+    for (std::size_t i = 0; i < world.size(); ++i) {
+      const WorldCone& w = world[i];
+      if (!w.position.allFinite() || !detail::finite_nonneg(w.radius_m) ||
+          static_cast<unsigned>(w.color) >= kConeColorCount)
+        return Status(StatusCode::invalid_argument,
+                      "ConeDetectorSim: world cone " + std::to_string(i) +
+                          " has a non-finite position, a negative radius or an invalid colour");
+    }
+    return ConeDetectorSim(std::move(options), std::move(world), seed);
+  }
+  static Expected<ConeDetectorSim> create(Options options, const Track& track, std::uint64_t seed) {
+    return create(std::move(options), world_cones(track), seed);
   }
 
   /// Largest number of cones one frame can hold.
@@ -316,7 +285,6 @@ class ConeDetectorSim {
   /// inside a camera's FOV and range and not occluded. Replaces `out`.
   void sightings(const Pose2d& pose, std::vector<ConeSighting>& out) noexcept {
     out.clear();
-    if (!status_.ok()) return;
     compute_sightings(pose);
     for (int ci = 0; ci < kConeCameraCount; ++ci) {
       const Camera& cam = cameras_[static_cast<std::size_t>(ci)];
@@ -329,10 +297,34 @@ class ConeDetectorSim {
   const Options& options() const noexcept { return options_; }
   const std::vector<WorldCone>& world() const noexcept { return world_; }
   const SensorSchedule& schedule() const noexcept { return schedule_; }
-  const Status& status() const noexcept { return status_; }
   PollError last_error() const noexcept { return schedule_.last_error(); }
 
  private:
+  ConeDetectorSim(Options options, std::vector<WorldCone> world, std::uint64_t seed)
+      : options_(std::move(options)),
+        schedule_(options_.schedule),
+        rng_(derive_seed(seed, kSeedStream)),
+        world_(std::move(world)) {
+    cull_radius_m_ = 0.0;
+    double fp_area_total = 0.0;
+    for (int ci = 0; ci < kConeCameraCount; ++ci) {
+      const ConeCameraOptions& cam = options_.camera(ci);
+      Camera& c = cameras_[static_cast<std::size_t>(ci)];
+      c.axis = Eigen::Vector2d(std::cos(cam.heading_rad), std::sin(cam.heading_rad));
+      c.cos_half_fov = std::cos(0.5 * cam.fov_rad);
+      c.max_range2 = cam.max_range_m * cam.max_range_m;
+      c.min_range2 = cam.min_range_m * cam.min_range_m;
+      c.candidates.reserve(world_.size());
+      if (cam.enabled) {
+        cull_radius_m_ = std::max(cull_radius_m_, cam.mount_m.norm() + cam.max_range_m);
+        c.fp_area = 0.5 * cam.fov_rad * (c.max_range2 - c.min_range2);
+        fp_area_total += c.fp_area;
+      }
+    }
+    fp_area_total_ = fp_area_total;
+    best_.assign(world_.size(), Best{});
+  }
+
   struct Candidate {
     int index = -1;
     double d2 = 0.0;  ///< squared range from the mount
@@ -467,7 +459,6 @@ class ConeDetectorSim {
   std::vector<Best> best_;
   double cull_radius_m_ = 0.0;
   double fp_area_total_ = 0.0;
-  Status status_{};
 };
 
 }  // namespace fsd::sim

@@ -53,9 +53,7 @@ class GnssSim : public ScheduledSensor<GnssSim, GnssSimOptions> {
   using Reading = GnssReading;
   static constexpr std::uint64_t kSeedStream = 0x474E5353;  // "GNSS"
 
-  /// Invalid options give a sensor that never fires; status() says why.
-  GnssSim(Options options, std::uint64_t seed)
-      : ScheduledSensor(std::move(options), seed, kSeedStream, "GnssSimOptions") {}
+  static constexpr const char* kOptionsName = "GnssSimOptions";
 
   /// Call every physics step. True when a sample time has been reached (and is
   /// not in an outage): `out` is then overwritten with a reading of `truth`
@@ -85,6 +83,9 @@ class GnssSim : public ScheduledSensor<GnssSim, GnssSimOptions> {
     return true;
   }
 
+ private:
+  friend class ScheduledSensor<GnssSim, GnssSimOptions>;  // create()
+  GnssSim(Options options, std::uint64_t seed) : ScheduledSensor(std::move(options), seed, kSeedStream) {}
 };
 
 }  // namespace fsd::sim

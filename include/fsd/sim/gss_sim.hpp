@@ -45,9 +45,7 @@ class GssSim : public ScheduledSensor<GssSim, GssSimOptions> {
   using Reading = GssReading;
   static constexpr std::uint64_t kSeedStream = 0x475353;  // "GSS"
 
-  /// Invalid options give a sensor that never fires; status() says why.
-  GssSim(Options options, std::uint64_t seed)
-      : ScheduledSensor(std::move(options), seed, kSeedStream, "GssSimOptions") {}
+  static constexpr const char* kOptionsName = "GssSimOptions";
 
   /// Call every physics step; true when a reading stamped with the exact sample
   /// time was written to `out` (see sensor_schedule.hpp for the timing rules).
@@ -62,6 +60,9 @@ class GssSim : public ScheduledSensor<GssSim, GssSimOptions> {
     return true;
   }
 
+ private:
+  friend class ScheduledSensor<GssSim, GssSimOptions>;  // create()
+  GssSim(Options options, std::uint64_t seed) : ScheduledSensor(std::move(options), seed, kSeedStream) {}
 };
 
 }  // namespace fsd::sim

@@ -42,9 +42,7 @@ class ImuSim : public ScheduledSensor<ImuSim, ImuSimOptions> {
   using Reading = ImuReading;
   static constexpr std::uint64_t kSeedStream = 0x494D55;  // "IMU"
 
-  /// Invalid options give a sensor that never fires; status() says why.
-  ImuSim(Options options, std::uint64_t seed)
-      : ScheduledSensor(std::move(options), seed, kSeedStream, "ImuSimOptions") {}
+  static constexpr const char* kOptionsName = "ImuSimOptions";
 
   /// Call every physics step; true when a reading stamped with the exact sample
   /// time was written to `out` (see sensor_schedule.hpp for the timing rules).
@@ -60,6 +58,9 @@ class ImuSim : public ScheduledSensor<ImuSim, ImuSimOptions> {
     return true;
   }
 
+ private:
+  friend class ScheduledSensor<ImuSim, ImuSimOptions>;  // create()
+  ImuSim(Options options, std::uint64_t seed) : ScheduledSensor(std::move(options), seed, kSeedStream) {}
 };
 
 }  // namespace fsd::sim

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "fsd/core/status.hpp"
 #include "fsd/models/resistance.hpp"
 #include "fsd/sim/actuators.hpp"
 #include "fsd/sim/driver.hpp"
@@ -41,9 +42,17 @@ struct OracleOptions {
 
 class OracleDriver {
  public:
-  OracleDriver(const ReferencePath& path, const QssProfile& profile, const VehicleParams& params,
-               const OracleOptions& options = {})
-      : path_(path), profile_(profile), p_(params), o_(options) {}
+  /// `path` and `profile` (its QSS profile, one speed per path sample) must outlive the
+  /// driver. Invalid options or parameters are an error naming the field.
+  static Expected<OracleDriver> create(const ReferencePath& path, const QssProfile& profile,
+                                       const VehicleParams& params, const OracleOptions& options = {}) {
+    std::string why;
+    if (!options.valid(&why)) return Status(StatusCode::invalid_argument, "OracleOptions: " + why);
+    if (!params.valid(&why)) return Status(StatusCode::invalid_argument, "VehicleParams: " + why);
+    if (path.size() == 0 || profile.speed_mps.size() != path.size())
+      return Status(StatusCode::invalid_argument, "OracleDriver: the speed profile needs one speed per path sample");
+    return OracleDriver(path, profile, params, options);
+  }
 
   VehicleCommand step(const DriverInput& in) noexcept {
     const TruthSample& truth = in.truth;
@@ -86,6 +95,10 @@ class OracleDriver {
   double progress_s() const noexcept { return s_; }
 
  private:
+  OracleDriver(const ReferencePath& path, const QssProfile& profile, const VehicleParams& params,
+               const OracleOptions& options)
+      : path_(path), profile_(profile), p_(params), o_(options) {}
+
   const ReferencePath& path_;
   const QssProfile& profile_;
   VehicleParams p_;

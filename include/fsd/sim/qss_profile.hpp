@@ -10,6 +10,7 @@
 #include <limits>
 #include <vector>
 
+#include "fsd/core/assert.hpp"
 #include "fsd/models/vehicle_params.hpp"
 #include "fsd/sim/reference_path.hpp"
 
@@ -82,8 +83,10 @@ inline double profile_time(const std::vector<double>& v, double ds, bool closed)
 }
 }  // namespace detail
 
+/// `p` and `opt` must be valid (FSD_ASSERT: make_scenario checks the vehicle, naming the field).
 inline QssProfile qss_profile(const ReferencePath& path, const VehicleParams& p,
                               const QssOptions& opt = {}) {
+  FSD_ASSERT(opt.valid() && p.valid(), "invalid QssOptions or VehicleParams (valid(&why) says why)");
   const detail::GripModel m{p};
   const std::size_t n = path.size();
   const double ds = path.spacing_m();

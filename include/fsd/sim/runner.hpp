@@ -115,6 +115,12 @@ RunResult run(const Scenario& sc, D& driver, const RunOptions& opt,
               const std::function<void(const Progress&)>& on_progress = {}) {
   RunResult res;
   res.discipline = sc.discipline;
+  const auto refuse = [&](const std::string& why) {  // nothing runs on impossible options
+    res.dnf = true;
+    res.dnf_reason = why;
+    return res;
+  };
+  if (std::string why; !opt.valid(&why)) return refuse("invalid RunOptions: " + why);
   const ReferencePath& path = *sc.path;
   const double dt = 1.0 / opt.physics_rate_hz;
   const long control_every = std::lround(opt.physics_rate_hz / opt.control_rate_hz);
@@ -128,7 +134,9 @@ RunResult run(const Scenario& sc, D& driver, const RunOptions& opt,
                                        : detail::profile_time(sc.profile.speed_mps, path.spacing_m(), false);
   const double time_limit = opt.time_limit_s > 0.0 ? opt.time_limit_s : 3.0 * bound_total + 60.0;
 
-  TruthVehicle car(opt.vehicle, sc.track.start);
+  auto created = TruthVehicle::create(opt.vehicle, sc.track.start);
+  if (!created) return refuse(created.error().message());
+  TruthVehicle& car = *created;
   ConeContact contact(world_cones(sc.track), opt.vehicle);
   std::vector<LineCrossingDetector> lines;
   for (const auto& t : sc.timing) lines.emplace_back(t.line, t.forward, 1.0);
@@ -137,7 +145,11 @@ RunResult run(const Scenario& sc, D& driver, const RunOptions& opt,
 
   res.log.reserve(static_cast<std::size_t>(time_limit * opt.log_rate_hz) + 16);
   std::optional<SensorSuite> sensors;
-  if (opt.simulate_sensors) sensors.emplace(opt.sensors, world_cones(sc.track), opt.seed);
+  if (opt.simulate_sensors) {
+    auto suite = SensorSuite::create(opt.sensors, world_cones(sc.track), opt.seed);
+    if (!suite) return refuse(suite.error().message());
+    sensors.emplace(std::move(*suite));
+  }
   SensorFrame frame;
   VehicleCommand cmd;
   double s_hint = path.project(sc.track.start.translation()).s_m;

@@ -1,7 +1,7 @@
 #pragma once
-// What the GNSS, IMU and GSS simulators share: options validated at
-// construction (invalid options give a sensor that never fires, status() says
-// why), a sample schedule and a seeded random stream of their own.
+// What the GNSS, IMU and GSS simulators share: construction by create(), which
+// refuses invalid options naming the field, a sample schedule and a seeded random
+// stream of their own.
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -17,32 +17,26 @@ class ScheduledSensor {
  public:
   using Options = OptionsT;
 
-  /// Like the constructor, but invalid options are an error instead of a dead sensor.
+  /// The only way to build a sensor: invalid options are an error naming the field.
   static Expected<Derived> create(Options options, std::uint64_t seed) {
-    Derived s(std::move(options), seed);
-    if (!s.status().ok()) return s.status();
-    return s;
+    std::string why;
+    if (!options.valid(&why))
+      return Status(StatusCode::invalid_argument, std::string(Derived::kOptionsName) + ": " + why);
+    return Derived(std::move(options), seed);
   }
 
   const Options& options() const noexcept { return options_; }
   const SensorSchedule& schedule() const noexcept { return schedule_; }
-  const Status& status() const noexcept { return status_; }
   PollError last_error() const noexcept { return schedule_.last_error(); }
 
  protected:
-  ScheduledSensor(Options options, std::uint64_t seed, std::uint64_t stream, const char* options_name)
-      : options_(std::move(options)), schedule_(options_.schedule), rng_(derive_seed(seed, stream)) {
-    std::string why;
-    if (!options_.valid(&why)) {
-      status_ = Status(StatusCode::invalid_argument, std::string(options_name) + ": " + why);
-      schedule_.disable();
-    }
-  }
+  /// `options` are valid (create() checked them).
+  ScheduledSensor(Options options, std::uint64_t seed, std::uint64_t stream)
+      : options_(std::move(options)), schedule_(options_.schedule), rng_(derive_seed(seed, stream)) {}
 
   Options options_;
   SensorSchedule schedule_;
   SimRandom rng_;
-  Status status_{};
 };
 
 }  // namespace fsd::sim

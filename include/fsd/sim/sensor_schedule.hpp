@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "fsd/core/assert.hpp"
 #include "fsd/sim/truth.hpp"
 
 namespace fsd::sim {
@@ -91,7 +92,6 @@ enum class PollError : unsigned char {
   none = 0,
   non_finite_input,     ///< truth time or state contains NaN/Inf: ignored
   time_went_backwards,  ///< truth time older than the previous poll: ignored
-  invalid_options,      ///< the sensor was built from invalid options: never fires
 };
 
 constexpr std::string_view to_string(PollError e) noexcept {
@@ -99,7 +99,6 @@ constexpr std::string_view to_string(PollError e) noexcept {
     case PollError::none: return "none";
     case PollError::non_finite_input: return "non_finite_input";
     case PollError::time_went_backwards: return "time_went_backwards";
-    case PollError::invalid_options: return "invalid_options";
   }
   return "unknown_poll_error";
 }
@@ -111,7 +110,10 @@ class SensorSchedule {
   static constexpr double kTimeTolerance_s = 1e-9;
 
   SensorSchedule() = default;
-  explicit SensorSchedule(ScheduleOptions options) : options_(std::move(options)) {}
+  /// `options` must be valid (FSD_ASSERT): the sensors' create() checks them, naming the field.
+  explicit SensorSchedule(ScheduleOptions options) : options_(std::move(options)) {
+    FSD_ASSERT(options_.valid(), "invalid ScheduleOptions (build the sensor with create() to get the reason)");
+  }
 
   const ScheduleOptions& options() const noexcept { return options_; }
 
@@ -147,10 +149,6 @@ class SensorSchedule {
   /// consumes a due sample. True when a reading must be produced now, stamped
   /// *sample_t_s (false when nothing is due or the sample is in an outage).
   bool gate(const TruthSample& truth, double* sample_t_s) noexcept {
-    if (disabled_) {
-      last_error_ = PollError::invalid_options;
-      return false;
-    }
     if (!is_finite(truth)) {
       last_error_ = PollError::non_finite_input;
       return false;
@@ -165,9 +163,6 @@ class SensorSchedule {
     return due(truth.t_s, sample_t_s, &outage) && !outage;
   }
 
-  /// A disabled schedule never fires (sensors built from invalid options).
-  void disable() noexcept { disabled_ = true; }
-  bool disabled() const noexcept { return disabled_; }
   /// Why the last gate() call was rejected; none when it was accepted.
   PollError last_error() const noexcept { return last_error_; }
   double last_time_s() const noexcept { return last_t_s_; }
@@ -189,7 +184,6 @@ class SensorSchedule {
   std::uint64_t skipped_ = 0;
   std::uint64_t outage_samples_ = 0;
   PollError last_error_ = PollError::none;
-  bool disabled_ = false;
   double last_t_s_ = -std::numeric_limits<double>::infinity();
 };
 

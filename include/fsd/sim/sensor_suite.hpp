@@ -58,19 +58,21 @@ struct SensorHealth {
 
 class SensorSuite {
  public:
-  SensorSuite(const SensorSuiteOptions& o, std::vector<WorldCone> world, std::uint64_t seed)
-      : gnss_(o.gnss, seed), imu_(o.imu, seed), gss_(o.gss, seed), cones_(o.cones, std::move(world), seed) {
-    cones_.reserve(cone_scratch_);
-    pending_.gnss.reserve(8);
-    pending_.imu.reserve(32);
-    pending_.gss.reserve(16);
-    pending_.cones.reserve(8);
-  }
-
-  Status status() const {
-    for (const Status* s : {&gnss_.status(), &imu_.status(), &gss_.status(), &cones_.status()})
-      if (!s->ok()) return *s;
-    return {};
+  /// Every sensor with its own stream of `seed`; invalid options (the error names the
+  /// sensor and the field) or a non-finite world cone are an error.
+  static Expected<SensorSuite> create(const SensorSuiteOptions& o, std::vector<WorldCone> world,
+                                      std::uint64_t seed) {
+    std::string why;
+    if (!o.valid(&why)) return Status(StatusCode::invalid_argument, "SensorSuiteOptions: " + why);
+    auto gnss = GnssSim::create(o.gnss, seed);
+    auto imu = ImuSim::create(o.imu, seed);
+    auto gss = GssSim::create(o.gss, seed);
+    auto cones = ConeDetectorSim::create(o.cones, std::move(world), seed);
+    if (!gnss) return gnss.error();
+    if (!imu) return imu.error();
+    if (!gss) return gss.error();
+    if (!cones) return cones.error();
+    return SensorSuite(std::move(*gnss), std::move(*imu), std::move(*gss), std::move(*cones));
   }
 
   /// Samples every sensor whose sample time has come.
@@ -110,6 +112,15 @@ class SensorSuite {
   const SensorHealth& health() const noexcept { return health_; }
 
  private:
+  SensorSuite(GnssSim gnss, ImuSim imu, GssSim gss, ConeDetectorSim cones)
+      : gnss_(std::move(gnss)), imu_(std::move(imu)), gss_(std::move(gss)), cones_(std::move(cones)) {
+    cones_.reserve(cone_scratch_);
+    pending_.gnss.reserve(8);
+    pending_.imu.reserve(32);
+    pending_.gss.reserve(16);
+    pending_.cones.reserve(8);
+  }
+
   template <typename R>
   static void move_arrived(std::vector<R>& pending, std::vector<R>& out, double now_s) {
     std::size_t k = 0;

@@ -3,7 +3,9 @@
 // Pacejka tyres above 6 m/s; the kinematic one near standstill, where slip angles
 // are undefined) integrated with RK4, behind the actuator models.
 #include <cmath>
+#include <string>
 
+#include "fsd/core/status.hpp"
 #include "fsd/models/blended_model.hpp"
 #include "fsd/models/integrators.hpp"
 #include "fsd/sim/actuators.hpp"
@@ -13,9 +15,14 @@ namespace fsd::sim {
 
 class TruthVehicle {
  public:
-  TruthVehicle(const VehicleParams& params, const Pose2d& start) noexcept
-      : params_(params), model_{params, {}, 0.05}, steering_(params), drivetrain_(params) {
-    reset(start);
+  /// At rest at `start`; invalid parameters (the error names the field) or a non-finite
+  /// start pose are an error.
+  static Expected<TruthVehicle> create(const VehicleParams& params, const Pose2d& start) {
+    std::string why;
+    if (!params.valid(&why)) return Status(StatusCode::invalid_argument, "VehicleParams: " + why);
+    if (!std::isfinite(start.x) || !std::isfinite(start.y) || !std::isfinite(start.yaw))
+      return Status(StatusCode::invalid_argument, "TruthVehicle: the start pose is not finite");
+    return TruthVehicle(params, start);
   }
 
   void reset(const Pose2d& start) noexcept {
@@ -69,6 +76,11 @@ class TruthVehicle {
   const VehicleParams& params() const noexcept { return params_; }
 
  private:
+  TruthVehicle(const VehicleParams& params, const Pose2d& start) noexcept
+      : params_(params), model_{params, {}, 0.05}, steering_(params), drivetrain_(params) {
+    reset(start);
+  }
+
   VehicleParams params_;
   BlendedModel<double> model_;
   SteeringActuator steering_;
