@@ -194,8 +194,16 @@ TEST(AsStateMachine, OptionsAreChecked) {
   o.driving_hold_s = std::numeric_limits<double>::infinity();
   EXPECT_FALSE(o.valid(&why));
   EXPECT_EQ(why, "driving_hold_s must be finite and >= 0");
-  const AsStateMachine m(o);  // invalid options fall back to the rules' values
-  EXPECT_EQ(m.options().driving_hold_s, 3.0);
+  // Invalid options are an error naming the field, never a machine running on defaults.
+  const auto refused = AsStateMachine::create(o);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code(), StatusCode::invalid_argument);
+  EXPECT_NE(refused.error().message().find("driving_hold_s"), std::string::npos) << refused.error().message();
+  o = {};
+  o.ready_min_s = 7.0;
+  const auto made = AsStateMachine::create(o);
+  ASSERT_TRUE(made) << made.error().message();
+  EXPECT_EQ(made->options().ready_min_s, 7.0);
   EXPECT_EQ(to_string(static_cast<AsState>(200)), "invalid");
   EXPECT_EQ(assi_for(static_cast<AsState>(200)), Assi::blue_flashing);
 }

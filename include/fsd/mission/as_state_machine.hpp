@@ -19,6 +19,9 @@
 #include <string>
 #include <string_view>
 
+#include "fsd/core/assert.hpp"
+#include "fsd/core/status.hpp"
+
 namespace fsd::mission {
 
 enum class AsState : std::uint8_t { off, ready, driving, emergency, finished };
@@ -111,10 +114,17 @@ struct AsStateMachineOptions {
 
 class AsStateMachine {
  public:
-  /// Invalid options fall back to the rules' defaults (5 s, 3 s); check them with
-  /// AsStateMachineOptions::valid() first to report the problem.
-  explicit AsStateMachine(const AsStateMachineOptions& o = {})
-      : opt_(o.valid() ? o : AsStateMachineOptions{}) {}
+  /// Invalid options are an error naming the field.
+  static Expected<AsStateMachine> create(const AsStateMachineOptions& o) {
+    std::string why;
+    if (!o.valid(&why)) return Status(StatusCode::invalid_argument, "AsStateMachineOptions: " + why);
+    return AsStateMachine(o);
+  }
+  /// `o` must be valid (FSD_ASSERT; the defaults are the rules' 5 s and 3 s). For options
+  /// from a file use create(), which says what is wrong.
+  explicit AsStateMachine(const AsStateMachineOptions& o = {}) : opt_(o) {
+    FSD_ASSERT(o.valid(), "invalid AsStateMachineOptions (use AsStateMachine::create to get the reason)");
+  }
 
   AsOutputs step(const AsInputs& in) noexcept {
     if (!std::isfinite(in.t_s)) return output(AsStepStatus::time_not_finite, "step time is not finite");
