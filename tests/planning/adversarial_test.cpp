@@ -271,6 +271,18 @@ TEST(Adversarial, OnlyOneBoundaryVisibleFollowsItOrGivesAClearStatus) {
 
 // A blue row along y = 1.75 with an unknown cone standing where the path would go
 // (x = 20, y = 0.25): the path ends before it instead of running into it.
+// The one-boundary path refuses impossible options by itself, naming the field (it
+// trusted its caller to have checked them).
+TEST(Adversarial, OneBoundaryPathRefusesImpossibleOptions) {
+  OneBoundaryOptions o;
+  o.min_clearance_m = o.offset_m;
+  const auto refused = OneBoundaryPath::create(o, 16);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code(), StatusCode::invalid_argument);
+  EXPECT_NE(refused.error().message().find("min_clearance_m"), std::string::npos) << refused.error().message();
+  EXPECT_TRUE(OneBoundaryPath::create(OneBoundaryOptions{}, 16));
+}
+
 TEST(Adversarial, OneBoundaryPathEndsBeforeAConeInItsWay) {
   std::vector<Coned> cones;
   for (int i = 1; i <= 9; ++i) {

@@ -71,6 +71,23 @@ TEST(MissionPaths, SkidpadFollowsTheRulesGeometry) {
   for (double s = ex; s < p->spline.length_m(); s += 1.0) EXPECT_NEAR(p->spline.position(s).y(), 0.0, 0.1);
 }
 
+// Impossible options are an error naming the field (the options were never checked).
+TEST(MissionPaths, SequencerRefusesImpossibleOptions) {
+  const auto p = skidpad_path();
+  ASSERT_TRUE(p);
+  MissionSequencerOptions o;
+  o.window_m = 0.0;
+  const auto refused = MissionSequencer::create(*p, o);
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code(), fsd::StatusCode::invalid_argument);
+  EXPECT_NE(refused.error().message().find("window_m"), std::string::npos) << refused.error().message();
+  o.window_m = 3.0;
+  auto seq = MissionSequencer::create(*p, o);
+  ASSERT_TRUE(seq) << seq.error().message();
+  const Eigen::Vector2d on_path = p->spline.position(2.0);  // 2 m along the path
+  EXPECT_NEAR(seq->update(fsd::Pose2d{on_path.x(), on_path.y(), 0.0}).progress_m, 2.0, 1e-3);
+}
+
 TEST(MissionPaths, SequencerCountsLapsThroughTheCrossing) {
   const auto p = skidpad_path();
   ASSERT_TRUE(p);

@@ -243,7 +243,7 @@ class GateTreePlanner {
     p.cell_gates_.reserve(capacity.max_gates);
     p.cell_start_.reserve(capacity.max_cells + 1);
     p.path_.reserve(std::max(options.max_path_gates, options.one_boundary.max_cones) + 1);
-    p.one_boundary_ = OneBoundaryPath(options.one_boundary, capacity.max_cones);
+    p.one_boundary_ = OneBoundaryPath::create(options.one_boundary, capacity.max_cones).value();  // valid above
     std::size_t total = 0, width = 1;
     for (std::size_t l = 0; l <= options.depth; ++l) {
       p.level_offset_[l] = total;
@@ -975,7 +975,7 @@ class GateTreePlanner {
   double length_m_ = 0.0;
   double cos_max_departure_ = 0.0;  // cos(max_departure_angle_rad), set by create()
   LeafPick<Node> pick_{};
-  OneBoundaryPath one_boundary_{OneBoundaryOptions{}, 0};
+  OneBoundaryPath one_boundary_;
 };
 
 }  // namespace fsd::planning

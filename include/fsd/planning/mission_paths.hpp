@@ -221,9 +221,15 @@ class MissionSequencer {
     double lateral_offset_m = 0.0;  ///< signed distance from the path (left positive)
   };
 
-  /// `path` must outlive the sequencer. Starts at progress 0 (the path's start).
-  explicit MissionSequencer(const MissionPath& path, const MissionSequencerOptions& o = {})
-      : path_(&path), opt_(o) {}
+  /// `path` must outlive the sequencer. Starts at progress 0 (the path's start). Invalid
+  /// options are an error naming the field.
+  static Expected<MissionSequencer> create(const MissionPath& path, const MissionSequencerOptions& o) {
+    std::string why;
+    if (!o.valid(&why)) return Status(StatusCode::invalid_argument, "MissionSequencerOptions: " + why);
+    return MissionSequencer(path, o);
+  }
+  /// With the default options (always valid).
+  explicit MissionSequencer(const MissionPath& path) : path_(&path) {}
 
   /// Poses with non-finite values are ignored (the state is returned unchanged).
   State update(const Pose2d& pose) noexcept {
@@ -246,6 +252,8 @@ class MissionSequencer {
   void reset() noexcept { state_ = State{}; }
 
  private:
+  MissionSequencer(const MissionPath& path, const MissionSequencerOptions& o) : path_(&path), opt_(o) {}
+
   const MissionPath* path_;
   MissionSequencerOptions opt_;
   State state_{};

@@ -50,6 +50,7 @@
 #include "fsd/core/angle.hpp"
 #include "fsd/core/cone.hpp"
 #include "fsd/core/pose2.hpp"
+#include "fsd/core/status.hpp"
 #include "fsd/planning/gates.hpp"
 
 namespace fsd::planning {
@@ -101,13 +102,15 @@ enum class BoundarySide : unsigned char { none, left, right };
 
 class OneBoundaryPath {
  public:
-  /// `options` must be valid(); `max_cones` bounds the cones of one search.
-  OneBoundaryPath(const OneBoundaryOptions& options, std::size_t max_cones) : opt_(options) {
-    used_.reserve(max_cones);
-    chain_.reserve(options.max_cones);
-    best_.reserve(options.max_cones);
-    points_.reserve(options.max_cones);
+  /// `max_cones` bounds the cones of one search (buffers reserved for it). Invalid options
+  /// are an error naming the field.
+  static Expected<OneBoundaryPath> create(const OneBoundaryOptions& options, std::size_t max_cones) {
+    std::string why;
+    if (!options.valid(&why)) return Status(StatusCode::invalid_argument, "OneBoundaryOptions: " + why);
+    return OneBoundaryPath(options, max_cones);
   }
+  /// Default options, no buffers reserved (a placeholder until create()'s result is assigned).
+  OneBoundaryPath() = default;
 
   /// Builds the path for `cones` (with their colour probabilities, same order) seen from
   /// `start`. Returns the side it follows (`none`: no chain of min_cones, or no point
@@ -170,6 +173,13 @@ class OneBoundaryPath {
   const OneBoundaryOptions& options() const noexcept { return opt_; }
 
  private:
+  OneBoundaryPath(const OneBoundaryOptions& options, std::size_t max_cones) : opt_(options) {
+    used_.reserve(max_cones);
+    chain_.reserve(options.max_cones);
+    best_.reserve(options.max_cones);
+    points_.reserve(options.max_cones);
+  }
+
   /// `none` accepts any cone (the colour-blind row).
   static bool on_side(const GateColorProbabilities& p, BoundarySide s) noexcept {
     if (s == BoundarySide::none) return true;
