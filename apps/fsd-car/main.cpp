@@ -342,7 +342,9 @@ int run(const std::string& config_file, const std::filesystem::path& out, double
   if (!config->can.log.empty()) {
     auto log = read_log(config->can.log);
     if (!log) return fail(log.error().message());
-    bus = std::make_unique<fsd::can::CandumpReplayTransport>(std::move(log->records), config->can.replay);
+    auto replay = fsd::can::CandumpReplayTransport::create(std::move(log->records), config->can.replay);
+    if (!replay) return fail("can.replay: " + replay.error().message());
+    bus = std::move(*replay);
   } else {
     auto s = fsd::can::SocketCanTransport::open(config->can.interface, config->can.socketcan);
     if (!s) return fail("can.interface: " + s.error().message());

@@ -16,11 +16,6 @@ Status CandumpReplayTransport::send(const Frame& frame) {
 ReceiveStatus CandumpReplayTransport::receive(Frame* frame, std::chrono::microseconds timeout,
                                               std::int64_t* time_ns) {
   if (next_ >= records_.size()) return ReceiveStatus::closed;
-  std::string why;
-  if (!options_.valid(&why)) {
-    error_ = Status(StatusCode::invalid_argument, why);
-    return ReceiveStatus::error;
-  }
   const auto now = Clock::now();
   if (!started_) {
     started_ = true;

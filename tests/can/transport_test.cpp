@@ -121,7 +121,9 @@ TEST(Replay, AsFastAsPossibleAndStopsOnSinkError) {
 TEST(Replay, TransportKeepsTheLogsTiming) {
   ReplayOptions o;
   // 200 ms apart, so that a loaded CI machine cannot make the "not yet due" check flaky.
-  CandumpReplayTransport t(records({5.000, 5.200, 5.400}), o);
+  auto made = CandumpReplayTransport::create(records({5.000, 5.200, 5.400}), o);
+  ASSERT_TRUE(made) << made.error().message();
+  CandumpReplayTransport& t = **made;
   const auto start = std::chrono::steady_clock::now();
   Frame f;
   std::int64_t ts = 0;
@@ -138,12 +140,28 @@ TEST(Replay, TransportKeepsTheLogsTiming) {
   ASSERT_TRUE(t.send(frame(0x55)).ok());
   ASSERT_EQ(t.sent().size(), 1u);
   o.original_timing = false;
-  CandumpReplayTransport fast(records({0, 1000, 2000}), o);
+  auto made_fast = CandumpReplayTransport::create(records({0, 1000, 2000}), o);
+  ASSERT_TRUE(made_fast) << made_fast.error().message();
+  CandumpReplayTransport& fast = **made_fast;
   const auto s2 = std::chrono::steady_clock::now();
   int n = 0;
   while (fast.receive(&f, std::chrono::seconds(1)) == ReceiveStatus::frame) ++n;
   EXPECT_EQ(n, 3);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - s2).count(), 0.5);
+}
+
+// Impossible options are refused when the transport is made, naming the field; they used
+// to be reported only by the first receive().
+TEST(Replay, TransportRefusesInvalidOptionsAtCreation) {
+  ReplayOptions o;
+  o.speed = -2.0;
+  auto t = CandumpReplayTransport::create(records({1.0}), o);
+  ASSERT_FALSE(t);
+  EXPECT_EQ(t.error().code(), StatusCode::invalid_argument);
+  EXPECT_NE(t.error().message().find("speed"), std::string::npos) << t.error().message();
+  EXPECT_FALSE(ReplaySchedule::create(o));
+  o.speed = 0.5;
+  EXPECT_TRUE(ReplaySchedule::create(o));
 }
 
 TEST(SocketCan, ClassicFramingMatchesTheKernelStruct) {

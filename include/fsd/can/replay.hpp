@@ -46,7 +46,12 @@ struct SteadyReplayClock {
 /// When, relative to the first record, each record is due (nanoseconds of wall time).
 class ReplaySchedule {
  public:
-  explicit ReplaySchedule(const ReplayOptions& o) : options_(o) {}
+  /// Invalid options are an error naming the field.
+  static Expected<ReplaySchedule> create(const ReplayOptions& o) {
+    std::string why;
+    if (!o.valid(&why)) return Status(StatusCode::invalid_argument, "ReplayOptions: " + why);
+    return ReplaySchedule(o);
+  }
   std::int64_t due_ns(const LogRecord& r) noexcept {
     if (!options_.original_timing) return 0;
     if (!r.has_timestamp) return last_due_;
@@ -60,6 +65,8 @@ class ReplaySchedule {
   }
 
  private:
+  explicit ReplaySchedule(const ReplayOptions& o) : options_(o) {}
+
   ReplayOptions options_;
   bool started_ = false;
   std::int64_t t0_ = 0;
@@ -71,12 +78,11 @@ class ReplaySchedule {
 template <typename Sink, ReplayClock Clock = SteadyReplayClock>
 Status replay(std::span<const LogRecord> records, Sink&& sink, const ReplayOptions& options,
               Clock clock = Clock{}) {
-  std::string why;
-  if (!options.valid(&why)) return Status(StatusCode::invalid_argument, why);
-  ReplaySchedule schedule(options);
+  auto schedule = ReplaySchedule::create(options);
+  if (!schedule) return schedule.error();
   const auto start = clock.now();
   for (const LogRecord& r : records) {
-    const std::int64_t due = schedule.due_ns(r);
+    const std::int64_t due = schedule->due_ns(r);
     if (options.original_timing) clock.sleep_until(start + std::chrono::nanoseconds(due));
     Status s = sink(r);
     if (!s.ok()) return s;
@@ -89,8 +95,14 @@ Status replay(std::span<const LogRecord> records, Sink&& sink, const ReplayOptio
 class CandumpReplayTransport final : public Transport {
  public:
   using Clock = std::chrono::steady_clock;
-  CandumpReplayTransport(std::vector<LogRecord> records, const ReplayOptions& options)
-      : records_(std::move(records)), options_(options), schedule_(options) {}
+  /// Invalid options are an error naming the field.
+  static Expected<std::unique_ptr<CandumpReplayTransport>> create(std::vector<LogRecord> records,
+                                                                  const ReplayOptions& options) {
+    auto schedule = ReplaySchedule::create(options);
+    if (!schedule) return schedule.error();
+    return std::unique_ptr<CandumpReplayTransport>(
+        new CandumpReplayTransport(std::move(records), options, std::move(*schedule)));
+  }
 
   Status send(const Frame& frame) override;
   ReceiveStatus receive(Frame* frame, std::chrono::microseconds timeout,
@@ -101,6 +113,9 @@ class CandumpReplayTransport final : public Transport {
   std::size_t remaining() const noexcept { return records_.size() - next_; }
 
  private:
+  CandumpReplayTransport(std::vector<LogRecord> records, const ReplayOptions& options, ReplaySchedule schedule)
+      : records_(std::move(records)), options_(options), schedule_(std::move(schedule)) {}
+
   std::vector<LogRecord> records_;
   ReplayOptions options_;
   ReplaySchedule schedule_;
