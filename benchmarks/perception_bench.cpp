@@ -50,7 +50,7 @@ struct ConeSet {
 
 void BM_ConeFitterKeypointsAndDepth(benchmark::State& state) {
   const ConeSet s;
-  const ConeFitter fitter(s.cam);
+  const ConeFitter fitter = ConeFitter::create(s.cam).value();
   std::size_t i = 0;
   for (auto _ : state) {
     const ConeFit f = fitter.fit(s.dets[i % 64], ConeSize::small, s.depths[i % 64]);
@@ -62,7 +62,7 @@ BENCHMARK(BM_ConeFitterKeypointsAndDepth);
 
 void BM_ConeFitterMono(benchmark::State& state) {
   const ConeSet s;
-  const ConeFitter fitter(s.cam);
+  const ConeFitter fitter = ConeFitter::create(s.cam).value();
   std::size_t i = 0;
   for (auto _ : state) {
     const ConeFit f = fitter.fit(s.dets[i % 64], ConeSize::small);
@@ -125,7 +125,7 @@ FSD_COMPARE("BM_GroundPlaneRansac/100000", "BM_GroundPlaneRansacFullScoring/1000
 
 /// A rendered frame of a straight with 14 cones, seen by `camera`.
 vision::SyntheticFrame render_straight(const PinholeCamera& camera) {
-  vision::SyntheticCamera sc(camera);
+  vision::SyntheticCamera sc = vision::SyntheticCamera::create(camera).value();
   std::vector<vision::SceneCone> cones;
   for (double x = 3.5; x < 21.0; x += 3.0) {
     cones.push_back({ConeColor::blue, {x, 1.6, 0.0}});
@@ -207,7 +207,7 @@ void BM_DepthCluster(benchmark::State& state) {
 BENCHMARK(BM_DepthCluster);
 
 void BM_RenderFrame1920x1200(benchmark::State& state) {
-  vision::SyntheticCamera sc(near_camera());
+  vision::SyntheticCamera sc = vision::SyntheticCamera::create(near_camera()).value();
   std::vector<vision::SceneCone> cones;
   for (double x = 3.5; x < 21.0; x += 3.0) {
     cones.push_back({ConeColor::blue, {x, 1.6, 0.0}});

@@ -47,8 +47,12 @@ Expected<CarCameras> CarCameras::create(std::vector<CarCamera> cameras, const Ca
   CarCameras c;
   c.sync_s_ = o.camera_sync_s;
   c.fixed_latency_s_ = o.processing_latency_s;
-  c.colour_ = vision::ColourConeDetector(o.colour_detector);
-  c.dedup_ = perception::ConeDeduplicator(o.dedup);
+  auto colour = vision::ColourConeDetector::create(o.colour_detector);
+  if (!colour) return colour.error();
+  c.colour_ = std::move(*colour);
+  auto dedup = perception::ConeDeduplicator::create(o.dedup);
+  if (!dedup) return dedup.error();
+  c.dedup_ = std::move(*dedup);
   if (!o.centernet_model.empty()) {
     auto net = vision::CenterNetDetector::load(o.centernet_model, o.centernet);
     if (!net) return net.error();
@@ -59,8 +63,9 @@ Expected<CarCameras> CarCameras::create(std::vector<CarCamera> cameras, const Ca
   for (CarCamera& cam : cameras) {
     if (!cam.source) return camera_error(StatusCode::invalid_argument, cam.name, "no frame source");
     if (!cam.camera.valid(&why)) return camera_error(StatusCode::invalid_argument, cam.name, why);
-    perception::ConeFitter fitter(cam.camera, o.cone_fitter, noise, noise);
-    c.slots_.push_back(Slot{std::move(cam), std::move(fitter), {}, false, false});
+    auto fitter = perception::ConeFitter::create(cam.camera, o.cone_fitter, noise, noise);
+    if (!fitter) return camera_error(StatusCode::invalid_argument, cam.name, fitter.error().message());
+    c.slots_.push_back(Slot{std::move(cam), std::move(*fitter), {}, false, false});
   }
   // The first detect() of a detector allocates its buffers (the net: initialises cv::dnn),
   // ~0.2 s: done now, so the first frame's arrival is not late by it.

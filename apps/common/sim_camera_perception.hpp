@@ -79,12 +79,15 @@ class CameraPerceptionDriver {
       vision::SyntheticCameraOptions so;
       so.seed = o.seed * 2u + static_cast<std::uint32_t>(c);
       const auto cam = perception::paper_near_camera(c == 0 ? o.yaw_rad : -o.yaw_rad, o.image_scale);
-      cameras_.emplace_back(cam, so);
-      if (o.net_model_path.empty())
-        fitters_.emplace_back(cam);
-      else
-        fitters_.emplace_back(cam, perception::ConeFitterOptions{}, perception::KeypointNoise(o.net_keypoint_sigma_px),
-                              perception::KeypointNoise(o.net_keypoint_sigma_px));
+      auto renderer = vision::SyntheticCamera::create(cam, so);
+      const auto noise = o.net_model_path.empty() ? perception::KeypointNoise{} : perception::KeypointNoise(o.net_keypoint_sigma_px);
+      auto fitter = perception::ConeFitter::create(cam, perception::ConeFitterOptions{}, noise, noise);
+      if (!renderer || !fitter) {
+        construction_ = renderer ? fitter.error() : renderer.error();
+        return;
+      }
+      cameras_.push_back(std::move(*renderer));
+      fitters_.push_back(std::move(*fitter));
     }
     if (!o.net_model_path.empty()) {
       auto net = vision::CenterNetDetector::load(o.net_model_path, vision::cone_net_options());
@@ -97,9 +100,7 @@ class CameraPerceptionDriver {
 
   /// Construction problems (bad camera options), before the run.
   Status status() const {
-    for (const auto& c : cameras_)
-      if (!c.status().ok()) return c.status();
-    return net_status_;
+    return construction_.ok() ? net_status_ : construction_;
   }
 
   sim::VehicleCommand step(const sim::DriverInput& in) {
@@ -175,6 +176,7 @@ class CameraPerceptionDriver {
   Inner& inner_;
   CameraPerceptionOptions o_;
   std::vector<sim::WorldCone> world_;
+  Status construction_;  ///< why a camera or fitter could not be made
   std::vector<vision::SyntheticCamera> cameras_;
   std::vector<perception::ConeFitter> fitters_;
   vision::ColourConeDetector detector_;

@@ -53,8 +53,9 @@ class RenderedCarCameras {
       vision::SyntheticCameraOptions so;
       so.render_depth = false;  // the car's cameras are mono
       so.seed = o.seed * 2u + k++;
-      Lens lens{vision::SyntheticCamera(rc.camera, so), nullptr, std::nullopt};
-      if (!lens.renderer.status().ok()) return lens.renderer.status();
+      auto renderer = vision::SyntheticCamera::create(rc.camera, so);
+      if (!renderer) return renderer.error();
+      Lens lens{std::move(*renderer), nullptr, std::nullopt};
       auto source = std::make_unique<vision::MemoryFrameSource>();
       lens.source = source.get();  // owned by the CarCameras slot; the address stays
       if (!record_dir.empty()) {

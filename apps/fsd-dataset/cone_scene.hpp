@@ -53,7 +53,7 @@ class ConeSceneGenerator {
         o.render_depth = render_depth;
         o.seed = static_cast<std::uint32_t>(cameras_.size() + 1);
         const auto cam = perception::paper_near_camera(yaw * M_PI / 180.0, scale);
-        cameras_.emplace_back(cam, o);
+        cameras_.push_back(vision::SyntheticCamera::create(cam, o).value());  // the paper's cameras are valid
         vision::SyntheticFrame empty;
         (void)cameras_.back().render({}, empty);
         backgrounds_.push_back(empty.image.clone());

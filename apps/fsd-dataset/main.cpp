@@ -153,7 +153,7 @@ double median(std::vector<double> v) {
 /// `clusterer` null: no ConeFitter positions (the threshold sweep only needs the counts).
 void score_frame(const app::SceneFrame& f, const std::vector<perception::Detection>& dets, double max_range_m,
                  const perception::PinholeCamera& cam, perception::DepthClusterer* clusterer, Tally& t) {
-  const perception::ConeFitter fitter(cam);
+  const perception::ConeFitter fitter = perception::ConeFitter::create(cam).value();
   std::vector<std::size_t> order(dets.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return dets[a].score > dets[b].score; });

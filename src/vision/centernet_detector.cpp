@@ -8,7 +8,9 @@
 namespace fsd::vision {
 
 CenterNetDetector::CenterNetDetector(cv::dnn::Net net, CenterNetDetectorOptions options)
-    : net_(std::move(net)), options_(std::move(options)), decoder_(options_.decoder) {}
+    : net_(std::move(net)),
+      options_(std::move(options)),
+      decoder_(perception::CenterNetDecoder::create(options_.decoder).value()) {}  // load() checked them
 
 Expected<std::unique_ptr<CenterNetDetector>> CenterNetDetector::load(const std::string& onnx_path,
                                                                      CenterNetDetectorOptions options) {

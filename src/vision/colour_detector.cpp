@@ -26,7 +26,11 @@ bool ColourDetectorOptions::valid(std::string* why) const {
   return true;
 }
 
-ColourConeDetector::ColourConeDetector(ColourDetectorOptions options) : options_(options) {}
+Expected<ColourConeDetector> ColourConeDetector::create(const ColourDetectorOptions& options) {
+  std::string why;
+  if (!options.valid(&why)) return Status(StatusCode::invalid_argument, "ColourDetectorOptions: " + why);
+  return ColourConeDetector(options);
+}
 
 Status ColourConeDetector::detect(const perception::ImageView& image, std::vector<Detection>& out) {
   out.clear();
@@ -130,8 +134,6 @@ bool ColourConeDetector::edge_fit(const Part& p, Eigen::Vector2d corners[4]) con
 
 Status ColourConeDetector::detect(const cv::Mat& bgr, std::vector<Detection>& out) {
   out.clear();
-  std::string why;
-  if (!options_.valid(&why)) return Status(StatusCode::invalid_argument, why);
   if (bgr.empty() || bgr.type() != CV_8UC3) return Status(StatusCode::invalid_argument, "expected a non-empty CV_8UC3 image");
   cv::cvtColor(bgr, hsv_, cv::COLOR_BGR2HSV);
   parts_.clear();

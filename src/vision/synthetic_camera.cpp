@@ -87,13 +87,15 @@ cv::Scalar SyntheticCamera::stripe_colour(ConeColor c) {
   return c == ConeColor::yellow ? cv::Scalar(25, 25, 25) : cv::Scalar(245, 245, 245);
 }
 
-SyntheticCamera::SyntheticCamera(const PinholeCamera& camera, SyntheticCameraOptions options)
-    : camera_(camera), options_(options), rng_(options.seed) {
+Expected<SyntheticCamera> SyntheticCamera::create(const PinholeCamera& camera, const SyntheticCameraOptions& options) {
   std::string why;
-  if (!camera_.valid(&why) || !options_.valid(&why)) {
-    status_ = Status(StatusCode::invalid_argument, why);
-    return;
-  }
+  if (!camera.valid(&why)) return Status(StatusCode::invalid_argument, "camera: " + why);
+  if (!options.valid(&why)) return Status(StatusCode::invalid_argument, "SyntheticCameraOptions: " + why);
+  return SyntheticCamera(camera, options);
+}
+
+SyntheticCamera::SyntheticCamera(const PinholeCamera& camera, const SyntheticCameraOptions& options)
+    : camera_(camera), options_(options), rng_(options.seed) {
   const int W = camera_.intrinsics.width, H = camera_.intrinsics.height;
   // Undistorted ray of every pixel centre, by OpenCV (fast even in Debug builds).
   std::vector<cv::Point2f> px(static_cast<std::size_t>(W) * static_cast<std::size_t>(H));
@@ -126,7 +128,6 @@ SyntheticCamera::SyntheticCamera(const PinholeCamera& camera, SyntheticCameraOpt
 }
 
 Status SyntheticCamera::render(std::span<const SceneCone> cones, SyntheticFrame& frame) {
-  if (!status_.ok()) return status_;
   for (const SceneCone& c : cones)
     if (!c.base.allFinite()) return Status(StatusCode::invalid_argument, "cone position is not finite");
   background_.copyTo(frame.image);

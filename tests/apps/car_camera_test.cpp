@@ -71,8 +71,7 @@ void render_drive(const fs::path& dir) {
     vision::SyntheticCameraOptions so;
     so.render_depth = false;  // the car's sources have no depth
     so.seed = 7u + static_cast<std::uint32_t>(k);
-    vision::SyntheticCamera cam(camera(k), so);
-    ASSERT_TRUE(cam.status().ok()) << cam.status().message();
+    vision::SyntheticCamera cam = vision::SyntheticCamera::create(camera(k), so).value();
     auto w = vision::ImageDirectoryWriter::create(dir / (k == 0 ? "left" : "right"));
     ASSERT_TRUE(w) << w.error().message();
     vision::SyntheticFrame f;

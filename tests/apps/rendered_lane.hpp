@@ -24,8 +24,7 @@ inline std::vector<vision::Frame> render_lane_drive(const perception::PinholeCam
   vision::SyntheticCameraOptions so;
   so.render_depth = false;
   so.seed = d.seed;
-  vision::SyntheticCamera cam(camera, so);
-  EXPECT_TRUE(cam.status().ok()) << cam.status().message();
+  vision::SyntheticCamera cam = vision::SyntheticCamera::create(camera, so).value();
   std::vector<vision::Frame> frames;
   vision::SyntheticFrame f;
   for (int i = 0; i < d.frames; ++i) {

@@ -80,7 +80,7 @@ TEST(CenterNetDecoder, LogitsThresholdAndTopK) {
   CenterNetOptions o;
   o.heatmap_is_logit = true;
   o.max_detections = 4;
-  CenterNetDecoder dec(o);
+  CenterNetDecoder dec = CenterNetDecoder::create(o).value();
   std::vector<Detection> out;
   ASSERT_TRUE(dec.decode(h.view(), out).ok());
   ASSERT_EQ(out.size(), 4u);
@@ -109,8 +109,10 @@ TEST(CenterNetDecoder, BadTensorsGiveAStatus) {
   EXPECT_TRUE(out.empty());
   CenterNetOptions bad;
   bad.stride = 0.0;
-  CenterNetDecoder d2(bad);
-  EXPECT_EQ(d2.decode(h.view(), out).code(), StatusCode::invalid_argument);
+  const auto refused = CenterNetDecoder::create(bad);  // at construction, naming the field
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code(), StatusCode::invalid_argument);
+  EXPECT_NE(refused.error().message().find("stride"), std::string::npos) << refused.error().message();
 }
 
 }  // namespace

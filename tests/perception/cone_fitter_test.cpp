@@ -20,7 +20,7 @@ Detection noisy(Detection d, double sigma_px, std::mt19937& rng) {
 
 TEST(ConeFitter, ExactDataIsRecoveredInEveryMode) {
   const PinholeCamera cam = test::forward_camera();
-  const ConeFitter fitter(cam);
+  const ConeFitter fitter = ConeFitter::create(cam).value();
   for (ConeColor colour : {ConeColor::blue, ConeColor::orange_big}) {
     const Eigen::Vector3d truth(12.0, 2.5, 0.0);
     const auto det = project_cone(cam, colour, truth);
@@ -53,7 +53,7 @@ TEST(ConeFitter, CovarianceMatchesTheScatter) {
   // Keypoint noise as configured and depth noise of 2 % (lambda1 = 2500): the
   // normalised estimation error squared of (x, y) should average about 2.
   const PinholeCamera cam = test::forward_camera();
-  const ConeFitter fitter(cam, {}, KeypointNoise(1.5));
+  const ConeFitter fitter = ConeFitter::create(cam, {}, KeypointNoise(1.5)).value();
   std::mt19937 rng(4);
   std::normal_distribution<double> n(0.0, 1.0);
   double nees = 0.0;
@@ -74,7 +74,7 @@ TEST(ConeFitter, CovarianceMatchesTheScatter) {
 
 TEST(ConeFitter, FitIsAllocationFree) {
   const PinholeCamera cam = test::forward_camera();
-  const ConeFitter fitter(cam);
+  const ConeFitter fitter = ConeFitter::create(cam).value();
   std::mt19937 rng(2);
   const Detection det = noisy(*project_cone(cam, ConeColor::blue, Eigen::Vector3d(9, 1, 0)), 1.0, rng);
   fsd::testing::AllocationCounter counter;
@@ -85,7 +85,7 @@ TEST(ConeFitter, FitIsAllocationFree) {
 
 TEST(ConeFitter, BadInputGivesAStatus) {
   const PinholeCamera cam = test::forward_camera();
-  const ConeFitter fitter(cam);
+  const ConeFitter fitter = ConeFitter::create(cam).value();
   const Detection good = *project_cone(cam, ConeColor::blue, Eigen::Vector3d(9, 1, 0));
   Detection d = good;
   d.box.x0 = NAN;
@@ -105,12 +105,45 @@ TEST(ConeFitter, BadInputGivesAStatus) {
   ASSERT_TRUE(f.status.ok());
   EXPECT_EQ(f.keypoints_used, ConeKeypointModel::small().count - 3);
   EXPECT_LT((f.position - Eigen::Vector3d(9, 1, 0)).norm(), 1e-3);
+}
+
+// Invalid options, an invalid camera or a keypoint covariance that is no covariance are
+// refused when the fitter is made (they used to surface at every fit(), and a singular
+// covariance silently became weight 0.5).
+TEST(ConeFitter, CreateRefusesWhatCannotFit) {
+  const PinholeCamera cam = test::forward_camera();
   ConeFitterOptions bad;
   bad.depth_weight = -1.0;
-  EXPECT_EQ(ConeFitter(cam, bad).fit(good, ConeSize::small, 9.0).status.code(), StatusCode::invalid_argument);
+  auto f = ConeFitter::create(cam, bad);
+  ASSERT_FALSE(f);
+  EXPECT_EQ(f.error().code(), StatusCode::invalid_argument);
+  EXPECT_NE(f.error().message().find("depth_weight"), std::string::npos) << f.error().message();
   PinholeCamera broken = cam;
   broken.intrinsics.fx = 0.0;
-  EXPECT_EQ(ConeFitter(broken).fit(good, ConeSize::small, 9.0).status.code(), StatusCode::invalid_argument);
+  f = ConeFitter::create(broken);
+  ASSERT_FALSE(f);
+  EXPECT_NE(f.error().message().find("camera"), std::string::npos) << f.error().message();
+  KeypointNoise singular(1.0);
+  singular.covariance_px2[3] = Eigen::Matrix2d::Zero();
+  f = ConeFitter::create(cam, {}, singular);
+  ASSERT_FALSE(f);
+  EXPECT_NE(f.error().message().find("covariance 3"), std::string::npos) << f.error().message();
+  KeypointNoise nan_noise(1.0);
+  nan_noise.covariance_px2[0](0, 0) = NAN;
+  EXPECT_FALSE(ConeFitter::create(cam, {}, KeypointNoise{}, nan_noise));
+
+  // Setters refuse too and leave the fitter as it was: a fit is the same before and after.
+  ConeFitter fitter = ConeFitter::create(cam, {}, KeypointNoise(1.5)).value();
+  const Detection good = *project_cone(cam, ConeColor::blue, Eigen::Vector3d(9, 1, 0));
+  std::mt19937 rng(4);
+  const Detection d = noisy(good, 1.5, rng);
+  const ConeFit before = fitter.fit(d, ConeSize::small);
+  EXPECT_EQ(fitter.set_keypoint_noise(ConeSize::small, singular).code(), StatusCode::invalid_argument);
+  EXPECT_EQ(fitter.set_camera(broken).code(), StatusCode::invalid_argument);
+  const ConeFit after = fitter.fit(d, ConeSize::small);
+  ASSERT_TRUE(before.status.ok() && after.status.ok());
+  EXPECT_EQ(before.position, after.position);
+  EXPECT_EQ(fitter.camera().intrinsics.fx, cam.intrinsics.fx);
 }
 
 TEST(ConeKeypointModel, DimensionsFollowTheRules) {

@@ -72,8 +72,10 @@ TEST(Dedup, BadMeasurementsAreDroppedWithAStatus) {
   EXPECT_EQ(out.size(), 1u);
   DedupOptions bad;
   bad.gate_chi2 = 0.0;
-  ConeDeduplicator d2(bad);
-  EXPECT_EQ(d2.deduplicate(in, out).code(), StatusCode::invalid_argument);
+  const auto refused = ConeDeduplicator::create(bad);  // at construction, naming the field
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code(), StatusCode::invalid_argument);
+  EXPECT_NE(refused.error().message().find("gate_chi2"), std::string::npos) << refused.error().message();
 }
 
 }  // namespace

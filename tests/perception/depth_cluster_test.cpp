@@ -100,8 +100,10 @@ TEST(DepthCluster, BadInputGivesAStatus) {
             StatusCode::unavailable);
   DepthClusterOptions bad;
   bad.gap_abs_m = 0.0;
-  DepthClusterer cb(bad);
-  EXPECT_EQ(cb.estimate(s.view(), BoundingBox{30, 18, 51, 46}).status.code(), StatusCode::invalid_argument);
+  const auto refused = DepthClusterer::create(bad);  // at construction, naming the field
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code(), StatusCode::invalid_argument);
+  EXPECT_NE(refused.error().message().find("gaps"), std::string::npos) << refused.error().message();
 }
 
 }  // namespace

@@ -11,7 +11,7 @@ namespace {
 
 TEST(ColourDetector, FindsRenderedConesWithColourAndKeypoints) {
   const auto cam = test::near_camera(0.0, 0.5);  // 960 x 600
-  SyntheticCamera sc(cam);
+  SyntheticCamera sc = SyntheticCamera::create(cam).value();
   const std::vector<SceneCone> cones{{ConeColor::blue, {5.0, 1.5, 0.0}},   {ConeColor::yellow, {5.0, -1.5, 0.0}},
                                      {ConeColor::blue, {8.0, 1.6, 0.0}},   {ConeColor::yellow, {8.0, -1.4, 0.0}},
                                      {ConeColor::orange_big, {6.5, 3.0, 0.0}}, {ConeColor::orange_small, {7.0, -3.0, 0.0}}};
@@ -37,7 +37,7 @@ TEST(ColourDetector, FindsRenderedConesWithColourAndKeypoints) {
 }
 
 TEST(ColourDetector, NothingInAnEmptyScene) {
-  SyntheticCamera sc(test::near_camera(0.0, 0.25));
+  SyntheticCamera sc = SyntheticCamera::create(test::near_camera(0.0, 0.25)).value();
   SyntheticFrame f;
   ASSERT_TRUE(sc.render({}, f).ok());
   ColourConeDetector det;
@@ -55,8 +55,10 @@ TEST(ColourDetector, BadInputGivesAStatus) {
   EXPECT_EQ(det.detect(cv::Mat(10, 10, CV_32FC1, cv::Scalar(0)), out).code(), StatusCode::invalid_argument);
   ColourDetectorOptions bad;
   bad.blue = {130, 100};
-  ColourConeDetector d2(bad);
-  EXPECT_EQ(d2.detect(cv::Mat(10, 10, CV_8UC3, cv::Scalar(0)), out).code(), StatusCode::invalid_argument);
+  const auto refused = ColourConeDetector::create(bad);  // at construction, naming the field
+  ASSERT_FALSE(refused);
+  EXPECT_EQ(refused.error().code(), StatusCode::invalid_argument);
+  EXPECT_NE(refused.error().message().find("hue ranges"), std::string::npos) << refused.error().message();
 }
 
 }  // namespace

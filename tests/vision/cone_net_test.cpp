@@ -93,7 +93,7 @@ TEST(ConeNet, RenderedFrameYieldsTheExpectedCones) {
   // fsd-sim's camera: the left near camera at half resolution (960×600).
   SyntheticCameraOptions so;
   so.seed = 3;
-  SyntheticCamera cam(test::near_camera(27.5 * M_PI / 180.0, 0.5), so);
+  SyntheticCamera cam = SyntheticCamera::create(test::near_camera(27.5 * M_PI / 180.0, 0.5), so).value();
   // Bearings from the camera at least 4° apart, so no cone hides another.
   const std::vector<SceneCone> cones{{ConeColor::blue, {4.0, 2.6, 0}},       {ConeColor::yellow, {5.0, 0.4, 0}},
                                      {ConeColor::orange_big, {6.0, 6.0, 0}}, {ConeColor::blue, {7.0, 2.3, 0}},
@@ -129,7 +129,7 @@ TEST(ConeNet, RenderedFrameYieldsTheExpectedCones) {
 TEST(ConeNet, BlankFramesYieldNoCones) {
   auto det = CenterNetDetector::load(kModel, cone_net_options());
   ASSERT_TRUE(det.has_value()) << det.error().to_string();
-  SyntheticCamera cam(test::near_camera(-27.5 * M_PI / 180.0, 0.5));
+  SyntheticCamera cam = SyntheticCamera::create(test::near_camera(-27.5 * M_PI / 180.0, 0.5)).value();
   SyntheticFrame f;
   ASSERT_TRUE(cam.render({}, f).ok());
   std::vector<perception::Detection> out;

@@ -46,7 +46,7 @@ TEST(EndToEnd, TwoCamerasDetectFitAndDeduplicate) {
   for (int c = 0; c < 2; ++c) {
     SyntheticCameraOptions o;
     o.seed = 100 + static_cast<std::uint32_t>(c);
-    SyntheticCamera sc(cams[static_cast<std::size_t>(c)], o);
+    SyntheticCamera sc = SyntheticCamera::create(cams[static_cast<std::size_t>(c)], o).value();
     SyntheticFrame frame;
     ASSERT_TRUE(sc.render(cones, frame).ok());
     std::vector<perception::Detection> dets;
@@ -68,7 +68,7 @@ TEST(EndToEnd, TwoCamerasDetectFitAndDeduplicate) {
     const auto aligned = perception::align_camera_to_ground(calibrated, ground.plane, (c == 0 ? 1 : -1) * kYaw);
     ASSERT_TRUE(aligned.has_value());
     EXPECT_NEAR(aligned->t_vehicle_camera.z(), truth_cam.t_vehicle_camera.z(), 0.02);
-    const perception::ConeFitter fitter(*aligned);
+    const perception::ConeFitter fitter = perception::ConeFitter::create(*aligned).value();
     for (const auto& d : dets) {
       const auto depth = clusterer.estimate(depth_view(frame.depth), d.box, &*aligned);
       ASSERT_TRUE(depth.status.ok()) << depth.status.to_string();

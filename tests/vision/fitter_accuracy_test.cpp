@@ -47,7 +47,7 @@ TEST(FitterAccuracy, MedianErrorVersusRange) {
   }
   const auto noise = perception::estimate_keypoint_noise(annotated, detected);
   ASSERT_TRUE(noise.has_value());
-  const ConeFitter fitter(cam, {}, *noise, *noise);
+  const ConeFitter fitter = ConeFitter::create(cam, {}, *noise, *noise).value();
 
   std::uniform_real_distribution<double> bearing(-0.45, 0.45);
   std::normal_distribution<double> unit(0.0, 1.0);

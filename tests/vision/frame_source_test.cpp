@@ -275,8 +275,7 @@ TEST(ImageDirectoryWriter, SyntheticRendersRoundTripAsASource) {
   const auto cam = test::near_camera(0.0, 0.25);
   SyntheticCameraOptions so;
   so.render_depth = false;
-  SyntheticCamera camera(cam, so);
-  ASSERT_TRUE(camera.status().ok());
+  SyntheticCamera camera = SyntheticCamera::create(cam, so).value();
   auto writer = ImageDirectoryWriter::create(dir.path() / "rec");
   ASSERT_TRUE(writer) << writer.error().to_string();
   std::vector<cv::Mat> rendered;

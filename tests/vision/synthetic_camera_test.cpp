@@ -16,8 +16,7 @@ TEST(SyntheticCamera, RendersConesStripesAndDepth) {
   o.pixel_noise_sigma = 0.0;
   o.depth_sigma_at_20m_m = 0.0;
   const auto cam = test::near_camera(0.0, 0.5);
-  SyntheticCamera sc(cam, o);
-  ASSERT_TRUE(sc.status().ok());
+  SyntheticCamera sc = SyntheticCamera::create(cam, o).value();
   const std::vector<SceneCone> cones{{ConeColor::blue, {6.0, 1.0, 0.0}}, {ConeColor::yellow, {8.0, -1.5, 0.0}},
                                      {ConeColor::orange_big, {10.0, 3.0, 0.0}}, {ConeColor::blue, {-3.0, 0.0, 0.0}}};
   SyntheticFrame f;
@@ -54,7 +53,7 @@ TEST(SyntheticCamera, DepthNoiseFollowsTheStereoModel) {
   o.pixel_noise_sigma = 0.0;
   o.depth_pixel_fraction = 0.0;  // all correlated: one offset per cone
   const auto cam = test::near_camera(0.0, 0.5);
-  SyntheticCamera sc(cam, o);
+  SyntheticCamera sc = SyntheticCamera::create(cam, o).value();
   double sum2 = 0.0;
   int n = 0;
   SyntheticFrame f;
@@ -73,16 +72,22 @@ TEST(SyntheticCamera, DepthNoiseFollowsTheStereoModel) {
 
 TEST(SyntheticCamera, BadInputGivesAStatus) {
   auto cam = test::near_camera(0.0, 0.25);
-  SyntheticCamera sc(cam);
+  SyntheticCamera sc = SyntheticCamera::create(cam).value();
   SyntheticFrame f;
   const std::vector<SceneCone> bad{{ConeColor::blue, {NAN, 0.0, 0.0}}};
   EXPECT_EQ(sc.render(bad, f).code(), StatusCode::invalid_argument);
   EXPECT_TRUE(sc.render({}, f).ok());
   EXPECT_TRUE(f.truth.empty());
   cam.intrinsics.fx = 0.0;
-  SyntheticCamera broken(cam);
-  EXPECT_FALSE(broken.status().ok());
-  EXPECT_EQ(broken.render({}, f).code(), StatusCode::invalid_argument);
+  const auto broken = SyntheticCamera::create(cam);  // refused at construction, naming the field
+  ASSERT_FALSE(broken);
+  EXPECT_EQ(broken.error().code(), StatusCode::invalid_argument);
+  EXPECT_NE(broken.error().message().find("camera"), std::string::npos) << broken.error().message();
+  SyntheticCameraOptions no_depth;
+  no_depth.max_depth_m = 0.0;
+  const auto refused = SyntheticCamera::create(test::near_camera(0.0, 0.25), no_depth);
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().message().find("max_depth_m"), std::string::npos) << refused.error().message();
 }
 
 }  // namespace

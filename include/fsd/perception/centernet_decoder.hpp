@@ -60,15 +60,18 @@ struct CenterNetOptions {
 /// Reusable decoder; candidate storage reserved for max_detections.
 class CenterNetDecoder {
  public:
-  explicit CenterNetDecoder(CenterNetOptions options = {}) : options_(options) {
-    candidates_.reserve(options_.max_detections + 1);
+  /// Invalid options are an error naming the field.
+  static Expected<CenterNetDecoder> create(const CenterNetOptions& options) {
+    std::string why;
+    if (!options.valid(&why)) return Status(StatusCode::invalid_argument, "CenterNetOptions: " + why);
+    return CenterNetDecoder(options);
   }
+  /// Default options.
+  CenterNetDecoder() : CenterNetDecoder(CenterNetOptions{}) {}
   const CenterNetOptions& options() const noexcept { return options_; }
 
   Status decode(const CenterNetHeads& h, std::vector<Detection>& out) {
     out.clear();
-    std::string why;
-    if (!options_.valid(&why)) return Status(StatusCode::invalid_argument, why);
     if (h.heatmap.empty() || h.size.empty() || h.offset.empty())
       return Status(StatusCode::invalid_argument, "heatmap, size and offset heads are required");
     const int H = h.heatmap.height, W = h.heatmap.width;
@@ -127,6 +130,10 @@ class CenterNetDecoder {
   }
 
  private:
+  explicit CenterNetDecoder(const CenterNetOptions& options) : options_(options) {
+    candidates_.reserve(options_.max_detections + 1);
+  }
+
   struct Candidate {
     float score;
     int x, y;

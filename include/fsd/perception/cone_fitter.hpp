@@ -139,32 +139,52 @@ struct ConeCost {
 /// (tested), only an error Status's message.
 class ConeFitter {
  public:
-  explicit ConeFitter(PinholeCamera camera, ConeFitterOptions options = {},
-                      KeypointNoise small_noise = KeypointNoise{}, KeypointNoise big_noise = KeypointNoise{})
-      : camera_(std::move(camera)), options_(options) {
-    set_keypoint_noise(ConeSize::small, small_noise);
-    set_keypoint_noise(ConeSize::big, big_noise);
+  /// An invalid camera or options (the error names the field), or a keypoint covariance
+  /// that is not finite and positive definite, is an error.
+  static Expected<ConeFitter> create(PinholeCamera camera, const ConeFitterOptions& options = {},
+                                     const KeypointNoise& small_noise = KeypointNoise{},
+                                     const KeypointNoise& big_noise = KeypointNoise{}) {
+    std::string why;
+    if (!options.valid(&why)) return Status(StatusCode::invalid_argument, "ConeFitterOptions: " + why);
+    if (!camera.valid(&why)) return Status(StatusCode::invalid_argument, "camera: " + why);
+    ConeFitter f(std::move(camera), options);
+    if (Status s = f.set_keypoint_noise(ConeSize::small, small_noise); !s.ok()) return s;
+    if (Status s = f.set_keypoint_noise(ConeSize::big, big_noise); !s.ok()) return s;
+    return f;
   }
 
   const PinholeCamera& camera() const noexcept { return camera_; }
-  void set_camera(const PinholeCamera& c) { camera_ = c; }
+  /// A new camera (the ground alignment changed the extrinsics); an invalid one is an
+  /// error and leaves the fitter unchanged.
+  Status set_camera(const PinholeCamera& c) {
+    std::string why;
+    if (!c.valid(&why)) return Status(StatusCode::invalid_argument, "camera: " + why);
+    camera_ = c;
+    return Status::ok_status();
+  }
   const ConeFitterOptions& options() const noexcept { return options_; }
 
-  /// Stores the square-root information L (L^T L = Sigma^-1) of each keypoint.
-  void set_keypoint_noise(ConeSize size, const KeypointNoise& noise) {
-    auto& L = sqrt_info_[static_cast<std::size_t>(size)];
+  /// Stores the square-root information L (L^T L = Sigma^-1) of each keypoint. A
+  /// covariance that is not finite and positive definite is an error (the fitter's
+  /// weights are unchanged).
+  Status set_keypoint_noise(ConeSize size, const KeypointNoise& noise) {
+    std::array<Eigen::Matrix2d, kMaxConeKeypoints> L;
     for (std::size_t i = 0; i < kMaxConeKeypoints; ++i) {
-      const Eigen::LLT<Eigen::Matrix2d> llt(noise.covariance_px2[i].inverse());
-      L[i] = llt.info() == Eigen::Success ? Eigen::Matrix2d(llt.matrixU()) : Eigen::Matrix2d::Identity() * 0.5;
+      const Eigen::Matrix2d& c = noise.covariance_px2[i];
+      const Eigen::LLT<Eigen::Matrix2d> cov(c);
+      if (!c.allFinite() || cov.info() != Eigen::Success || !(c(0, 1) == c(1, 0)))
+        return Status(StatusCode::invalid_argument,
+                      "keypoint noise: covariance " + std::to_string(i) + " is not finite and positive definite");
+      const Eigen::LLT<Eigen::Matrix2d> llt(c.inverse());
+      L[i] = Eigen::Matrix2d(llt.matrixU());
     }
+    sqrt_info_[static_cast<std::size_t>(size)] = L;
+    return Status::ok_status();
   }
 
   /// Fits one detection. depth_m: stereo depth of the box (NaN when there is none).
   ConeFit fit(const Detection& det, ConeSize size, double depth_m = NAN) const {
     ConeFit out;
-    std::string why;
-    if (!options_.valid(&why)) return fail(out, StatusCode::invalid_argument, why.c_str());
-    if (!camera_.valid(&why)) return fail(out, StatusCode::invalid_argument, why.c_str());
     if (!det.box.finite() || det.box.empty()) return fail(out, StatusCode::invalid_argument, "box is empty or not finite");
     const CameraIntrinsics& K = camera_.intrinsics;
     if (det.box.x1 <= 0.0 || det.box.y1 <= 0.0 || det.box.x0 >= K.width || det.box.y0 >= K.height)
@@ -234,6 +254,9 @@ class ConeFitter {
   }
 
  private:
+  ConeFitter(PinholeCamera camera, const ConeFitterOptions& options)
+      : camera_(std::move(camera)), options_(options) {}
+
   static ConeFit& fail(ConeFit& f, StatusCode c, const char* m) {
     f.status = Status(c, m);
     return f;

@@ -45,18 +45,20 @@ struct DedupOptions {
 /// that many allocates nothing.
 class ConeDeduplicator {
  public:
-  explicit ConeDeduplicator(DedupOptions options = {}, std::size_t capacity = 128) : options_(options) {
-    pairs_.reserve(capacity * 4);
-    taken_.reserve(capacity);
+  /// Invalid options are an error naming the field.
+  static Expected<ConeDeduplicator> create(const DedupOptions& options, std::size_t capacity = 128) {
+    std::string why;
+    if (!options.valid(&why)) return Status(StatusCode::invalid_argument, "DedupOptions: " + why);
+    return ConeDeduplicator(options, capacity);
   }
+  /// Default options, buffers for 128 cones.
+  ConeDeduplicator() : ConeDeduplicator(DedupOptions{}, 128) {}
 
   /// Writes the deduplicated cones to `out` (cleared first). Measurements with a
   /// non-finite position or a non-positive-definite covariance are dropped and counted
   /// in the returned Status (invalid_argument) while the rest are still processed.
   Status deduplicate(std::span<const ConeMeasurement> in, std::vector<ConeMeasurement>& out) {
     out.clear();
-    std::string why;
-    if (!options_.valid(&why)) return Status(StatusCode::invalid_argument, why);
     taken_.assign(in.size(), 0);
     std::size_t bad = 0;
     for (std::size_t i = 0; i < in.size(); ++i)
@@ -99,6 +101,11 @@ class ConeDeduplicator {
   }
 
  private:
+  ConeDeduplicator(const DedupOptions& options, std::size_t capacity) : options_(options) {
+    pairs_.reserve(capacity * 4);
+    taken_.reserve(capacity);
+  }
+
   struct Pair {
     double m2;
     std::size_t i, j;

@@ -60,9 +60,14 @@ struct DepthEstimate {
 /// on the success path.
 class DepthClusterer {
  public:
-  explicit DepthClusterer(DepthClusterOptions options = {}) : options_(options) {
-    samples_.reserve(options_.max_samples + 64);
+  /// Invalid options are an error naming the field.
+  static Expected<DepthClusterer> create(const DepthClusterOptions& options) {
+    std::string why;
+    if (!options.valid(&why)) return Status(StatusCode::invalid_argument, "DepthClusterOptions: " + why);
+    return DepthClusterer(options);
   }
+  /// Default options.
+  DepthClusterer() : DepthClusterer(DepthClusterOptions{}) {}
   const DepthClusterOptions& options() const noexcept { return options_; }
 
   /// `ground_camera`: the depth image's camera, aligned to the ground (vehicle z = 0),
@@ -70,8 +75,6 @@ class DepthClusterer {
   DepthEstimate estimate(const DepthImageView& depth, const BoundingBox& box,
                          const PinholeCamera* ground_camera = nullptr) {
     DepthEstimate out;
-    std::string why;
-    if (!options_.valid(&why)) return fail(out, StatusCode::invalid_argument, why.c_str());
     if (depth.empty() || depth.stride < static_cast<std::size_t>(depth.width))
       return fail(out, StatusCode::invalid_argument, "empty depth image");
     if (!box.finite() || box.empty()) return fail(out, StatusCode::invalid_argument, "box is empty or not finite");
@@ -152,6 +155,10 @@ class DepthClusterer {
   }
 
  private:
+  explicit DepthClusterer(const DepthClusterOptions& options) : options_(options) {
+    samples_.reserve(options_.max_samples + 64);
+  }
+
   static bool usable(float d) noexcept { return std::isfinite(d) && d > 0.0f; }
   static DepthEstimate& fail(DepthEstimate& e, StatusCode c, const char* m) {
     e.status = Status(c, m);

@@ -37,11 +37,16 @@ struct ColourDetectorOptions {
 
 class ColourConeDetector final : public perception::ConeDetector {
  public:
-  explicit ColourConeDetector(ColourDetectorOptions options = {});
+  /// Invalid options are an error naming the field.
+  static Expected<ColourConeDetector> create(const ColourDetectorOptions& options);
+  /// Default options.
+  ColourConeDetector() = default;
   Status detect(const perception::ImageView& image, std::vector<perception::Detection>& out) override;
   Status detect(const cv::Mat& bgr, std::vector<perception::Detection>& out);
 
  private:
+  explicit ColourConeDetector(const ColourDetectorOptions& options) : options_(options) {}
+
   struct Part {
     int label, x, y, w, h, area;
     int colour;  ///< 0 blue, 1 yellow, 2 orange

@@ -53,13 +53,14 @@ struct SyntheticFrame {
 
 class SyntheticCamera {
  public:
-  /// Precomputes the background (ground, sky) and its depth for this camera.
-  SyntheticCamera(const perception::PinholeCamera& camera, SyntheticCameraOptions options = {});
+  /// Precomputes the background (ground, sky) and its depth for this camera. An invalid
+  /// camera or options are an error naming the field.
+  static Expected<SyntheticCamera> create(const perception::PinholeCamera& camera,
+                                          const SyntheticCameraOptions& options = {});
 
   const perception::PinholeCamera& camera() const noexcept { return camera_; }
-  Status status() const { return status_; }  ///< construction status (bad camera/options)
 
-  /// Renders the cones; invalid camera/options or non-finite cone positions -> status.
+  /// Renders the cones; non-finite cone positions -> status.
   Status render(std::span<const SceneCone> cones, SyntheticFrame& frame);
 
   /// BGR colours the renderer uses (the classical detector's defaults match them).
@@ -67,9 +68,10 @@ class SyntheticCamera {
   static cv::Scalar stripe_colour(ConeColor c);
 
  private:
+  SyntheticCamera(const perception::PinholeCamera& camera, const SyntheticCameraOptions& options);
+
   perception::PinholeCamera camera_;
   SyntheticCameraOptions options_;
-  Status status_;
   cv::Mat background_, background_depth_;
   std::mt19937 rng_;
 };
