@@ -83,8 +83,11 @@ Track read_eufs_csv(std::string_view content) {
     else if (tag == "big_orange") color = ConeColor::orange_big;
     else throw ParseError(t.line_number(r), "unknown cone tag '" + std::string(tag) + "'");
     Coned c = make_cone(x, y, color);
-    c.covariance << t.number(f, r, "x_variance"), t.number(f, r, "xy_covariance"),
-        t.number(f, r, "xy_covariance"), t.number(f, r, "y_variance");
+    // Read before filling the matrix: a number that throws must not leave Eigen's comma
+    // initializer half done (its destructor asserts on too few coefficients).
+    const double vx = t.number(f, r, "x_variance"), vxy = t.number(f, r, "xy_covariance");
+    const double vy = t.number(f, r, "y_variance");
+    c.covariance << vx, vxy, vxy, vy;
     track.add(c);
   }
   track.closed = looks_closed(track);
@@ -168,7 +171,8 @@ Track read_fsd_csv(std::string_view content) {
       const auto color = parse_cone_color(f[1]);
       if (!color) throw ParseError(n, "unknown cone class '" + std::string(f[1]) + "'");
       Coned c = make_cone(num(2, "cone x"), num(3, "cone y"), *color);
-      c.covariance << num(4, "cov_xx"), num(5, "cov_xy"), num(5, "cov_xy"), num(6, "cov_yy");
+      const double cxx = num(4, "cov_xx"), cxy = num(5, "cov_xy"), cyy = num(6, "cov_yy");  // see read_eufs_csv
+      c.covariance << cxx, cxy, cxy, cyy;
       if (f.size() == 12)
         for (std::size_t k = 0; k < kConeColorCount; ++k)
           c.belief.mass[k] = static_cast<float>(num(7 + k, "colour belief"));

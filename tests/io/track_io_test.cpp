@@ -210,6 +210,10 @@ INSTANTIATE_TEST_SUITE_P(
                ":3: unknown cone tag 'purple'"},
         Broken{"eufs short row", "tag,x,y,direction,x_variance,y_variance,xy_covariance\nblue,1,1\n",
                ":2: expected 7 columns, found 3"},
+        // Found by fuzzing: a bad covariance number threw inside Eigen's comma initializer,
+        // whose destructor then aborted (Eigen assertions on: the asan and dev presets).
+        Broken{"eufs bad variance", "tag,x,y,direction,x_variance,y_variance,xy_covariance\nblue,1,2,0,-0.01,0.\xfc,0\n",
+               ":2: column 'y_variance'"},
         Broken{"eufs header only", "tag,x,y,direction,x_variance,y_variance,xy_covariance\n", "track has no cones"},
         Broken{"epfl unknown type", "cone_type,X,Y,Z,std_X,std_Y,std_Z,right,left\ngreen,1,2,0,0,0,0,0,1\n",
                ":2: unknown cone_type 'green'"},
@@ -237,7 +241,8 @@ INSTANTIATE_TEST_SUITE_P(
         Broken{"fsd bad magic", "fsd_track,2\n", ":1: first line must be 'fsd_track,1'"},
         Broken{"fsd unknown record", "fsd_track,1\nclosed,1\nwheel,1,2\n", ":3: unknown record 'wheel'"},
         Broken{"fsd unknown colour", "fsd_track,1\ncone,green,1,2,0,0,0\n", ":2: unknown cone class 'green'"},
-        Broken{"fsd field count", "fsd_track,1\ncone,blue,1,2\n", ":2: record 'cone' has 4 fields"}),
+        Broken{"fsd field count", "fsd_track,1\ncone,blue,1,2\n", ":2: record 'cone' has 4 fields"},
+        Broken{"fsd bad covariance", "fsd_track,1\ncone,blue,1,2,0.01,x,0.01\n", ":2: cov_xy"}),
     [](const auto& info) {
       std::string n = info.param.name;
       for (char& c : n)
