@@ -27,6 +27,7 @@ option(FSD_BUILD_TESTS "Build the unit tests" ${PROJECT_IS_TOP_LEVEL})
 option(FSD_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(FSD_BUILD_APPS "Build the command-line apps" ${PROJECT_IS_TOP_LEVEL})
 option(FSD_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(FSD_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang; the fuzz preset)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
@@ -76,6 +77,9 @@ if(FSD_BUILD_APPS)
   if(FSD_BUILD_TESTS)
     add_subdirectory(tests/apps)  # end-to-end tests of the apps
   endif()
+endif()
+if(FSD_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 include(FsdPackage)

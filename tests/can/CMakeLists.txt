@@ -6,13 +6,3 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/candump_mutation_test.cp
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(fsd_can_tests PRIVATE -Wno-restrict)
 endif()
-
-# libFuzzer targets, one per parser; only clang has -fsanitize=fuzzer.
-if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-  foreach(parser dbc candump)
-    add_executable(fsd_can_fuzz_${parser} fuzz/${parser}_fuzz.cpp)
-    target_link_libraries(fsd_can_fuzz_${parser} PRIVATE fsd::can)
-    target_compile_options(fsd_can_fuzz_${parser} PRIVATE -fsanitize=fuzzer,address,undefined)
-    target_link_options(fsd_can_fuzz_${parser} PRIVATE -fsanitize=fuzzer,address,undefined)
-  endforeach()
-endif()

@@ -10,6 +10,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   const fsd::can::CandumpLog log = fsd::can::parse_candump(text);
+  if (log.records.size() != log.record_lines.size()) std::abort();
   for (const auto& r : log.records) {
     if (!fsd::can::is_valid(r.frame)) std::abort();
     fsd::can::LogRecord back;

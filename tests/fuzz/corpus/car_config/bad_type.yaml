@@ -1,0 +1,2 @@
+control:
+  horizon: abc

@@ -1,0 +1,2 @@
+slam:
+  partcles: 100
