@@ -13,7 +13,12 @@ namespace pc = fsd::perception;
 
 int main() {
   const pc::PinholeCamera camera = pc::paper_near_camera(0.0);  // replace with your calibration
-  const pc::ConeFitter fitter(camera, pc::ConeFitterOptions{}, pc::KeypointNoise(1.5));
+  const auto made = pc::ConeFitter::create(camera, pc::ConeFitterOptions{}, pc::KeypointNoise(1.5));
+  if (!made) {  // an invalid calibration or options: the message names the field
+    std::fprintf(stderr, "%s\n", made.error().message().c_str());
+    return 1;
+  }
+  const pc::ConeFitter& fitter = *made;
   std::mt19937 rng(38);
   std::normal_distribution<double> unit(0.0, 1.0);
 
