@@ -10,6 +10,7 @@
 #include "fsd/mission/gnss_pose.hpp"
 #include "fsd/mission/lap_counter.hpp"
 #include "fsd/mission/mission_path_runner.hpp"
+#include "fsd/mission/racing_mpc.hpp"
 #include "fsd/mission/slam_time_aligner.hpp"
 #include "fsd/mission/start_pose_average.hpp"
 #include "fsd/mission/supervisor.hpp"
@@ -211,6 +212,41 @@ TEST(SlamTimeAligner, BringsTheSlamPoseToNowWithTheEkfMotion) {
   const ConeFrame ok{0.05, {}};
   EXPECT_TRUE(a.update(fs, ok));
   EXPECT_DOUBLE_EQ(a.filter_time_s(), 0.05);
+}
+
+// Each part refuses impossible options by itself, naming the field, instead of running on
+// them (they were never checked outside AutonomousSystemOptions).
+TEST(StackParts, CreateRefusesImpossibleOptionsNamingTheField) {
+  const auto named = [](const Status& s, const char* field) {
+    return s.code() == StatusCode::invalid_argument && s.message().find(field) != std::string::npos;
+  };
+  SupervisorOptions so;
+  so.stall_distance_m = -1.0;
+  const auto supervisor = Supervisor::create(so);
+  ASSERT_FALSE(supervisor);
+  EXPECT_TRUE(named(supervisor.error(), "stall_distance_m")) << supervisor.error().message();
+  LapCounterOptions lo;
+  lo.min_lap_distance_m = NAN;
+  const auto laps = LapCounter::create(lo);
+  ASSERT_FALSE(laps);
+  EXPECT_TRUE(named(laps.error(), "min_lap_distance_m")) << laps.error().message();
+  DegradedSensorOptions dso;
+  dso.gss_lost_after_s = -0.1;
+  const auto degraded = DegradedSensors::create(dso);
+  ASSERT_FALSE(degraded);
+  EXPECT_TRUE(named(degraded.error(), "gss_lost_after_s")) << degraded.error().message();
+  RacingMpcOptions ro;
+  ro.restart_below_mps = 0.0;
+  const auto racing = RacingMpc::create(ro);
+  ASSERT_FALSE(racing);
+  EXPECT_TRUE(named(racing.error(), "restart_below_mps")) << racing.error().message();
+  MissionPathOptions po;
+  po.start_average_s = 0.0;
+  const auto paths = MissionPathRunner::create(mission_spec(MissionKind::acceleration), po);
+  ASSERT_FALSE(paths);
+  EXPECT_TRUE(named(paths.error(), "start_average_s")) << paths.error().message();
+  EXPECT_TRUE(Supervisor::create({}) && LapCounter::create({}) && DegradedSensors::create({}) &&
+              RacingMpc::create({}) && MissionPathRunner::create(mission_spec(MissionKind::skidpad), {}));
 }
 
 TEST(MissionPathRunner, CountsTheAccelerationRunAndAsksToStopPastTheFinish) {

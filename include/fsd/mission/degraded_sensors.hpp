@@ -20,7 +20,9 @@
 #include <string>
 #include <variant>
 
+#include "fsd/core/assert.hpp"
 #include "fsd/core/option_check.hpp"
+#include "fsd/core/status.hpp"
 #include "fsd/estimation/sensor_samples.hpp"
 
 namespace fsd::mission {
@@ -71,7 +73,17 @@ class DegradedSensors {
  public:
   static constexpr double kNoLimit = 1e9;  ///< speed "limit" when nothing is lost [m/s]
 
-  explicit DegradedSensors(const DegradedSensorOptions& o = {}) : o_(o) {}
+  /// Invalid options are an error naming the field.
+  static Expected<DegradedSensors> create(const DegradedSensorOptions& o) {
+    std::string why;
+    if (!o.valid(&why)) return Status(StatusCode::invalid_argument, "DegradedSensorOptions: " + why);
+    return DegradedSensors(o);
+  }
+  /// `o` must be valid (FSD_ASSERT; AutonomousSystem builds the part from options it has
+  /// checked). For other options use create(), which says what is wrong.
+  explicit DegradedSensors(const DegradedSensorOptions& o = {}) : o_(o) {
+    FSD_ASSERT(o.valid(nullptr), "invalid DegradedSensorOptions (use DegradedSensors::create to get the reason)");
+  }
 
   /// Every sample as it arrives: the times of the last GNSS position and GSS sample.
   void observe(const estimation::SensorSample& s) noexcept {

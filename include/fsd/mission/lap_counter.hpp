@@ -9,7 +9,9 @@
 #include <cmath>
 #include <string>
 
+#include "fsd/core/assert.hpp"
 #include "fsd/core/option_check.hpp"
+#include "fsd/core/status.hpp"
 #include "fsd/core/pose2.hpp"
 #include "fsd/mission/finish_line.hpp"
 
@@ -37,7 +39,17 @@ struct LapCounterOptions {
 
 class LapCounter {
  public:
-  explicit LapCounter(const LapCounterOptions& o = {}) : o_(o) {}
+  /// Invalid options are an error naming the field.
+  static Expected<LapCounter> create(const LapCounterOptions& o) {
+    std::string why;
+    if (!o.valid(&why)) return Status(StatusCode::invalid_argument, "LapCounterOptions: " + why);
+    return LapCounter(o);
+  }
+  /// `o` must be valid (FSD_ASSERT; AutonomousSystem builds the part from options it has
+  /// checked). For other options use create(), which says what is wrong.
+  explicit LapCounter(const LapCounterOptions& o = {}) : o_(o) {
+    FSD_ASSERT(o.valid(nullptr), "invalid LapCounterOptions (use LapCounter::create to get the reason)");
+  }
 
   /// Starts counting at `position` (the car, at rest) with the line `line`.
   void start(const Pose2d& line, const Eigen::Vector2d& position) noexcept {

@@ -11,6 +11,7 @@
 #include <memory>
 #include <string>
 
+#include "fsd/core/assert.hpp"
 #include "fsd/core/option_check.hpp"
 #include "fsd/core/pose2.hpp"
 #include "fsd/core/status.hpp"
@@ -66,7 +67,17 @@ class MissionPathRunner {
     MissionRequest request = MissionRequest::race;  ///< the monitor's decision when it changed this step, else race
   };
 
-  MissionPathRunner(const MissionSpec& spec, const MissionPathOptions& o) : spec_(spec), o_(o), monitor_(spec) {}
+  /// Invalid options for `spec` are an error naming the field.
+  static Expected<MissionPathRunner> create(const MissionSpec& spec, const MissionPathOptions& o) {
+    std::string why;
+    if (!o.valid(spec, &why)) return Status(StatusCode::invalid_argument, "MissionPathOptions: " + why);
+    return MissionPathRunner(spec, o);
+  }
+  /// `o` must be valid for `spec` (FSD_ASSERT; AutonomousSystem builds the part from options
+  /// it has checked). For other options use create(), which says what is wrong.
+  MissionPathRunner(const MissionSpec& spec, const MissionPathOptions& o) : spec_(spec), o_(o), monitor_(spec) {
+    FSD_ASSERT(o.valid(spec, nullptr), "invalid MissionPathOptions (use MissionPathRunner::create to get the reason)");
+  }
 
   /// Builds the path in the frame of the start pose (allocates; once per mission).
   Status start(const Pose2d& start_pose) {

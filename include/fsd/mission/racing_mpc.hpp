@@ -12,6 +12,7 @@
 #include <string>
 
 #include "fsd/control/rti_solver.hpp"
+#include "fsd/core/assert.hpp"
 #include "fsd/core/option_check.hpp"
 #include "fsd/core/pose2.hpp"
 #include "fsd/core/status.hpp"
@@ -53,7 +54,17 @@ class RacingMpc {
     double solve_s = 0.0;  ///< its run time (restart included) [s]
   };
 
-  explicit RacingMpc(const RacingMpcOptions& o = {}) : o_(o) {}
+  /// Invalid options are an error naming the field.
+  static Expected<RacingMpc> create(const RacingMpcOptions& o) {
+    std::string why;
+    if (!o.valid(&why)) return Status(StatusCode::invalid_argument, "RacingMpcOptions: " + why);
+    return RacingMpc(o);
+  }
+  /// `o` must be valid (FSD_ASSERT; AutonomousSystem builds the part from options it has
+  /// checked). For other options use create(), which says what is wrong.
+  explicit RacingMpc(const RacingMpcOptions& o = {}) : o_(o) {
+    FSD_ASSERT(o.valid(nullptr), "invalid RacingMpcOptions (use RacingMpc::create to get the reason)");
+  }
 
   /// Creates the solver on `path` (allocates; once per mission).
   Status start(const VehicleParams& car, const control::MpcOptions& mpc, const planning::CenterlineSpline& path) {

@@ -9,7 +9,9 @@
 #include <cmath>
 #include <string>
 
+#include "fsd/core/assert.hpp"
 #include "fsd/core/option_check.hpp"
+#include "fsd/core/status.hpp"
 #include "fsd/mission/stack_io.hpp"
 
 namespace fsd::mission {
@@ -36,7 +38,17 @@ struct SupervisorOptions {
 
 class Supervisor {
  public:
-  explicit Supervisor(const SupervisorOptions& o = {}) : o_(o) {}
+  /// Invalid options are an error naming the field.
+  static Expected<Supervisor> create(const SupervisorOptions& o) {
+    std::string why;
+    if (!o.valid(&why)) return Status(StatusCode::invalid_argument, "SupervisorOptions: " + why);
+    return Supervisor(o);
+  }
+  /// `o` must be valid (FSD_ASSERT; AutonomousSystem builds the part from options it has
+  /// checked). For other options use create(), which says what is wrong.
+  explicit Supervisor(const SupervisorOptions& o = {}) : o_(o) {
+    FSD_ASSERT(o.valid(nullptr), "invalid SupervisorOptions (use Supervisor::create to get the reason)");
+  }
 
   /// Raises a fault; true when it is the cause (no fault before it).
   bool raise(StackFault f, const char* why) noexcept {
