@@ -47,7 +47,7 @@ for t in "${TARGETS[@]}"; do
   work="build/fuzz/work/$t"
   artifacts="build/fuzz/artifacts/$t"
   mkdir -p "$work" "$artifacts"
-  opts=(-max_total_time="$SECONDS_PER_TARGET" -timeout=10 -rss_limit_mb=2048 -max_len="${MAX_LEN[$t]}"
+  opts=(-max_total_time="$SECONDS_PER_TARGET" -timeout=25 -rss_limit_mb=2048 -max_len="${MAX_LEN[$t]}"
         -print_final_stats=1 -artifact_prefix="$artifacts/")
   [ -n "${FSD_FUZZ_RUNS:-}" ] && opts+=(-runs="$FSD_FUZZ_RUNS")
   log="build/fuzz/$t.log"

@@ -197,7 +197,7 @@ TEST(AsStateMachine, OptionsAreChecked) {
   // Invalid options are an error naming the field, never a machine running on defaults.
   const auto refused = AsStateMachine::create(o);
   ASSERT_FALSE(refused);
-  EXPECT_EQ(refused.error().code(), StatusCode::invalid_argument);
+  EXPECT_EQ(refused.error().code(), fsd::StatusCode::invalid_argument);
   EXPECT_NE(refused.error().message().find("driving_hold_s"), std::string::npos) << refused.error().message();
   o = {};
   o.ready_min_s = 7.0;

@@ -92,7 +92,7 @@ TEST(SensorSchedule, AccumulatedPhysicsClockStillGivesExactCount) {
 }
 
 TEST(SensorSchedule, PhysicsSlowerThanSensorSkipsAndCountsSamples) {
-  ImuSim imu({}, 3);  // 200 Hz
+  ImuSim imu = ImuSim::create({}, 3).value();  // 200 Hz
   ImuReading r;
   std::size_t n = 0;
   for (int i = 0; i < 100; ++i)  // 100 Hz physics over 1 s
