@@ -32,6 +32,7 @@ list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 include(FsdModule)
+include(FsdData)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 

@@ -11,8 +11,11 @@ configure_file(builtin_tracks.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_tracks.
 
 fsd_add_module(io
   SOURCES track_io.cpp csv_readers.cpp yaml_readers.cpp parse_error.cpp
-          ${CMAKE_CURRENT_BINARY_DIR}/builtin_tracks.cpp
+          ${CMAKE_CURRENT_BINARY_DIR}/builtin_tracks.cpp data_files.cpp
   DEPS fsd::core
   PRIVATE_DEPS yaml-cpp
   FIND_DEPENDENCIES "yaml-cpp")
 target_include_directories(fsd_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The last place data_file() looks: the data folder of the prefix this build installs to.
+set_source_files_properties(data_files.cpp PROPERTIES COMPILE_DEFINITIONS
+                            FSD_INSTALL_DATA_DIR="${CMAKE_INSTALL_PREFIX}/${FSD_INSTALL_DATA_DIR}")
