@@ -1,14 +1,14 @@
 # Thin command-line apps; each lives in apps/<name>/ with its own CMakeLists.txt.
-# Shared app helpers first (plotting), then every apps/<name>/.
+# The apps' shared JSON writer first, then every apps/<name>/.
 add_subdirectory(common)
 file(GLOB _fsd_app_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 # An app is skipped when a module it is built on was not built (FSD_SKIP_MODULES).
-set(_fsd_app_module_fsd-track planning)
-set(_fsd_app_module_fsd-sim estimation slam control vision can mission)
+set(_fsd_app_module_fsd-track planning plot)
+set(_fsd_app_module_fsd-sim closed_loop plot)
 set(_fsd_app_module_fsd-dataset vision)
-set(_fsd_app_module_fsd-ebs ebs)
+set(_fsd_app_module_fsd-ebs ebs plot)
 set(_fsd_app_module_fsd-can can)
-set(_fsd_app_module_fsd-car mission)
+set(_fsd_app_module_fsd-car car)
 foreach(dir IN LISTS _fsd_app_dirs)
   get_filename_component(_app ${dir} NAME)
   set(_have_modules TRUE)

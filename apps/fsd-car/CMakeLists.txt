@@ -3,7 +3,7 @@
 # --compare-commands.
 # The configuration covers every module, so it needs them all (a build that skips one
 # skips fsd-car).
-foreach(_m models estimation slam planning control ebs mission can perception vision)
+foreach(_m models estimation slam planning control ebs mission can perception vision car)
   if(NOT TARGET fsd_${_m})
     message(STATUS "fsd-car: skipped (module ${_m} not built)")
     return()
@@ -22,6 +22,6 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 
 add_executable(fsd-car main.cpp)
-target_link_libraries(fsd-car PRIVATE fsd_car_config fsd_car_io fsd_car_camera)
+target_link_libraries(fsd-car PRIVATE fsd_car_config fsd::car)
 fsd_warnings(fsd-car PRIVATE)
 install(TARGETS fsd-car RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -123,7 +123,7 @@ struct PerceptionConfig {
   DetectorType detector = DetectorType::colour;
   std::string centernet_model;  ///< ONNX file for detector: centernet
   /// Keypoint sigma the ConeFitter assumes [px]. The shipped net's keypoints at 960x600
-  /// need ~4 px (long error tail, see apps/common/sim_camera_perception.hpp); the colour
+  /// need ~4 px (long error tail, see fsd/closed_loop/camera_perception_driver.hpp); the colour
   /// detector's are within the fitter's default 2 px.
   double keypoint_sigma_px = 2.0;
   /// Frames of different cameras captured within this of the earliest are one cone frame,

@@ -11,16 +11,16 @@
 #include <string>
 #include <vector>
 
-#include "car_camera.hpp"
-#include "car_loop.hpp"
 #include "config.hpp"
 #include "fsd/can/candump.hpp"
 #include "fsd/can/codec.hpp"
 #include "fsd/can/dbc.hpp"
 #include "fsd/can/replay.hpp"
 #include "fsd/can/socketcan.hpp"
+#include "fsd/car/cameras.hpp"
+#include "fsd/car/car_loop.hpp"
+#include "fsd/car/perception_worker.hpp"
 #include "fsd/vision/live_frame_source.hpp"
-#include "perception_worker.hpp"
 
 namespace {
 

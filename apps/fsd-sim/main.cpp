@@ -10,17 +10,19 @@
 #include <optional>
 #include <string>
 
+#include "fsd/closed_loop/camera_perception_driver.hpp"
+#include "fsd/closed_loop/estimating_driver.hpp"
+#include "fsd/closed_loop/mpc_driver.hpp"
+#include "fsd/closed_loop/recording_stack_driver.hpp"
+#include "fsd/closed_loop/rendered_car_cameras.hpp"
+#include "fsd/closed_loop/slam_driver.hpp"
+#include "fsd/closed_loop/stack_driver.hpp"
+#include "fsd/io/data_files.hpp"
 #include "fsd/io/track_io.hpp"
 #include "fsd/sim.hpp"
-#include "control_summary.hpp"
 #include "report.hpp"
-#include "sim_camera_perception.hpp"
-#include "sim_car_cameras.hpp"
-#include "sim_car_record.hpp"
-#include "sim_estimation.hpp"
-#include "sim_slam.hpp"
-#include "sim_stack.hpp"
 #include "stack_observer.hpp"
+#include "summary_blocks.hpp"
 
 namespace {
 
@@ -50,7 +52,7 @@ const char* kUsage =
     "ConeFitter) through the car's loop, --camera-scale K (default 0.5: 960x600); with the oracle\n"
     "(needs --slam on): stereo depth + ConeFitter.\n"
     "--detector classical|net (with --perception camera): the colour detector (default) or the\n"
-    "CenterNet model through cv::dnn (--model FILE, default data/models/cone_centernet.onnx).\n"
+    "CenterNet model through cv::dnn (--model FILE, default the shipped models/cone_centernet.onnx).\n"
     "--record DIR (with --driver stack): the stack runs on the car's CAN frames (fsd.dbc) and\n"
     "cone frames; writes DIR/can.log, cones.csv, states.csv, record.yaml, fsd.dbc for fsd-car --replay\n"
     "(with --perception camera also the rendered frames, DIR/cameras/left|right).\n"
@@ -98,7 +100,7 @@ int main(int argc, char** argv) {
   bool camera = false, detector_given = false;
   double camera_scale = 0.5;  // --perception camera with the stack: image scale of 1920x1200
   bool camera_scale_given = false;
-  std::string record_dir, record_dbc = fsd::car::default_dbc_path();
+  std::string record_dir, record_dbc;  // record_dbc empty: the shipped fsd.dbc
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* name) -> const char* {
@@ -219,21 +221,28 @@ int main(int argc, char** argv) {
     return bad_input("--perception camera with --driver oracle feeds FastSLAM: it needs --slam on (trackdrive/autocross)");
   if (!camera && (detector != "classical" || !net_model.empty()))
     return bad_input("--detector and --model apply to --perception camera");
-  fsd::app::EstimatingDriver<fsd::sim::OracleDriver> estimating(oracle, opt.sensors);
-  fsd::app::SimSlamOptions slam_options;
+  fsd::closed_loop::EstimatingDriver<fsd::sim::OracleDriver> estimating(oracle, opt.sensors);
+  fsd::closed_loop::SimSlamOptions slam_options;
   slam_options.filter.particles = 60;  // as the closed-loop tests (docs/slam.md)
   if (*discipline == fsd::sim::Discipline::trackdrive) slam_options.freeze_after_m = scenario->path->length_m() + 5.0;
-  fsd::app::SlamDriver<fsd::sim::OracleDriver> slamming(oracle, scenario->track, opt.sensors, slam_options);
-  fsd::app::CameraPerceptionOptions camera_options;
+  fsd::closed_loop::SlamDriver<fsd::sim::OracleDriver> slamming(oracle, scenario->track, opt.sensors, slam_options);
+  fsd::closed_loop::CameraPerceptionOptions camera_options;
   camera_options.seed = static_cast<std::uint32_t>(seed);
-  if (detector == "net") camera_options.net_model_path = net_model.empty() ? FSD_DEFAULT_CONE_MODEL : net_model;
-  fsd::app::CameraPerceptionDriver<decltype(slamming)> seeing(slamming, scenario->track, camera_options);
+  if (camera && detector == "net") {
+    if (net_model.empty()) {
+      auto shipped = fsd::io::data_file("models/cone_centernet.onnx");
+      if (!shipped) return bad_input("--detector net: " + shipped.error().message());
+      net_model = shipped->string();
+    }
+    camera_options.net_model_path = net_model;
+  }
+  fsd::closed_loop::CameraPerceptionDriver<decltype(slamming)> seeing(slamming, scenario->track, camera_options);
   if (camera && !seeing.status().ok()) return bad_input("camera perception: " + seeing.status().to_string());
   // The MPC follows the true centerline, resampled into the spline fsd::planning provides.
-  auto centerline = fsd::app::spline_of(*scenario->path);
+  auto centerline = fsd::closed_loop::spline_of(*scenario->path);
   if (mpc && !centerline) return bad_input("centerline spline: " + centerline.error().message());
-  auto mpc_driver = mpc ? fsd::app::MpcDriver::create(*centerline, opt.vehicle)
-                        : fsd::Expected<fsd::app::MpcDriver>(fsd::Status(fsd::StatusCode::internal, "not used"));
+  auto mpc_driver = mpc ? fsd::closed_loop::MpcDriver::create(*centerline, opt.vehicle)
+                        : fsd::Expected<fsd::closed_loop::MpcDriver>(fsd::Status(fsd::StatusCode::internal, "not used"));
   if (mpc && !mpc_driver) return bad_input("mpc: " + mpc_driver.error().message());
   // The full stack: fsd::mission::AutonomousSystem on the simulated sensors.
   fsd::mission::AutonomousSystemOptions stack_options;
@@ -241,26 +250,26 @@ int main(int argc, char** argv) {
   stack_options.mission = fsd::mission::mission_spec(*fsd::mission::parse_mission(fsd::sim::to_string(*discipline)));
   if (*discipline == fsd::sim::Discipline::trackdrive) stack_options.mission.laps = static_cast<int>(laps);
   stack_options.vehicle = opt.vehicle;
-  auto stack_driver = stack ? fsd::app::StackDriver::create(stack_options, opt.sensors)
-                            : fsd::Expected<fsd::app::StackDriver>(fsd::Status(fsd::StatusCode::internal, "not used"));
+  auto stack_driver = stack ? fsd::closed_loop::StackDriver::create(stack_options, opt.sensors)
+                            : fsd::Expected<fsd::closed_loop::StackDriver>(fsd::Status(fsd::StatusCode::internal, "not used"));
   if (stack && !stack_driver) return bad_input("stack: " + stack_driver.error().message());
   // --record: the same stack behind the car's CAN mapping (fsd-car --replay DIR repeats it).
   // Camera perception with the stack runs that way too: the car's camera pipeline feeds the car's loop.
   const bool record = !record_dir.empty();
   if (record && !stack) return bad_input("--record DIR records the stack's inputs and commands: it needs --driver stack");
   const bool car_loop = record || (stack && camera);
-  std::optional<fsd::app::RenderedCarCameras> car_cameras;
+  std::optional<fsd::closed_loop::RenderedCarCameras> car_cameras;
   if (record) {  // a new recording: no frames of an earlier one in DIR/cameras
     std::error_code ec;
     std::filesystem::remove_all(std::filesystem::path(record_dir) / "cameras", ec);
     if (ec) return bad_input("--record: cannot clear " + record_dir + "/cameras: " + ec.message());
   }
   if (stack && camera) {
-    fsd::app::RenderedCarCameraOptions co;
+    fsd::closed_loop::RenderedCarCameraOptions co;
     co.seed = static_cast<std::uint32_t>(seed);
     co.image_scale = camera_scale;
     co.latency_s = opt.sensors.cones.schedule.latency_s + 0.001;  // >= the simulator's (checked per frame)
-    auto c = fsd::app::RenderedCarCameras::create(scenario->track, co, record_dir);
+    auto c = fsd::closed_loop::RenderedCarCameras::create(scenario->track, co, record_dir);
     if (!c) return bad_input("camera perception: " + c.error().message());
     car_cameras.emplace(std::move(*c));
   }
@@ -269,10 +278,15 @@ int main(int argc, char** argv) {
   record_meta.laps = stack_options.mission.laps;
   record_meta.track = track->name;
   record_meta.seed = seed;
-  auto recorder = car_loop ? fsd::app::RecordingStackDriver::create(stack_options, opt.sensors, opt.control_rate_hz,
+  if (car_loop && record_dbc.empty()) {
+    auto shipped = fsd::car::default_dbc_path();
+    if (!shipped) return bad_input("--record: " + shipped.error().message());
+    record_dbc = shipped->string();
+  }
+  auto recorder = car_loop ? fsd::closed_loop::RecordingStackDriver::create(stack_options, opt.sensors, opt.control_rate_hz,
                                                                     record_dbc, record_dir, record_meta,
                                                                     std::move(car_cameras))
-                         : fsd::Expected<fsd::app::RecordingStackDriver>(fsd::Status(fsd::StatusCode::internal, "not used"));
+                         : fsd::Expected<fsd::closed_loop::RecordingStackDriver>(fsd::Status(fsd::StatusCode::internal, "not used"));
   if (car_loop && !recorder) return bad_input("--record: " + recorder.error().message());
 
   const bool tty = isatty(fileno(stderr));
@@ -300,10 +314,10 @@ int main(int argc, char** argv) {
                  mission.c_str(), track->name.c_str(), scenario->path->length_m(), scenario->profile.flying_lap_s,
                  driver_text.c_str(), camera ? ", camera perception" : "");
   // The stack's pose beside the truth and its module failures, for the report.
-  std::unique_ptr<fsd::app::StackObserver<fsd::app::StackDriver>> observed;
-  std::unique_ptr<fsd::app::StackObserver<fsd::app::RecordingStackDriver>> observed_record;
-  if (car_loop) observed_record = std::make_unique<fsd::app::StackObserver<fsd::app::RecordingStackDriver>>(*recorder);
-  else if (stack) observed = std::make_unique<fsd::app::StackObserver<fsd::app::StackDriver>>(*stack_driver);
+  std::unique_ptr<fsd::app::StackObserver<fsd::closed_loop::StackDriver>> observed;
+  std::unique_ptr<fsd::app::StackObserver<fsd::closed_loop::RecordingStackDriver>> observed_record;
+  if (car_loop) observed_record = std::make_unique<fsd::app::StackObserver<fsd::closed_loop::RecordingStackDriver>>(*recorder);
+  else if (stack) observed = std::make_unique<fsd::app::StackObserver<fsd::closed_loop::StackDriver>>(*stack_driver);
   const auto t0 = std::chrono::steady_clock::now();
   const fsd::sim::RunResult result = car_loop    ? fsd::sim::run(*scenario, *observed_record, opt, progress)
                                      : stack     ? fsd::sim::run(*scenario, *observed, opt, progress)
@@ -322,20 +336,22 @@ int main(int argc, char** argv) {
   info.seed = static_cast<unsigned long>(seed);
   info.realtime_factor = result.sim_time_s / std::max(wall, 1e-9);
   info.wall_s = wall;
-  if (estimator) info.estimation = slam ? fsd::app::estimation_summary(slamming.estimator())
-                                        : fsd::app::estimation_summary(estimating);
+  if (estimator) {
+    const auto& est = slam ? slamming.estimator() : estimating;
+    info.estimation = fsd::app::estimation_json(est.errors(), est.ekf());
+  }
   if (slam) {
-    info.slam = fsd::app::slam_summary(slamming);
+    info.slam = fsd::app::slam_json(slamming.finish(), slamming.slam().size());
     slamming.slam().for_each_best_landmark([&](const fsd::slam::Landmark& l) {
       if (l.n_seen >= 2) info.slam_map.push_back(l.mean);
     });
   }
-  if (mpc) info.control = fsd::app::control_summary(mpc_driver->stats());
-  if (camera) info.perception = stack ? fsd::app::car_camera_summary(recorder->cameras()->counts())
-                                      : fsd::app::camera_perception_summary(seeing.stats());
+  if (mpc) info.control = fsd::app::control_json(mpc_driver->stats());
+  if (camera) info.perception = stack ? fsd::app::car_camera_json(recorder->cameras()->counts())
+                                      : fsd::app::camera_perception_json(seeing.stats());
   const fsd::mission::AutonomousSystem* the_stack =
       car_loop ? &observed_record->stack() : stack ? &observed->stack() : nullptr;
-  const fsd::app::ModuleFailureLog* failures =
+  const fsd::closed_loop::ModuleFailureLog* failures =
       car_loop ? &observed_record->failures() : stack ? &observed->failures() : nullptr;
   fsd::app::StackView stack_view;
   if (the_stack) {
@@ -351,7 +367,7 @@ int main(int argc, char** argv) {
     std::printf("slam (FastSLAM, %zu particles, map frozen after lap 1: %s): map RMSE %.3f m, pose error p95 %.3f m, "
                 "%zu mapped, %zu duplicates, %zu missed, %zu false\n",
                 slamming.slam().size(), s.frozen ? "yes" : "no", s.map_at_freeze.rmse_m,
-                fsd::app::SlamErrors::percentile(s.all_pose_errors(), 0.95), s.map_at_freeze.mapped,
+                fsd::closed_loop::SlamErrors::percentile(s.all_pose_errors(), 0.95), s.map_at_freeze.mapped,
                 s.map_at_freeze.duplicates, s.map_at_freeze.missed, s.map_at_freeze.false_cones);
   }
   if (car_loop) {
@@ -367,7 +383,7 @@ int main(int argc, char** argv) {
     print_stack_line("stack", st.last(), st.stack());
   }
   if (the_stack) {
-    fsd::app::print_stack_modules(*the_stack, failures);
+    std::fputs(fsd::app::stack_modules_text(*the_stack, failures).c_str(), stdout);
     const fsd::app::PathErrors pe = fsd::app::path_errors(*stack_view.trace);
     const auto& m = stack_view.map_errors;
     std::printf("stack pose vs truth: RMSE %.3f m, p95 %.3f m, max %.3f m, heading RMSE %.4f rad; map: RMSE %.3f m, "
@@ -390,9 +406,9 @@ int main(int argc, char** argv) {
     const auto& c = seeing.stats();
     std::printf("perception (2 rendered cameras, %s + ConeFitter): %ld frames, recall %.1f %%, "
                 "position error median %.2f m p95 %.2f m, %ld false, %ld colour errors, frame median %.1f ms\n",
-                detector == "net" ? "CenterNet (cv::dnn)" : "colour detector", c.frames, 100.0 * c.recall(), fsd::app::CameraPerceptionStats::percentile(c.position_error_m, 0.5),
-                fsd::app::CameraPerceptionStats::percentile(c.position_error_m, 0.95), c.false_cones, c.colour_errors,
-                fsd::app::CameraPerceptionStats::percentile(c.frame_ms, 0.5));
+                detector == "net" ? "CenterNet (cv::dnn)" : "colour detector", c.frames, 100.0 * c.recall(), fsd::closed_loop::CameraPerceptionStats::percentile(c.position_error_m, 0.5),
+                fsd::closed_loop::CameraPerceptionStats::percentile(c.position_error_m, 0.95), c.false_cones, c.colour_errors,
+                fsd::closed_loop::CameraPerceptionStats::percentile(c.frame_ms, 0.5));
   }
   if (estimator) {
     const auto& e = slam ? slamming.estimator().errors() : estimating.errors();

@@ -5,12 +5,18 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "canvas.hpp"
+#include "fsd/plot/canvas.hpp"
 #include "fsd/core/angle.hpp"
 #include "json_writer.hpp"
 #include "time_plot.hpp"
 
 namespace fsd::app {
+using closed_loop::score_map;
+using closed_loop::SlamErrors;
+using closed_loop::SlamMapErrors;
+using plot::Canvas;
+namespace colors = plot::colors;
+
 namespace {
 
 std::string fmt(const char* f, double v) {

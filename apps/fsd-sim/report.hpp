@@ -10,7 +10,7 @@
 #include "fsd/sim/cone_contact.hpp"
 #include "fsd/sim/runner.hpp"
 #include "fsd/sim/scenario.hpp"
-#include "sim_slam.hpp"
+#include "fsd/closed_loop/slam_driver.hpp"
 #include "stack_observer.hpp"
 
 namespace fsd::app {
@@ -22,7 +22,7 @@ struct StackView {
   std::vector<Coned> map;            ///< best particle, cones seen at least twice (what the planner uses)
   std::vector<sim::WorldCone> truth;  ///< the track's true cones
   std::vector<int> truth_of;          ///< per mapped cone: its true cone, -1 = false cone (score_map)
-  SlamMapErrors map_errors{};
+  closed_loop::SlamMapErrors map_errors{};
   double match_radius_m = 1.0;
   std::string modules_text;           ///< the per-module table (timings, failures, last reason)
 };

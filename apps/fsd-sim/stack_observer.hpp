@@ -1,17 +1,17 @@
 #pragma once
 // fsd-sim --driver stack: what the stack did, next to the truth. Wraps the stack's
-// simulator glue (StackDriver, or RecordingStackDriver with --record) and after each
+// simulator glue (closed_loop::StackDriver, or closed_loop::RecordingStackDriver with --record) and after each
 // control step keeps the stack's pose beside the true pose of the same instant, and the
-// module failures with their reason (ModuleFailureLog). The simulator's truth is only
+// module failures with their reason (closed_loop::ModuleFailureLog). The simulator's truth is only
 // read here, never handed to the stack.
 #include <vector>
 
+#include "fsd/closed_loop/module_failure_log.hpp"
+#include "fsd/closed_loop/recording_stack_driver.hpp"
+#include "fsd/closed_loop/stack_driver.hpp"
 #include "fsd/core/pose2.hpp"
 #include "fsd/mission/autonomous_system.hpp"
 #include "fsd/sim/driver.hpp"
-#include "sim_car_record.hpp"
-#include "sim_stack.hpp"
-#include "stack_failures.hpp"
 
 namespace fsd::app {
 
@@ -22,10 +22,10 @@ struct StackTraceRow {
   mission::StackPhase phase = mission::StackPhase::waiting;
 };
 
-inline const mission::AutonomousSystem& stack_of(const StackDriver& d) { return d.stack(); }
-inline const mission::AutonomousSystem& stack_of(const RecordingStackDriver& d) { return d.loop().stack(); }
-inline const mission::StackOutput& last_of(const StackDriver& d) { return d.last(); }
-inline const mission::StackOutput& last_of(const RecordingStackDriver& d) { return d.loop().last(); }
+inline const mission::AutonomousSystem& stack_of(const closed_loop::StackDriver& d) { return d.stack(); }
+inline const mission::AutonomousSystem& stack_of(const closed_loop::RecordingStackDriver& d) { return d.loop().stack(); }
+inline const mission::StackOutput& last_of(const closed_loop::StackDriver& d) { return d.last(); }
+inline const mission::StackOutput& last_of(const closed_loop::RecordingStackDriver& d) { return d.loop().last(); }
 
 template <typename D>
 class StackObserver {
@@ -43,13 +43,13 @@ class StackObserver {
   void request_stop() { d_.request_stop(); }
 
   const std::vector<StackTraceRow>& trace() const noexcept { return trace_; }
-  const ModuleFailureLog& failures() const noexcept { return failures_; }
+  const closed_loop::ModuleFailureLog& failures() const noexcept { return failures_; }
   const mission::AutonomousSystem& stack() const { return stack_of(d_); }
 
  private:
   D& d_;
   std::vector<StackTraceRow> trace_;
-  ModuleFailureLog failures_;
+  closed_loop::ModuleFailureLog failures_;
 };
 
 }  // namespace fsd::app

@@ -5,9 +5,10 @@
 #include <cstdio>
 #include <opencv2/imgproc.hpp>
 
-#include "canvas.hpp"
+#include "fsd/plot/canvas.hpp"
 
 namespace fsd::app {
+namespace colors = plot::colors;
 
 TimePlot::TimePlot(int width, int height, double x0, double x1, double y0, double y1, std::string title,
                    std::string x_label, std::string y_label)

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "canvas.hpp"
 #include "fsd/io/track_io.hpp"
 #include "fsd/planning/centerline.hpp"
+#include "fsd/plot/canvas.hpp"
 #include "fsd/sim/track_families.hpp"
 #include "fsd/sim/track_generator.hpp"
 #include "fsd/sim/track_rules.hpp"
@@ -210,17 +210,17 @@ int info(const fsd::Track& t, bool json) {
 int plot(const fsd::Track& t, const std::string& out) {
   fsd::BoundingBox box = t.bounding_box();
   box.extend(t.start.translation());
-  fsd::app::Canvas canvas(box);
+  fsd::plot::Canvas canvas(box);
   canvas.grid(10.0);
   canvas.track(t);
   canvas.scale_bar();
   canvas.title(t.name + (t.closed ? " (closed loop)" : " (open)") + " - " +
                std::to_string(t.cone_count()) + " cones");
-  canvas.legend({{"blue (left)", fsd::app::colors::blue},
-                 {"yellow (right)", fsd::app::colors::yellow},
-                 {"orange", fsd::app::colors::orange},
-                 {"start pose", fsd::app::colors::red},
-                 {"timekeeping", fsd::app::colors::green}});
+  canvas.legend({{"blue (left)", fsd::plot::colors::blue},
+                 {"yellow (right)", fsd::plot::colors::yellow},
+                 {"orange", fsd::plot::colors::orange},
+                 {"start pose", fsd::plot::colors::red},
+                 {"timekeeping", fsd::plot::colors::green}});
   if (!canvas.save(out)) {
     std::cerr << "fsd-track: cannot write " << out << "\n";
     return kExitFailure;
@@ -268,14 +268,14 @@ int centerline(const fsd::Track& t, bool json, const std::string& png) {
   }
   if (!png.empty()) {
     fsd::BoundingBox box = t.bounding_box();
-    fsd::app::Canvas canvas(box);
+    fsd::plot::Canvas canvas(box);
     canvas.grid(10.0);
     canvas.track(t);
-    for (const auto& g : cl->gates) canvas.line(g.a, g.b, fsd::app::colors::grey, 1);
-    canvas.polyline(cl->points, fsd::app::colors::purple, 2, cl->closed);
+    for (const auto& g : cl->gates) canvas.line(g.a, g.b, fsd::plot::colors::grey, 1);
+    canvas.polyline(cl->points, fsd::plot::colors::purple, 2, cl->closed);
     canvas.scale_bar();
     canvas.title(t.name + " - gate-tree centerline (" + std::to_string(cl->gates.size()) + " gates)");
-    canvas.legend({{"centerline", fsd::app::colors::purple}, {"gates", fsd::app::colors::grey}});
+    canvas.legend({{"centerline", fsd::plot::colors::purple}, {"gates", fsd::plot::colors::grey}});
     if (!canvas.save(png)) {
       std::cerr << "fsd-track: cannot write " << png << "\n";
       return kExitFailure;

@@ -38,38 +38,6 @@ if(TARGET fsd-car)
            -DSRC=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_car
            -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_car_cli.cmake)
 endif()
-if(TARGET fsd_car_io)
-  # The car's CAN <-> stack mapping, cones.csv and record.yaml.
-  add_executable(car_can_io_test car_can_io_test.cpp)
-  target_link_libraries(car_can_io_test PRIVATE fsd_car_io GTest::gtest GTest::gtest_main)
-  fsd_warnings(car_can_io_test PRIVATE)
-  gtest_discover_tests(car_can_io_test DISCOVERY_MODE PRE_TEST)
-endif()
-# A gtest of the car's camera code (tests/apps/NAME.cpp); CAR_WORK given: the test also
-# runs fsd-car, in that work directory.
-function(fsd_car_camera_gtest name)
-  cmake_parse_arguments(ARG "" "CAR_WORK" "" ${ARGN})
-  add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE fsd_car_camera fsd_test_support GTest::gtest GTest::gtest_main)
-  if(ARG_CAR_WORK)
-    target_compile_definitions(${name} PRIVATE FSD_CAR_EXE="$<TARGET_FILE:fsd-car>"
-                               FSD_CAR_CAMERA_WORK="${CMAKE_CURRENT_BINARY_DIR}/${ARG_CAR_WORK}")
-    add_dependencies(${name} fsd-car)
-  endif()
-  fsd_warnings(${name} PRIVATE)
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST)
-endfunction()
-if(TARGET fsd_car_camera AND TARGET fsd-car)
-  # The car's cameras: rendered image directories through CarCameras and fsd-car --run.
-  fsd_car_camera_gtest(car_camera_test CAR_WORK car_camera)
-  # Live (device) cameras: CarCameras over a LiveFrameSource, fsd-car --run with type: device.
-  fsd_car_camera_gtest(car_live_camera_test CAR_WORK car_live_camera)
-endif()
-if(TARGET fsd_car_camera)
-  # The cameras' perception on its own thread (fsd-car --run with live cameras): the same
-  # cone frames as the single-threaded CarCameras, errors, stopping.
-  fsd_car_camera_gtest(perception_worker_test)
-endif()
 if(TARGET fsd-car AND TARGET fsd-sim)
   # fsd-sim --driver stack --record, fsd-car --replay: the same commands.
   add_test(NAME app.fsd_car_replay COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:fsd-sim> -DEXE=$<TARGET_FILE:fsd-car>

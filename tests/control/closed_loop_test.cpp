@@ -17,16 +17,16 @@
 
 #include "fsd/io/track_io.hpp"
 #include "fsd/sim.hpp"
-#include "mpc_driver.hpp"
+#include "fsd/closed_loop/mpc_driver.hpp"
 #include "sanitizer_build.hpp"
 
 namespace {
 
-using fsd::app::MpcDriver;
+using fsd::closed_loop::MpcDriver;
 
 struct Outcome {
   fsd::sim::RunResult run;
-  fsd::app::ControlStats stats;
+  fsd::closed_loop::ControlStats stats;
   double worst_ratio = 0.0, mean_ratio = 0.0;
   // Progress checks (the MPC's progress of the measured state against the simulator's).
   double max_progress_error_m = 0.0;  ///< |MPC progress - true path s| over the solves
@@ -72,7 +72,7 @@ Outcome drive(const fsd::Track& track, fsd::sim::Discipline d, int laps,
   auto sc = fsd::sim::make_scenario(track, d, opt.vehicle);
   EXPECT_TRUE(sc) << sc.error().message();
   if (!sc) return o;
-  auto spline = fsd::app::spline_of(*sc->path);
+  auto spline = fsd::closed_loop::spline_of(*sc->path);
   EXPECT_TRUE(spline);
   if (!spline) return o;
   auto driver = MpcDriver::create(*spline, opt.vehicle);
@@ -177,7 +177,7 @@ TEST(MpcClosedLoop, CenterlineSwappedWhileDriving) {
   fsd::sim::RunOptions opt;
   auto sc = fsd::sim::make_scenario(track, fsd::sim::Discipline::trackdrive, opt.vehicle);
   ASSERT_TRUE(sc);
-  const auto a = fsd::app::spline_of(*sc->path).value();
+  const auto a = fsd::closed_loop::spline_of(*sc->path).value();
   const auto b = respaced(*sc->path, 1.7, 0.37);
   int swaps = 0, failed = 0;
   double next_swap = 8.0;

@@ -2,10 +2,9 @@
 # analytic Jacobians). The statistical/stress suites run 1e5..1e6 filter cycles
 # and the closed-loop suite simulates minutes of driving, so those files are
 # optimised even in Debug builds to keep the suite fast. The closed-loop suite
-# also needs the simulator and the sim<->EKF glue from apps/common.
+# also needs the simulator and the sim<->EKF glue (fsd::closed_loop).
 find_package(Ceres REQUIRED)
-fsd_add_test_suite(estimation LIBS Ceres::ceres fsd::sim fsd::io)
-target_include_directories(fsd_estimation_tests PRIVATE ${PROJECT_SOURCE_DIR}/apps/common)
+fsd_add_test_suite(estimation LIBS Ceres::ceres fsd::closed_loop fsd::io)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/stress_test.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/consistency_test.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/closed_loop_test.cpp

@@ -6,7 +6,7 @@
 
 #include "fsd/io/track_io.hpp"
 #include "fsd/sim.hpp"
-#include "sim_estimation.hpp"
+#include "fsd/closed_loop/estimating_driver.hpp"
 
 namespace {
 
@@ -14,7 +14,7 @@ using fsd::estimation::FallbackMode;
 
 struct Outcome {
   fsd::sim::RunResult run;
-  fsd::app::EstimationErrors err;
+  fsd::closed_loop::EstimationErrors err;
   double time_gnss_lost_s = 0, time_gss_lost_s = 0, time_both_lost_s = 0;
   double distance_m = 0;
 };
@@ -28,7 +28,7 @@ Outcome drive(const fsd::Track& track, int laps, const fsd::sim::SensorSuiteOpti
   auto sc = fsd::sim::make_scenario(track, fsd::sim::Discipline::trackdrive, opt.vehicle);
   EXPECT_TRUE(sc) << sc.error().message();
   fsd::sim::OracleDriver oracle(*sc->path, sc->profile, opt.vehicle);
-  fsd::app::EstimatingDriver<fsd::sim::OracleDriver> driver(oracle, sensors, {}, steer_on_estimate);
+  fsd::closed_loop::EstimatingDriver<fsd::sim::OracleDriver> driver(oracle, sensors, {}, steer_on_estimate);
   Outcome o;
   o.run = fsd::sim::run(*sc, driver, opt);
   o.err = driver.errors();
@@ -83,7 +83,7 @@ TEST(EkfClosedLoop, GnssOutageThirtySeconds) {
   ASSERT_TRUE(sc);
   fsd::sim::OracleDriver oracle(*sc->path, sc->profile, opt.vehicle);
   struct Probe {
-    fsd::app::EstimatingDriver<fsd::sim::OracleDriver> inner;
+    fsd::closed_loop::EstimatingDriver<fsd::sim::OracleDriver> inner;
     double drift_m = -1, start_s = -1;
     fsd::sim::VehicleCommand step(const fsd::sim::DriverInput& in) {
       const auto cmd = inner.step(in);
@@ -91,7 +91,7 @@ TEST(EkfClosedLoop, GnssOutageThirtySeconds) {
       return cmd;
     }
     void request_stop() { inner.request_stop(); }
-  } probe{fsd::app::EstimatingDriver<fsd::sim::OracleDriver>(oracle, s, {}, true)};
+  } probe{fsd::closed_loop::EstimatingDriver<fsd::sim::OracleDriver>(oracle, s, {}, true)};
   const auto r = fsd::sim::run(*sc, probe, opt);
   ASSERT_TRUE(r.finished) << r.dnf_reason;
   double dist = 0;  // distance driven during the outage

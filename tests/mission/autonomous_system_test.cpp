@@ -19,8 +19,8 @@
 #include "fsd/sim.hpp"
 #include "counted_step.hpp"
 #include "sanitizer_build.hpp"
-#include "sim_slam.hpp"
-#include "sim_stack.hpp"
+#include "fsd/closed_loop/slam_driver.hpp"
+#include "fsd/closed_loop/stack_driver.hpp"
 
 namespace fsd::mission {
 namespace {
@@ -191,7 +191,7 @@ struct StackRun {
   sim::RunResult run;
   StackOutput last;
   int mpc_restarts = 0;
-  app::SlamMapErrors map;  ///< the stack's final map (best particle) against the true cones
+  closed_loop::SlamMapErrors map;  ///< the stack's final map (best particle) against the true cones
 };
 
 StackRun drive(const Track& track, sim::Discipline d, int laps, std::uint64_t seed = 1,
@@ -208,7 +208,7 @@ StackRun drive(const Track& track, sim::Discipline d, int laps, std::uint64_t se
   if (d == sim::Discipline::trackdrive) o.mission.laps = laps;
   o.vehicle = opt.vehicle;
   if (tweak) tweak(o);
-  auto driver = app::StackDriver::create(o, opt.sensors);
+  auto driver = closed_loop::StackDriver::create(o, opt.sensors);
   EXPECT_TRUE(driver) << driver.error().message();
   if (!driver) return r;
   r.run = sim::run(*sc, *driver, opt);
@@ -216,7 +216,7 @@ StackRun drive(const Track& track, sim::Discipline d, int laps, std::uint64_t se
   r.mpc_restarts = driver->stack().mpc_restarts();
   std::vector<Coned> map;
   driver->stack().slam().copy_best_map(map);
-  r.map = app::score_map(map, sim::world_cones(track), 1.0);
+  r.map = closed_loop::score_map(map, sim::world_cones(track), 1.0);
   std::printf("  %s: %s, laps %zu, lap 1 ratio %.3f, DOO %d, off-course %d, max |e| %.2f m, stack: %s (%s)\n",
               track.name.c_str(), r.run.finished ? "finished" : r.run.dnf_reason.c_str(), r.run.laps.size(),
               r.run.laps.empty() ? 0.0 : r.run.laps[0].ratio, r.run.doo_total, r.run.off_course_total,
@@ -405,7 +405,7 @@ TEST(ModuleTiming, QuantilesWithinOneBinOfTheExactOnes) {
 // MPC). The driver is StackDriver's glue with the count taken around step() only.
 class CountingStackDriver {
  public:
-  explicit CountingStackDriver(app::StackDriver& d) : driver_(d) {}
+  explicit CountingStackDriver(closed_loop::StackDriver& d) : driver_(d) {}
   sim::VehicleCommand step(const sim::DriverInput& in) {
     return driver_.step(in, [this, &in](AutonomousSystem& s, const StackInput& x) {
       const StackPhase before = s.phase();
@@ -424,7 +424,7 @@ class CountingStackDriver {
   double first_allocating_t = -1.0;
 
  private:
-  app::StackDriver& driver_;
+  closed_loop::StackDriver& driver_;
 };
 
 TEST(AutonomousSystemClosedLoop, StepDoesNotAllocateAfterSetUpAndReportsModuleTimings) {
@@ -436,7 +436,7 @@ TEST(AutonomousSystemClosedLoop, StepDoesNotAllocateAfterSetUpAndReportsModuleTi
   AutonomousSystemOptions o;
   o.mission.laps = 2;
   o.vehicle = opt.vehicle;
-  auto driver = app::StackDriver::create(o, opt.sensors);
+  auto driver = closed_loop::StackDriver::create(o, opt.sensors);
   ASSERT_TRUE(driver) << driver.error().message();
   CountingStackDriver d(*driver);
   const sim::RunResult r = sim::run(*sc, d, opt);

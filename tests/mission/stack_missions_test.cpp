@@ -18,7 +18,7 @@
 #include "fsd/mission/autonomous_system.hpp"
 #include "fsd/sim.hpp"
 #include "sanitizer_build.hpp"
-#include "sim_stack.hpp"
+#include "fsd/closed_loop/stack_driver.hpp"
 
 namespace fsd::mission {
 namespace {
@@ -27,7 +27,7 @@ namespace {
 /// set-up step, where the mission path and the MPC are built) and recording the truth.
 class ProbeDriver {
  public:
-  explicit ProbeDriver(app::StackDriver& d) : driver_(d) {}
+  explicit ProbeDriver(closed_loop::StackDriver& d) : driver_(d) {}
   sim::VehicleCommand step(const sim::DriverInput& in) {
     const sim::VehicleCommand c = driver_.step(in, [this](AutonomousSystem& s, const StackInput& x) {
       const StackPhase before = s.phase();
@@ -57,7 +57,7 @@ class ProbeDriver {
   Eigen::Vector2d trigger_position = Eigen::Vector2d::Zero(), last_position = Eigen::Vector2d::Zero();
 
  private:
-  app::StackDriver& driver_;
+  closed_loop::StackDriver& driver_;
 };
 
 struct MissionRun {
@@ -74,7 +74,7 @@ void drive(const Track& track, sim::Discipline d, MissionKind kind, sim::RunOpti
   o.mission = mission_spec(kind);
   if (kind == MissionKind::trackdrive) o.mission.laps = opt.laps;
   o.vehicle = opt.vehicle;
-  auto driver = app::StackDriver::create(o, opt.sensors);
+  auto driver = closed_loop::StackDriver::create(o, opt.sensors);
   ASSERT_TRUE(driver) << driver.error().message();
   ProbeDriver probe(*driver);
   MissionRun r;

@@ -4,9 +4,9 @@
 find_package(Ceres REQUIRED)
 fsd_add_test_suite(planning LIBS Ceres::ceres fsd::sim fsd::io)
 # The detector-view test can draw its failure cases (FSD_PLANNING_FIGURES=DIR) with the
-# apps' OpenCV canvas when the apps are built.
-if(FSD_BUILD_APPS)
-  target_link_libraries(fsd_planning_tests PRIVATE fsd_app_common)
+# OpenCV canvas of fsd::plot when it is built.
+if(TARGET fsd_plot)
+  target_link_libraries(fsd_planning_tests PRIVATE fsd::plot)
   target_compile_definitions(fsd_planning_tests PRIVATE FSD_HAVE_CANVAS)
 endif()
 # The closed-loop oracle laps and the 100 generated tracks are optimised even in Debug

@@ -20,7 +20,7 @@
 #ifdef FSD_HAVE_CANVAS
 #include <filesystem>
 
-#include "canvas.hpp"
+#include "fsd/plot/canvas.hpp"
 #endif
 
 namespace fsd::planning::testing {
@@ -57,11 +57,11 @@ inline void draw_view_failure(const Track& track, const Pose2d& pose, const std:
   box.extend(c - Eigen::Vector2d(half, half));
   box.extend(c + Eigen::Vector2d(half, half));
   auto in_box = [&](const Eigen::Vector2d& p) { return (p - c).cwiseAbs().maxCoeff() <= half; };
-  app::Canvas canvas(box, 700, 60, 40);  // 60 px: room for a two-row legend
+  plot::Canvas canvas(box, 700, 60, 40);  // 60 px: room for a two-row legend
   canvas.grid(half < 12.0 ? 1.0 : 5.0);
   for (const auto& cls : track.cones)
     for (const Coned& k : cls)
-      if (in_box(k.position)) canvas.dot(k.position, 5, app::colors::grey, false);
+      if (in_box(k.position)) canvas.dot(k.position, 5, plot::colors::grey, false);
   auto until_out_of_box = [&](const std::vector<Eigen::Vector2d>& line) {
     std::vector<Eigen::Vector2d> kept;
     for (const auto& p : line) {
@@ -70,15 +70,15 @@ inline void draw_view_failure(const Track& track, const Pose2d& pose, const std:
     }
     return kept;
   };
-  canvas.polyline(until_out_of_box(centre_ahead), app::colors::green, 1);
+  canvas.polyline(until_out_of_box(centre_ahead), plot::colors::green, 1);
   for (const Coned& k : cones) {
     const Eigen::Vector2d p = pose.transform(k.position);
-    if (in_box(p)) canvas.dot(p, 4, app::cone_color(k.color), true);
+    if (in_box(p)) canvas.dot(p, 4, plot::cone_color(k.color), true);
   }
-  canvas.arrow(c, pose.yaw, 3.0, app::colors::dark);  // under the path: short paths stay visible
+  canvas.arrow(c, pose.yaw, 3.0, plot::colors::dark);  // under the path: short paths stay visible
   const std::vector<Eigen::Vector2d> shown = until_out_of_box(path);
-  canvas.polyline(shown, app::colors::red, 2);
-  for (const auto& p : shown) canvas.dot(p, 3, app::colors::red, true);
+  canvas.polyline(shown, plot::colors::red, 2);
+  for (const auto& p : shown) canvas.dot(p, 3, plot::colors::red, true);
   canvas.scale_bar();
   // Tracks read from a file are named by their path: title them by the file's stem.
   const std::string name = std::filesystem::path(track.name).stem().string();
@@ -86,8 +86,8 @@ inline void draw_view_failure(const Track& track, const Pose2d& pose, const std:
   // The title has no room for the variant: the legend names the cones' source (a variant
   // is a view of a map, DetectorView.MappedFrames*).
   const std::string cones_label = variant.empty() ? "cones in view (reported colour)" : "mapped cones in view (voted colour)";
-  canvas.legend({{"true cones", app::colors::grey}, {cones_label, app::colors::blue},
-                 {"true centerline", app::colors::green}, {"planned path", app::colors::red}});
+  canvas.legend({{"true cones", plot::colors::grey}, {cones_label, plot::colors::blue},
+                 {"true centerline", plot::colors::green}, {"planned path", plot::colors::red}});
   std::filesystem::create_directories(dir);
   std::string stem = name;
   for (char& ch : stem)

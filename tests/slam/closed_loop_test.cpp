@@ -1,5 +1,5 @@
 // FastSLAM in closed loop: the simulator's cone detector and the vehicle EKF
-// feed the filter (apps/common/sim_slam.hpp) while the oracle drives; lap 1
+// feed the filter (fsd/closed_loop/slam_driver.hpp) while the oracle drives; lap 1
 // maps, then the map is frozen and the filter localises. Figures are printed
 // for docs/slam.md.
 #include <gtest/gtest.h>
@@ -9,13 +9,13 @@
 #include "data_path.hpp"
 #include "fsd/io/track_io.hpp"
 #include "fsd/sim.hpp"
-#include "sim_slam.hpp"
+#include "fsd/closed_loop/slam_driver.hpp"
 
 namespace {
 
 struct Outcome {
   fsd::sim::RunResult run;
-  fsd::app::SlamErrors err;
+  fsd::closed_loop::SlamErrors err;
   double p95 = 0, median_loc = 0;
 };
 
@@ -26,17 +26,17 @@ Outcome drive(const fsd::Track& track, int laps, std::uint64_t seed, bool use_gn
   auto sc = fsd::sim::make_scenario(track, fsd::sim::Discipline::trackdrive, opt.vehicle);
   EXPECT_TRUE(sc) << sc.error().message();
   fsd::sim::OracleDriver oracle(*sc->path, sc->profile, opt.vehicle);
-  fsd::app::SimSlamOptions so;
+  fsd::closed_loop::SimSlamOptions so;
   so.filter.particles = particles;
   so.filter.seed = seed;
   so.use_gnss_pose = use_gnss;
   so.freeze_after_m = sc->path->length_m() + 5.0;  // lap 1 (the car starts just behind the line)
-  fsd::app::SlamDriver<fsd::sim::OracleDriver> driver(oracle, sc->track, opt.sensors, so);
+  fsd::closed_loop::SlamDriver<fsd::sim::OracleDriver> driver(oracle, sc->track, opt.sensors, so);
   Outcome o;
   o.run = fsd::sim::run(*sc, driver, opt);
   o.err = driver.finish();
-  o.p95 = fsd::app::SlamErrors::percentile(o.err.all_pose_errors(), 0.95);
-  o.median_loc = fsd::app::SlamErrors::percentile(o.err.pose_errors_localisation_m, 0.5);
+  o.p95 = fsd::closed_loop::SlamErrors::percentile(o.err.all_pose_errors(), 0.95);
+  o.median_loc = fsd::closed_loop::SlamErrors::percentile(o.err.pose_errors_localisation_m, 0.5);
   double v_sum = 0;
   for (const auto& row : o.run.log) v_sum += row.vx_mps;
   const double v_mean = o.run.log.empty() ? 0.0 : v_sum / static_cast<double>(o.run.log.size());

@@ -1,0 +1,3 @@
+#pragma once
+// fsd::plot — PNG figures in world metres with OpenCV (compiled; depends on fsd::core).
+#include "fsd/plot/canvas.hpp"
