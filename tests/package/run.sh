@@ -6,7 +6,9 @@
 #  - check that the trap works: asking for perception, vision or control hits the trap
 #    of Ceres, OpenCV or NLopt (each alone in its own trap prefix);
 #  - build and run the umbrella test (find_package(fsd), fsd::fsd) and examples/consumer;
-#  - check that an unknown component fails with a message listing the available ones.
+#  - check that an unknown component fails with a message listing the available ones;
+#  - run the installed apps from a moved install with the checkout hidden: their data
+#    (fsd.dbc, the tracks, the shipped configuration) comes from the install's share/fsd.
 #   tests/package/run.sh BUILD_DIR
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -71,4 +73,39 @@ if ! tr -s " \n" "  " <"$WORK/build-bad.log" | grep -q "unknown or unbuilt compo
   cat "$WORK/build-bad.log" >&2; exit 1
 fi
 echo "package: unknown component rejected with the list of available ones"
+
+# The installed apps find their data (fsd.dbc, the cone model, the tracks, the shipped
+# configuration) in the install's share/fsd, never in the source or build tree: the install
+# is moved away from its configured prefix (which is removed), and the apps run from an
+# empty folder without FSD_DATA_DIR, with the checkout (and its build tree) hidden behind an
+# empty bind mount in a private mount namespace of their own (unshare -m; nothing outside
+# that namespace sees the mount). Where the machine allows no mount namespace the checkout
+# stays in place and the message says so.
+MOVED="$WORK/moved"
+cp -a "$WORK/prefix" "$MOVED"
+rm -rf "$WORK/prefix"
+for app in fsd-sim fsd-car; do
+  [ -x "$MOVED/bin/$app" ] || { echo "package: FAIL - $app was not installed (build with FSD_BUILD_APPS=ON)" >&2; exit 1; }
+done
+mkdir -p "$WORK/run" "$WORK/empty"
+cat >"$WORK/apps.sh" <<APPS
+set -euo pipefail
+cd "$WORK/run"
+unset FSD_DATA_DIR
+"$MOVED/bin/fsd-sim" --laps 1 --quiet >"$WORK/run/sim.log"
+test -s "$WORK/run/out/summary.json"
+# --record finds the shipped fsd.dbc and copies it into the recording.
+"$MOVED/bin/fsd-sim" --mission acceleration --record "$WORK/run/rec" --out "$WORK/run/accel" --quiet >>"$WORK/run/sim.log"
+cmp "$WORK/run/rec/fsd.dbc" "$MOVED/share/fsd/data/can/fsd.dbc"
+"$MOVED/bin/fsd-car" --check-config "$MOVED/share/fsd/config/fsd-car.yaml" >"$WORK/run/car.log"
+APPS
+hidden="the checkout hidden"
+if unshare -m --propagation private true 2>/dev/null; then
+  unshare -m --propagation private bash -c "mount --bind '$WORK/empty' '$ROOT' && [ -z \"\$(ls -A '$ROOT')\" ] && bash '$WORK/apps.sh'"
+else
+  hidden="the checkout in place (no private mount namespace here)"
+  bash "$WORK/apps.sh"
+fi
+grep -q ": ok" "$WORK/run/car.log" || { echo "package: FAIL - fsd-car --check-config:" >&2; cat "$WORK/run/car.log" >&2; exit 1; }
+echo "package: the moved install ran fsd-sim --laps 1, fsd-sim --record and fsd-car --check-config with its own data ($hidden)"
 echo "package: ok"
