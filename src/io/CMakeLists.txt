@@ -12,9 +12,12 @@ configure_file(builtin_tracks.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_tracks.
 
 fsd_add_module(io
   SOURCES track_io.cpp track_format.cpp track_writer.cpp csv_readers.cpp yaml_readers.cpp yaml_tree.cpp
-          parse_error.cpp
+          parse_error.cpp data_files.cpp
           ${CMAKE_CURRENT_BINARY_DIR}/builtin_tracks.cpp
   DEPS fsd::core
   PRIVATE_DEPS LibYAML::LibYAML
   FIND_DEPENDENCIES "LibYAML")
 target_include_directories(fsd_io PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The last place data_file() looks: the data folder of the prefix this build installs to.
+set_source_files_properties(data_files.cpp PROPERTIES COMPILE_DEFINITIONS
+                            FSD_INSTALL_DATA_DIR="${CMAKE_INSTALL_PREFIX}/${FSD_INSTALL_DATA_DIR}")
