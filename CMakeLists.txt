@@ -47,7 +47,7 @@ endif()
 # Modules in dependency order. A module exists when src/<m>/CMakeLists.txt does,
 # so modules can be developed in their own folders without touching this file.
 set(FSD_MODULE_ORDER core models io estimation perception vision slam planning
-    control ebs mission sim can)
+    control ebs mission sim can campaign)
 set(FSD_SKIP_MODULES "" CACHE STRING "Modules not to build (e.g. while one is being developed)")
 foreach(m IN LISTS FSD_MODULE_ORDER)
   if(EXISTS "${PROJECT_SOURCE_DIR}/src/${m}/CMakeLists.txt" AND NOT m IN_LIST FSD_SKIP_MODULES)
