@@ -101,24 +101,25 @@ std::vector<std::int64_t> seed_list(const YAML::Node& n, const std::string& key,
   return out;
 }
 
-void optional_integer(const YAML::Node& parent, const std::string& name, const std::string& key, std::optional<int>& out) {
+namespace {
+
+/// parent[name] read by `read`; null clears `out` (no limit); absent leaves it unchanged.
+template <typename T, typename Read>
+void optional_value(const YAML::Node& parent, const std::string& name, std::optional<T>& out, Read read) {
   const YAML::Node n = parent[name];
   if (!n) return;
-  if (n.IsNull()) {
-    out.reset();
-    return;
-  }
-  out = static_cast<int>(integer(n, key + "." + name, 0, 1000000));
+  if (n.IsNull()) out.reset();
+  else out = read(n);
+}
+
+}  // namespace
+
+void optional_integer(const YAML::Node& parent, const std::string& name, const std::string& key, std::optional<int>& out) {
+  optional_value(parent, name, out, [&](const YAML::Node& n) { return static_cast<int>(integer(n, key + "." + name, 0, 1000000)); });
 }
 
 void optional_number(const YAML::Node& parent, const std::string& name, const std::string& key, std::optional<double>& out) {
-  const YAML::Node n = parent[name];
-  if (!n) return;
-  if (n.IsNull()) {
-    out.reset();
-    return;
-  }
-  out = number(n, key + "." + name);
+  optional_value(parent, name, out, [&](const YAML::Node& n) { return number(n, key + "." + name); });
 }
 
 bool is_name_char(char c) {
