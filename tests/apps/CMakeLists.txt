@@ -82,3 +82,13 @@ if(TARGET fsd-dataset)
            -DMODEL=${PROJECT_SOURCE_DIR}/data/models/cone_centernet.onnx -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_dataset
            -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_dataset_cli.cmake)
 endif()
+if(TARGET fsd-campaign AND TARGET fsd-sim)
+  # fsd-campaign: bad campaign files, usage, slurm --dry-run, report's exit code.
+  add_test(NAME app.fsd_campaign COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fsd-campaign> -DSIM=$<TARGET_FILE:fsd-sim>
+           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_campaign -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_campaign_cli.cmake)
+  # A campaign killed (SIGKILL, SIGTERM) and resumed ends with the uninterrupted results.csv.
+  add_test(NAME app.fsd_campaign_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fsd_campaign_resume.sh
+           $<TARGET_FILE:fsd-campaign> $<TARGET_FILE:fsd-sim> ${PROJECT_SOURCE_DIR}/data
+           ${CMAKE_CURRENT_BINARY_DIR}/fsd_campaign_resume)
+  set_tests_properties(app.fsd_campaign_resume PROPERTIES TIMEOUT 600)
+endif()
