@@ -54,12 +54,13 @@ Verdict evaluate(const Criteria& c, const CaseOutcome& o) {
   if (c.max_lap1_ratio) {
     if (o.lap_ratios.empty()) add("lap 1 ratio", "no lap completed");
     else if (o.lap_ratios[0] > *c.max_lap1_ratio)
-      add("lap 1 ratio", "lap 1 " + fmt(o.lap_ratios[0]) + " x (limit " + fmt(*c.max_lap1_ratio) + ")");
+      add("lap 1 ratio", "lap 1 " + fmt(o.lap_ratios[0], "%.4f") + " x (limit " + fmt(*c.max_lap1_ratio) + ")");
   }
   if (c.max_lap_ratio) {
     for (std::size_t i = 1; i < o.lap_ratios.size(); ++i)
       if (o.lap_ratios[i] > *c.max_lap_ratio) {
-        add("lap ratio", "lap " + std::to_string(i + 1) + " " + fmt(o.lap_ratios[i]) + " x (limit " + fmt(*c.max_lap_ratio) + ")");
+        add("lap ratio", "lap " + std::to_string(i + 1) + " " + fmt(o.lap_ratios[i], "%.4f") + " x (limit " +
+                              fmt(*c.max_lap_ratio) + ")");
         break;
       }
   }
@@ -71,7 +72,7 @@ Verdict evaluate(const Criteria& c, const CaseOutcome& o) {
   if (c.max_map_rmse_m) {
     if (!o.map_rmse_m) add("map error", "no slam block in summary.json (max_map_rmse_m needs a SLAM map)");
     else if (!(*o.map_rmse_m <= *c.max_map_rmse_m))
-      add("map error", "map RMSE " + fmt(*o.map_rmse_m) + " m (limit " + fmt(*c.max_map_rmse_m) + " m)");
+      add("map error", "map RMSE " + fmt(*o.map_rmse_m, "%.4f") + " m (limit " + fmt(*c.max_map_rmse_m) + " m)");
   }
   v.passed = v.failures.empty();
   return v;

@@ -52,10 +52,10 @@ TEST(Criteria, EachBrokenLimitIsOneFailureWithTheFigure) {
   EXPECT_EQ(reasons(v), (std::vector<std::string>{"DOO", "off-course", "lap 1 ratio", "lap ratio", "MPC restarts", "map error"}));
   EXPECT_EQ(v.failures[0].detail, "cones hit: 2 (limit 1)");
   EXPECT_EQ(v.failures[1].detail, "off-course: 1 (limit 0)");
-  EXPECT_EQ(v.failures[2].detail, "lap 1 1.620 x (limit 1.600)");
-  EXPECT_EQ(v.failures[3].detail, "lap 3 1.100 x (limit 1.090)");
+  EXPECT_EQ(v.failures[2].detail, "lap 1 1.6200 x (limit 1.600)");
+  EXPECT_EQ(v.failures[3].detail, "lap 3 1.1000 x (limit 1.090)");
   EXPECT_EQ(v.failures[4].detail, "restarts: 3 (limit 0)");
-  EXPECT_EQ(v.failures[5].detail, "map RMSE 0.050 m (limit 0.040 m)");
+  EXPECT_EQ(v.failures[5].detail, "map RMSE 0.0500 m (limit 0.040 m)");
 }
 
 TEST(Criteria, LimitsAreInclusiveAndUnsetLimitsAreNotChecked) {

@@ -102,7 +102,7 @@ TEST_F(SixCases, WritesOneCsvRowPerCaseWithTheUnionOfFigures) {
       "2,A_s3,A,trackdrive,3,,,1,pass,,true,,1.5,1.1,0\n"
       "3,B_s1,B,trackdrive,1,,,1,fail,DNF: lost; DOO (cones hit: 1 (limit 0)),false,lost,1.45,,1\n"
       "4,B_s2,B,trackdrive,2,,,1,not run,not run (no result with this case's hash),,,,,\n"
-      "5,B_s3,B,trackdrive,3,,,1,fail,lap 1 ratio (lap 1 1.700 x (limit 1.600)),true,,1.7,,0\n";
+      "5,B_s3,B,trackdrive,3,,,1,fail,lap 1 ratio (lap 1 1.7000 x (limit 1.600)),true,,1.7,,0\n";
   EXPECT_EQ(csv, expected);
 }
 
