@@ -210,7 +210,8 @@ class CaseScheduler {
 Expected<RunnerSummary> run_cases(const std::vector<PreparedCase>& cases, const RunnerOptions& o,
                                   const std::function<void(const Progress&)>& on_progress) {
   if (std::string why; !o.valid(&why)) return Status(StatusCode::invalid_argument, why);
-  if (o.only && o.only->last >= cases.size())
+  // A range may run past the last case (a scheduler's last chunk), not start beyond it.
+  if (o.only && o.only->first >= cases.size())
     return Status(StatusCode::out_of_range, "--only " + std::to_string(o.only->first) + ".." + std::to_string(o.only->last) +
                                                 ": the campaign has cases 0.." + std::to_string(cases.size() - 1));
   std::error_code ec;

@@ -87,8 +87,13 @@ if(TARGET fsd-campaign AND TARGET fsd-sim)
   add_test(NAME app.fsd_campaign COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fsd-campaign> -DSIM=$<TARGET_FILE:fsd-sim>
            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_campaign -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_campaign_cli.cmake)
   # A campaign killed (SIGKILL, SIGTERM) and resumed ends with the uninterrupted results.csv.
+  # Under the sanitizers the cases are short acceleration runs (the same code paths).
+  set(_fsd_campaign_cases "")
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize")
+    set(_fsd_campaign_cases short)
+  endif()
   add_test(NAME app.fsd_campaign_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fsd_campaign_resume.sh
            $<TARGET_FILE:fsd-campaign> $<TARGET_FILE:fsd-sim> ${PROJECT_SOURCE_DIR}/data
-           ${CMAKE_CURRENT_BINARY_DIR}/fsd_campaign_resume)
+           ${CMAKE_CURRENT_BINARY_DIR}/fsd_campaign_resume ${_fsd_campaign_cases})
   set_tests_properties(app.fsd_campaign_resume PROPERTIES TIMEOUT 600)
 endif()

@@ -1,22 +1,30 @@
 #!/usr/bin/env bash
 # A killed campaign, resumed, ends with the same results.csv as an uninterrupted one:
-#   fsd_campaign_resume.sh FSD_CAMPAIGN FSD_SIM DATA_DIR WORK_DIR
-# Four one-lap trackdrive cases with the real fsd-sim. The campaign is killed with SIGKILL
-# (its simulations must die with it) and, in a second folder, stopped with SIGTERM (exit 130)
-# once a case has finished; both are resumed with the same command.
+#   fsd_campaign_resume.sh FSD_CAMPAIGN FSD_SIM DATA_DIR WORK_DIR [short]
+# Four one-lap trackdrive cases with the real fsd-sim ("short": four acceleration runs, for
+# the sanitizer build). The campaign is killed with SIGKILL (its simulations must die with
+# it) and, in a second folder, stopped with SIGTERM (exit 130) once a case has finished;
+# both are resumed with the same command.
 set -euo pipefail
-exe="$1" sim="$2" data="$3" work="$4"
+exe="$1" sim="$2" data="$3" work="$4" size="${5:-}"
 rm -rf "$work"
 mkdir -p "$work"
+if [ "$size" = short ]; then
+  layouts="  - handbook: true
+    missions: [acceleration]
+    sensor_seeds: 1-4"
+else
+  layouts="  - file: $data/tracks/pacsim/FSG19.yaml
+    sensor_seeds: [1, 2]
+  - generator: random
+    seeds: 3-4"
+fi
 cat > "$work/c.yaml" <<YAML
 name: resume
 sim:
   laps: 1
 layouts:
-  - file: $data/tracks/pacsim/FSG19.yaml
-    sensor_seeds: [1, 2]
-  - generator: random
-    seeds: 3-4
+$layouts
 criteria:
   finished: false
   max_doo: ~

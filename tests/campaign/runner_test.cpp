@@ -161,10 +161,14 @@ TEST_F(Runner, RefusesImpossibleOptions) {
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message().find("is not an executable"), std::string::npos);
   o = options("out");
-  o.only = fc::IndexRange{1, 2};
+  o.only = fc::IndexRange{2, 3};
   r = fc::run_cases(pc, o);
   ASSERT_FALSE(r);
-  EXPECT_EQ(r.error().message(), "--only 1..2: the campaign has cases 0..1");
+  EXPECT_EQ(r.error().message(), "--only 2..3: the campaign has cases 0..1");
+  o.only = fc::IndexRange{1, 9};  // a last chunk that runs past the end: the cases that exist
+  r = fc::run_cases(pc, o);
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->selected, 1u);
 }
 
 TEST(IndexRange, ParsesOneIndexOrARange) {

@@ -30,7 +30,7 @@ struct RunnerOptions {
   int jobs = 0;                           ///< parallel fsd-sim processes; 0 = all cores [count]
   std::filesystem::path fsd_sim;          ///< the fsd-sim executable
   std::filesystem::path out_dir;          ///< DIR (cases go to DIR/cases/ID)
-  std::optional<IndexRange> only;         ///< run only these cases (indices into the campaign)
+  std::optional<IndexRange> only;         ///< run only these cases (indices; the range may end past the last)
   double progress_interval_s = 1.0;       ///< how often on_progress is called while cases run [s]
   const std::atomic<bool>* stop = nullptr;  ///< set: stop, end the running cases, record none of them
 
