@@ -2,7 +2,8 @@
 # Installs fsd's build dependencies from Debian/Ubuntu packages. Idempotent:
 # packages already present are skipped, and apt is not touched if nothing is missing.
 #   scripts/install-deps.sh [GROUP...]   GROUP: colcon (colcon with its CMake and ROS
-#                                         package support), doxygen
+#                                         package support), doxygen, slurm (Slurm and
+#                                         munge for the single-node cluster test, tests/slurm)
 # CI installs the groups its stages need.
 set -euo pipefail
 
@@ -10,6 +11,7 @@ PACKAGES=(
   g++ cmake ninja-build pkg-config
   libeigen3-dev libceres-dev libnlopt-cxx-dev libopencv-dev
   libgtest-dev libgmock-dev libbenchmark-dev libyaml-cpp-dev ccache
+  libcli11-dev nlohmann-json3-dev
 )
 for group in "$@"; do
   case "$group" in
@@ -18,7 +20,8 @@ for group in "$@"; do
                        python3-colcon-package-selection python3-colcon-package-information
                        python3-colcon-output python3-colcon-defaults) ;;
     doxygen) PACKAGES+=(doxygen) ;;
-    *) echo "install-deps: unknown group '$group' (known: colcon, doxygen)" >&2; exit 2 ;;
+    slurm) PACKAGES+=(slurm-wlm munge) ;;
+    *) echo "install-deps: unknown group '$group' (known: colcon, doxygen, slurm)" >&2; exit 2 ;;
   esac
 done
 
