@@ -1,7 +1,7 @@
 # The 23-track trackdrive set over ten sensor seeds, 230 runs (docs/missions.md, "The
 # mapping lap's map, and a faster sight stop" and README): sensor seeds N + 0, 100, ..., 900
 # with N = 1 for the three track files and N = the track seed for random 1-20 (the
-# generated tracks stay the same; fsd-sim --track random --track-seed N --seed S).
+# generated tracks stay the same: fsd-sim --track generated:classic:N --seed S).
 #   fsd-campaign run campaigns/trackdrive-23x10.yaml --out out/td230 && fsd-campaign report out/td230
 name: trackdrive-23x10
 description: trackdrive, 10 laps, the 23-track set at sensor seeds N + 0, 100, ..., 900 (230 runs)

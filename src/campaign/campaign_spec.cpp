@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "fsd/sim/track_families.hpp"
+
 namespace fsd::campaign {
 namespace {
 
@@ -39,7 +41,11 @@ const std::vector<std::string>& sim_setting_keys() {
 }
 
 const std::vector<std::string>& generator_families() {
-  static const std::vector<std::string> families{"random"};
+  static const std::vector<std::string> families = [] {
+    std::vector<std::string> f{"random"};
+    for (sim::TrackFamily family : sim::kTrackFamilies) f.emplace_back(sim::to_string(family));
+    return f;
+  }();
   return families;
 }
 

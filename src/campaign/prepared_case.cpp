@@ -81,6 +81,15 @@ Status set_dotted(YAML::Node root, const std::string& key, const std::string& va
   }
 }
 
+/// fsd-sim's track argument of a generated layout. `--track random` draws the track from
+/// the sensor seed; at another sensor seed the same layout is the classic family's
+/// (generate_track with the generator's defaults), which fsd-sim names classic-N.
+std::string generator_track_argument(const Case& c) {
+  if (c.layout.source == "random" && c.layout.seed == c.seed) return "random";
+  const std::string family = c.layout.source == "random" ? "classic" : c.layout.source;
+  return "generated:" + family + ":" + std::to_string(c.layout.seed);
+}
+
 }  // namespace
 
 Expected<std::string> profile_with(const std::string& profile, const std::vector<Setting>& values) {
@@ -146,12 +155,9 @@ std::vector<std::string> fsd_sim_args(const PreparedCase& pc, const std::filesys
   switch (c.layout.kind) {
     case LayoutKind::file: a.push_back(c.layout.file.string()); break;
     case LayoutKind::builtin: a.push_back("builtin:" + c.layout.source); break;
-    case LayoutKind::generator: a.push_back(c.layout.source); break;
+    case LayoutKind::generator: a.push_back(generator_track_argument(c)); break;
     case LayoutKind::handbook: a.push_back("handbook"); break;
   }
-  // A generated track keeps its seed while the sensor seed changes (fsd-sim --track-seed).
-  if (c.layout.kind == LayoutKind::generator && c.layout.seed != c.seed)
-    a.insert(a.end(), {"--track-seed", std::to_string(c.layout.seed)});
   a.insert(a.end(), {"--seed", std::to_string(c.seed)});
   for (const auto& s : c.sim) {
     std::string flag = "--" + s.key;

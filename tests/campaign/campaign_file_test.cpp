@@ -133,7 +133,8 @@ TEST(CampaignFile, MissingLayoutsAreNamedWithTheirLine) {
   EXPECT_EQ(error_of("layouts:\n  - builtin: Monza\n"),
             "/tmp/c.yaml:2: layouts[0].builtin: no built-in track 'Monza' (built in: FSG19, acceleration, skidpad)");
   EXPECT_EQ(error_of("layouts:\n  - generator: spiral\n    seeds: 1-3\n"),
-            "/tmp/c.yaml:2: layouts[0].generator: unknown generator family 'spiral' (known: random)");
+            "/tmp/c.yaml:2: layouts[0].generator: unknown generator family 'spiral' (known: random, classic, wide, "
+            "sparse, hairpins, timing_ahead, stray_cones, shuffled, mixed)");
   EXPECT_EQ(error_of("layouts:\n  - generator: random\n"),
             "/tmp/c.yaml:2: layouts[0]: a generator needs seeds: (track seeds, e.g. 1-20)");
   EXPECT_EQ(error_of("missions: [trackdrive]\n"), "/tmp/c.yaml:1: layouts: expected a non-empty list of layouts");

@@ -76,10 +76,21 @@ TEST(PreparedCase, ArgumentsAreFsdSimsCommandLine) {
   using V = std::vector<std::string>;
   EXPECT_EQ(fc::fsd_sim_args(pc[0], "/out/x"), (V{"--mission", "trackdrive", "--track", "random", "--seed", "7", "--laps", "2",
                                                   "--driver", "oracle", "--slam", "off", "--out", "/out/x", "--quiet"}));
-  // Another sensor seed on the same generated track.
+  // Another sensor seed on the same generated track: the classic family's layout 7.
   EXPECT_EQ(fc::fsd_sim_args(pc[1], "/out/y"),
-            (V{"--mission", "trackdrive", "--track", "random", "--track-seed", "7", "--seed", "107", "--laps", "2", "--driver",
+            (V{"--mission", "trackdrive", "--track", "generated:classic:7", "--seed", "107", "--laps", "2", "--driver",
                "oracle", "--slam", "off", "--out", "/out/y", "--quiet"}));
+}
+
+TEST(PreparedCase, ATrackFamilyIsFsdSimsGeneratedArgumentAtAnySensorSeed) {
+  TempDir dir("families");
+  write_file(dir / "c.yaml", "layouts:\n  - generator: hairpins\n    seeds: 1000-1001\nsensor_seeds: 3\n");
+  const auto pc = prepared(dir / "c.yaml");
+  ASSERT_EQ(pc.size(), 2u);
+  EXPECT_EQ(pc[1].c.layout.name, "hairpins-1001");  // fsd-sim's name of the layout
+  using V = std::vector<std::string>;
+  EXPECT_EQ(fc::fsd_sim_args(pc[1], "/o"),
+            (V{"--mission", "trackdrive", "--track", "generated:hairpins:1001", "--seed", "3", "--out", "/o", "--quiet"}));
 }
 
 TEST(PreparedCase, ConfigSweepsWriteADerivedProfile) {

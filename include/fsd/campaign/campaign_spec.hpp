@@ -16,7 +16,7 @@ namespace fsd::campaign {
 enum class LayoutKind {
   file,       ///< a track file (--track FILE)
   builtin,    ///< a track compiled into fsd (--track builtin:NAME)
-  generator,  ///< a generator family at one track seed (--track FAMILY [--track-seed N])
+  generator,  ///< a generator family at one track seed (--track generated:FAMILY:N, or random)
   handbook,   ///< the rules' acceleration/skidpad layout (--track handbook)
 };
 
@@ -74,7 +74,9 @@ struct CampaignSpec {
 /// The fsd-sim flags a campaign may set (sim:, sweep:), in the order they are passed.
 const std::vector<std::string>& sim_setting_keys();
 
-/// Generator families fsd-sim's --track accepts.
+/// Generator families fsd-sim's --track accepts: "random" (--track random, the track
+/// seed is the sensor seed) and the track families of fsd/sim/track_families.hpp
+/// (--track generated:FAMILY:SEED, any sensor seed).
 const std::vector<std::string>& generator_families();
 
 /// "" when `value` is valid for fsd-sim flag `key`, else what is wrong.
