@@ -245,6 +245,16 @@ if(NOT v STREQUAL "gate tree: no local path on the mapped cones around the car")
 endif()
 expect_contains("${o}" "last: gate tree: no local path")
 
+# --- The stack's end state: the same as its printed stack line. ---
+foreach(key phase fault reason laps_counted mpc_failures mpc_restarts)
+  json_get(stack_${key} "${s}" stack ${key})
+endforeach()
+expect_contains("${o}" "stack: phase ${stack_phase}, fault ${stack_fault} (${stack_reason}), ${stack_laps_counted} laps counted")
+expect_contains("${o}" "MPC failures ${stack_mpc_failures}, restarts ${stack_mpc_restarts}")
+if(NOT stack_laps_counted EQUAL 1 OR NOT stack_fault STREQUAL "none")
+  message(FATAL_ERROR "stack: autocross ends with 1 lap counted and no fault, got ${stack_laps_counted}, ${stack_fault}")
+endif()
+
 # --- The PNG: the stack's panels sit beside the speed map (two track canvases wide). ---
 file(READ ${WORK}/r/report.png hdr OFFSET 16 LIMIT 8 HEX)
 string(SUBSTRING "${hdr}" 0 8 wh)
