@@ -106,7 +106,7 @@ int run_command(const RunArgs& a) {
   fc::RunnerOptions o;
   o.jobs = a.jobs;
   o.fsd_sim = loaded->fsd_sim;
-  o.out_dir = a.out;
+  o.out_dir = fs::absolute(a.out).lexically_normal();  // command.txt holds paths that work from anywhere
   o.stop = &g_stop;
   if (!a.only.empty()) {
     auto r = fc::parse_index_range(a.only);
