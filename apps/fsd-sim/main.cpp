@@ -20,6 +20,7 @@
 #include "fsd/io/data_files.hpp"
 #include "fsd/io/track_io.hpp"
 #include "fsd/sim.hpp"
+#include "json_writer.hpp"
 #include "report.hpp"
 #include "stack_observer.hpp"
 #include "summary_blocks.hpp"
@@ -88,6 +89,15 @@ void print_stack_line(const char* label, const fsd::mission::StackOutput& last,
               label, std::string(fsd::mission::to_string(last.phase)).c_str(),
               std::string(fsd::mission::to_string(last.fault)).c_str(), last.reason, last.laps,
               stack.centerline().size(), stack.mpc_failures(), stack.mpc_restarts());
+}
+
+// The stack's end state for summary.json: what print_stack_line prints.
+std::string stack_end_json(const fsd::mission::StackOutput& last, const fsd::mission::AutonomousSystem& stack) {
+  fsd::app::JsonObject o;
+  o.add("phase", fsd::mission::to_string(last.phase)).add("fault", fsd::mission::to_string(last.fault));
+  o.add("reason", last.reason).add("laps_counted", last.laps);
+  o.add("mpc_failures", stack.mpc_failures()).add("mpc_restarts", stack.mpc_restarts());
+  return o.str();
 }
 
 }  // namespace
@@ -425,7 +435,8 @@ int main(int argc, char** argv) {
   const std::filesystem::path out(out_dir);
   std::string summary = fsd::app::summary_json(*scenario, result, info);
   if (const auto close = summary.rfind('}'); the_stack && close != std::string::npos)  // per-module timings, failures
-    summary.insert(close, ", \"modules\": " + fsd::app::stack_modules_json(*the_stack, failures));
+    summary.insert(close, ", \"modules\": " + fsd::app::stack_modules_json(*the_stack, failures) + ", \"stack\": " +
+                              stack_end_json(car_loop ? recorder->loop().last() : stack_driver->last(), *the_stack));
   if (ec || !write_file(out / "summary.json", summary) ||
       (the_stack && (!write_file(out / "stack_trace.csv", fsd::app::stack_trace_csv(*stack_view.trace)) ||
                      !write_file(out / "slam_map.csv", fsd::app::slam_map_csv(stack_view)))) ||
