@@ -18,3 +18,4 @@
 #include "fsd/mission/stack_io.hpp"
 #include "fsd/mission/start_pose_average.hpp"
 #include "fsd/mission/supervisor.hpp"
+#include "fsd/mission/track_cones.hpp"

@@ -257,6 +257,7 @@ void AutonomousSystem::on_lap() noexcept {
 void AutonomousSystem::start_racing() noexcept {
   slam_->freeze_map();
   slam_->copy_best_map(map_);
+  if (!o_.plan_on_colourless_cones) drop_unrecognised_cones(map_);
   const Clock::time_point t0 = Clock::now();
   const auto r = planner_.search(map_, start_pose_);
   timings_.planning.record(seconds_since(t0), !r.closed());
@@ -344,6 +345,7 @@ void AutonomousSystem::locate_finish_line() noexcept {
 void AutonomousSystem::plan_local(double t) noexcept {
   const Clock::time_point t0 = Clock::now();
   slam_->copy_best_map(map_);
+  if (!o_.plan_on_colourless_cones) drop_unrecognised_cones(map_);
   locate_finish_line();
   local_.clear();
   const Eigen::Vector2d p(pose_.x, pose_.y);

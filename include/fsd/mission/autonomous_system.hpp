@@ -37,6 +37,7 @@
 #include "fsd/mission/stack_io.hpp"
 #include "fsd/mission/start_pose_average.hpp"
 #include "fsd/mission/supervisor.hpp"
+#include "fsd/mission/track_cones.hpp"
 #include "fsd/models/resistance.hpp"
 #include "fsd/planning/centerline_spline.hpp"
 #include "fsd/planning/gate_tree.hpp"

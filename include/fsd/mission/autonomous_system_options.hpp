@@ -34,6 +34,9 @@ struct AutonomousSystemOptions {
   AsStateMachineOptions as{};
   double planning_period_s = 0.1;  ///< the local planner runs this often in the mapping lap [s]
   double local_view_m = 25.0;      ///< mapped cones within this of the car go to the local planner [m]
+  /// Plan with mapped cones the colour classifier never recognised (a colour-blind
+  /// detector); otherwise they are not track cones (track_cones.hpp).
+  bool plan_on_colourless_cones = false;
   double standstill_mps = 0.05;    ///< below this speed the car stands still (AS state machine, brakes) [m/s]
   double brake_below_mps = 0.5;    ///< ending a mission under the MPC, the brakes take over below this [m/s]
   control::MappingLapOptions mapping{};  ///< the mapping lap's tracker (pure pursuit + speed profile)
