@@ -237,7 +237,7 @@ Track ring(std::size_t n) {
 }
 
 Track shuffled(Track t) {
-  detail::SplitMix64 rng(1);
+  sim::detail::SplitMix64 rng(1);
   for (ConeColor c : {ConeColor::blue, ConeColor::yellow}) {
     auto& v = t.of(c);
     for (std::size_t i = v.size() - 1; i > 0; --i)
@@ -269,26 +269,26 @@ void BM_CheckTrackRules(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(check_track_rules(t));
 }
 
-detail::Sides ring_sides(std::size_t n) {
+sim::detail::Sides ring_sides(std::size_t n) {
   const Track t = ring(n);
-  detail::Sides s{detail::make_boundary(t.of(ConeColor::blue), true), detail::make_boundary(t.of(ConeColor::yellow), true)};
-  detail::compute_segment_curvature(s[0]);
-  detail::compute_segment_curvature(s[1]);
+  sim::detail::Sides s{sim::detail::make_boundary(t.of(ConeColor::blue), true), sim::detail::make_boundary(t.of(ConeColor::yellow), true)};
+  sim::detail::compute_segment_curvature(s[0]);
+  sim::detail::compute_segment_curvature(s[1]);
   return s;
 }
 
 void BM_LaneWidth(benchmark::State& state) {
-  detail::Sides s = ring_sides(static_cast<std::size_t>(state.range(0)));
+  sim::detail::Sides s = ring_sides(static_cast<std::size_t>(state.range(0)));
   for (auto _ : state) {
-    detail::compute_width(s[0], s[1], 0.2, 50.0);
+    sim::detail::compute_width(s[0], s[1], 0.2, 50.0);
     benchmark::DoNotOptimize(s[0].width.data());
   }
 }
 
 /// Baseline: every cone against every opposite segment in the lap window.
 void BM_LaneWidthAllPairs(benchmark::State& state) {
-  detail::Sides s = ring_sides(static_cast<std::size_t>(state.range(0)));
-  const detail::Boundary &a = s[0], &o = s[1];
+  sim::detail::Sides s = ring_sides(static_cast<std::size_t>(state.range(0)));
+  const sim::detail::Boundary &a = s[0], &o = s[1];
   std::vector<double> w(a.n());
   for (auto _ : state) {
     for (std::size_t i = 0; i < a.n(); ++i) {
@@ -297,7 +297,7 @@ void BM_LaneWidthAllPairs(benchmark::State& state) {
         double df = std::abs(a.s[i] / a.length - o.s[j] / o.length);
         df = std::min(df, 1.0 - df);
         if (df > 0.2) continue;
-        w[i] = std::min(w[i], detail::point_arc_distance(a.p[i], o.p[j], o.p[o.next(j)], o.seg_kappa[j]));
+        w[i] = std::min(w[i], sim::detail::point_arc_distance(a.p[i], o.p[j], o.p[o.next(j)], o.seg_kappa[j]));
       }
     }
     benchmark::DoNotOptimize(w.data());
@@ -305,20 +305,20 @@ void BM_LaneWidthAllPairs(benchmark::State& state) {
 }
 
 void BM_Crossings(benchmark::State& state) {
-  const detail::Sides s = ring_sides(static_cast<std::size_t>(state.range(0)));
-  for (auto _ : state) benchmark::DoNotOptimize(detail::find_crossings(s, 20));
+  const sim::detail::Sides s = ring_sides(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(sim::detail::find_crossings(s, 20));
 }
 
 /// Baseline: every segment pair of both boundaries.
 void BM_CrossingsAllPairs(benchmark::State& state) {
-  const detail::Sides s = ring_sides(static_cast<std::size_t>(state.range(0)));
+  const sim::detail::Sides s = ring_sides(static_cast<std::size_t>(state.range(0)));
   for (auto _ : state) {
     std::size_t n = 0;
     for (int k = 0; k < 2; ++k)
       for (int m = k; m < 2; ++m)
         for (std::size_t i = 0; i < s[k].segments(); ++i)
           for (std::size_t j = k == m ? i + 2 : 0; j < s[m].segments(); ++j)
-            n += detail::segments_intersect(s[k].p[i], s[k].p[s[k].next(i)], s[m].p[j], s[m].p[s[m].next(j)]);
+            n += sim::detail::segments_intersect(s[k].p[i], s[k].p[s[k].next(i)], s[m].p[j], s[m].p[s[m].next(j)]);
     benchmark::DoNotOptimize(n);
   }
 }

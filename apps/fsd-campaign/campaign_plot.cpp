@@ -7,9 +7,11 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
-#include "canvas.hpp"
+#include "fsd/plot/canvas.hpp"
 
 namespace fsd::app {
+using plot::Canvas;
+namespace colors = plot::colors;
 namespace {
 
 using campaign::CaseOutcome;

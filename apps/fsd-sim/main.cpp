@@ -439,7 +439,8 @@ int main(int argc, char** argv) {
                               stack_end_json(car_loop ? recorder->loop().last() : stack_driver->last(), *the_stack));
   if (ec || !write_file(out / "summary.json", summary) ||
       (the_stack && (!write_file(out / "stack_trace.csv", fsd::app::stack_trace_csv(*stack_view.trace)) ||
-                     !write_file(out / "slam_map.csv", fsd::app::slam_map_csv(stack_view)))) ||
+                     !write_file(out / "slam_map.csv", fsd::app::slam_map_csv(stack_view)) ||
+                     !write_file(out / "true_cones.csv", fsd::app::true_cones_csv(stack_view)))) ||
       !write_file(out / "timeseries.csv", fsd::app::timeseries_csv(result)) ||
       !fsd::app::write_report_png(*scenario, result, info, out / "report.png")) {
     std::cerr << "fsd-sim: cannot write the report to " << out_dir << "\n";

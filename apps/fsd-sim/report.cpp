@@ -269,6 +269,18 @@ std::string slam_map_csv(const StackView& v) {
   return out;
 }
 
+std::string true_cones_csv(const StackView& v) {
+  std::string out = "index,x_m,y_m,color\n";
+  char buf[128];
+  for (std::size_t i = 0; i < v.truth.size(); ++i) {
+    const auto& c = v.truth[i];
+    std::snprintf(buf, sizeof buf, "%zu,%.6f,%.6f,%s\n", i, c.position.x(), c.position.y(),
+                  std::string(to_string(c.color)).c_str());
+    out += buf;
+  }
+  return out;
+}
+
 std::string summary_json(const sim::Scenario& sc, const sim::RunResult& r, const RunInfo& info) {
   JsonObject o;
   o.add("mission", info.mission).add("track", info.track).add("driver", info.driver);

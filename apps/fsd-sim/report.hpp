@@ -37,6 +37,9 @@ PathErrors path_errors(const std::vector<StackTraceRow>& trace);
 void score_stack_map(const mission::AutonomousSystem& s, StackView& v);
 std::string stack_trace_csv(const std::vector<StackTraceRow>& trace);
 std::string slam_map_csv(const StackView& v);
+/// The true cones the simulator drove with, in slam_map.csv's true_index order: the file's
+/// cones (duplicates merged) and the big orange cones it placed at unmarked timing lines.
+std::string true_cones_csv(const StackView& v);
 
 struct RunInfo {
   std::string mission, track, driver;

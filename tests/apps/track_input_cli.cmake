@@ -37,7 +37,7 @@ foreach(mission trackdrive acceleration)
 endforeach()
 run(2 o e --track ${WORK}/ring_point.yaml --driver oracle --quiet --out ${WORK}/sim)
 expect_contains("${e}" "distinct_points: right (yellow) boundary has 1 distinct point")
-run(2 o e --track ${WORK}/points.csv --quiet --out ${WORK}/sim)
+run(2 o e --track ${WORK}/points.csv --mission acceleration --driver oracle --quiet --out ${WORK}/sim)  # inferred open
 expect_contains("${e}" "distinct_points: left (blue) boundary has 1 distinct point (41 cones")
 
 set(EXE ${TRACK_EXE})
@@ -49,7 +49,8 @@ expect_contains("${e}" "fsd-track: warning: ${WORK}/points.yaml: 153 cones are l
 # Plausible files that were "not a track file": BOM, comment lines, reordered columns
 # with spaces, YAML True; a commented EPFL centerline header.
 string(REPLACE "lanesFirstWithLastConnected: true" "lanesFirstWithLastConnected: True" fsg_true "${fsg}")
-file(WRITE ${WORK}/bom.yaml "\xEF\xBB\xBF# FSG 2019\n${fsg_true}")
+string(ASCII 239 187 191 bom)  # the UTF-8 byte order mark
+file(WRITE ${WORK}/bom.yaml "${bom}# FSG 2019\n${fsg_true}")
 run(0 o e info ${WORK}/bom.yaml --json)
 expect_contains("${o}" "\"blue\": 82, \"yellow\": 73")
 expect_contains("${o}" "\"closed\": true")

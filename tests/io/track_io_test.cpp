@@ -213,7 +213,7 @@ INSTANTIATE_TEST_SUITE_P(
                ":2: expected 7 columns, found 3"},
         // Found by fuzzing: a bad covariance number threw inside Eigen's comma initializer,
         // whose destructor then aborted (Eigen assertions on: the asan and dev presets).
-        Broken{"eufs bad variance", "tag,x,y,direction,x_variance,y_variance,xy_covariance\nblue,1,2,0,-0.01,0.\xfc,0\n",
+        Broken{"eufs bad variance", "tag,x,y,direction,x_variance,y_variance,xy_covariance\nblue,1,2,0,0.01,0.\xfc,0\n",
                ":2: column 'y_variance'"},
         Broken{"eufs header only", "tag,x,y,direction,x_variance,y_variance,xy_covariance\n", "track has no cones"},
         Broken{"epfl unknown type", "cone_type,X,Y,Z,std_X,std_Y,std_Z,right,left\ngreen,1,2,0,0,0,0,0,1\n",

@@ -11,7 +11,7 @@
 #include "fsd/mission/autonomous_system.hpp"
 #include "fsd/sim.hpp"
 #include "sanitizer_build.hpp"
-#include "sim_stack.hpp"
+#include "fsd/closed_loop/stack_driver.hpp"
 
 namespace fsd::mission {
 namespace {
@@ -52,7 +52,7 @@ LineRun drive_with_line(double ahead_m, LineMarks marks, MissionKind kind) {
   o.mission.laps = opt.laps;
   // Without cones the team configures where its line is (measured at the venue).
   if (marks == LineMarks::none) o.laps.finish_line.fallback_offset_m = ahead_m;
-  auto driver = app::StackDriver::create(o, opt.sensors);
+  auto driver = closed_loop::StackDriver::create(o, opt.sensors);
   EXPECT_TRUE(driver) << driver.error().message();
   LineRun r;
   r.run = sim::run(*sc, *driver, opt);

@@ -67,8 +67,9 @@ struct MissionRun {
 };
 
 template <typename Check>
-void drive(const Track& track, sim::Discipline d, MissionKind kind, sim::RunOptions opt, Check&& check) {
-  auto sc = sim::make_scenario(track, d, opt.vehicle);
+void drive(const Track& track, sim::Discipline d, MissionKind kind, sim::RunOptions opt, Check&& check,
+           const sim::ScenarioOptions& scenario = {}) {
+  auto sc = sim::make_scenario(track, d, opt.vehicle, scenario);
   ASSERT_TRUE(sc) << sc.error().message();
   AutonomousSystemOptions o;
   o.mission = mission_spec(kind);
@@ -88,6 +89,10 @@ void drive(const Track& track, sim::Discipline d, MissionKind kind, sim::RunOpti
               r.run.off_course_total, r.run.max_lateral_error_m, probe.max_speed_mps,
               std::string(to_string(r.last.phase)).c_str(), std::string(to_string(r.last.fault)).c_str(),
               r.last.reason);
+  const auto truth = sim::world_cones(sc->track);
+  for (std::size_t i : r.run.hit_cones)  // where a hit cone stood, to tell the boundary from a placed one
+    std::printf("    hit cone %zu: %s at (%.2f, %.2f)\n", i, std::string(to_string(truth[i].color)).c_str(),
+                truth[i].position.x(), truth[i].position.y());
   check(r);
 }
 

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "fsd/mission/degraded_sensors.hpp"
 #include "fsd/mission/gnss_pose.hpp"
@@ -270,6 +271,80 @@ TEST(MissionPathRunner, CountsTheAccelerationRunAndAsksToStopPastTheFinish) {
   EXPECT_LT(x - start_line, spec.finish_distance_m + 0.5 + 1e-9);
   // The decision is reported once.
   EXPECT_EQ(r.update(1.1, Pose2d{x + 0.5, -2.0, 0.0}, 19.0, false).request, MissionRequest::race);
+}
+
+// The racing MPC's last line of defence: a car held at a standstill while racing, without
+// progress for restart_after_s, gets a cold-started solver — once per restart_after_s, never
+// when not racing, never while it moves. The car here stands still on a circle.
+TEST(RacingMpc, ColdStartsAStandstillWithoutProgressOncePerPeriod) {
+  std::vector<Eigen::Vector2d> circle;
+  for (int k = 0; k < 60; ++k) {
+    const double a = 2.0 * std::numbers::pi * k / 60.0;
+    circle.emplace_back(20.0 * std::cos(a), 20.0 * std::sin(a));
+  }
+  const auto path = planning::CenterlineSpline::fit(circle, true).value();
+  RacingMpcOptions ro;
+  ro.restart_after_s = 1.0;
+  RacingMpc mpc(ro);
+  const control::MpcOptions mo;
+  ASSERT_TRUE(mpc.start(VehicleParams{}, mo, path).ok());
+  estimation::VehicleEstimate e;
+  e.initialized = true;
+  RacingMpc::Inputs in;
+  in.estimate = &e;
+  in.pose = Pose2d{20.0, 0.0, 0.5 * std::numbers::pi};
+  in.racing = true;
+  in.progress_time_s = 0.0;
+  const double dt = mo.dt_s;
+  int steps = 0;  // the time is steps * dt: no drift from summing dt
+  auto run_until = [&](double t_end) {
+    for (; steps * dt < t_end - 1e-9; ++steps) {
+      in.t_s = steps * dt;
+      (void)mpc.step(in);
+    }
+    in.t_s = steps * dt;
+  };
+  run_until(0.999);  // standing, but not yet restart_after_s without progress
+  EXPECT_EQ(mpc.restarts(), 0);
+  run_until(1.0 + 0.5 * dt);
+  EXPECT_EQ(mpc.restarts(), 1);
+  run_until(1.999);  // the next one is due restart_after_s after the last
+  EXPECT_EQ(mpc.restarts(), 1);
+  run_until(3.0 + 0.5 * dt);
+  EXPECT_EQ(mpc.restarts(), 3);
+  in.racing = false;  // stopping or not racing: the standstill is wanted
+  run_until(6.0);
+  EXPECT_EQ(mpc.restarts(), 3);
+  in.racing = true;
+  e.x[kRbVx] = 2.0 * ro.restart_below_mps;  // moving: no restart however long ago the progress
+  run_until(9.0);
+  EXPECT_EQ(mpc.restarts(), 3);
+  e.x[kRbVx] = 0.0;
+  in.progress_time_s = in.t_s;  // progress just now: the clock starts again
+  const double since = in.t_s;
+  run_until(since + 0.95);
+  EXPECT_EQ(mpc.restarts(), 3);
+  run_until(since + 1.0 + 0.5 * dt);
+  EXPECT_EQ(mpc.restarts(), 4);
+  EXPECT_GT(steps, 0);
+}
+
+TEST(RacingMpc, NeverRestartsWhenTheRestartIsOff) {
+  std::vector<Eigen::Vector2d> line;
+  for (int k = 0; k < 30; ++k) line.emplace_back(2.0 * k, 0.0);
+  const auto path = planning::CenterlineSpline::fit(line, false).value();
+  RacingMpcOptions ro;
+  ro.restart_after_s = 0.0;
+  RacingMpc mpc(ro);
+  ASSERT_TRUE(mpc.start(VehicleParams{}, control::MpcOptions{}, path).ok());
+  estimation::VehicleEstimate e;
+  e.initialized = true;
+  RacingMpc::Inputs in;
+  in.estimate = &e;
+  in.pose = Pose2d{2.0, 0.0, 0.0};
+  in.racing = true;
+  for (; in.t_s < 5.0; in.t_s += 0.01) (void)mpc.step(in);
+  EXPECT_EQ(mpc.restarts(), 0);
 }
 
 }  // namespace

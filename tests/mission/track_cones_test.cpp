@@ -10,7 +10,7 @@
 #include "fsd/mission/track_cones.hpp"
 #include "fsd/sim.hpp"
 #include "sanitizer_build.hpp"
-#include "sim_stack.hpp"
+#include "fsd/closed_loop/stack_driver.hpp"
 
 namespace fsd::mission {
 namespace {
@@ -53,7 +53,7 @@ TEST(TrackCones, StrayConesBeyondACornerDoNotLeadTheCarOffTheTrack) {
   ASSERT_TRUE(sc);
   AutonomousSystemOptions o;
   o.mission.laps = opt.laps;
-  auto driver = app::StackDriver::create(o, opt.sensors);
+  auto driver = closed_loop::StackDriver::create(o, opt.sensors);
   ASSERT_TRUE(driver);
   const sim::RunResult r = sim::run(*sc, *driver, opt);
   std::printf("  mixed-1009, %d laps: %s, DOO %d, off-course %d\n", opt.laps,

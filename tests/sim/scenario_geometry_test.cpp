@@ -96,7 +96,7 @@ TEST(ScenarioGeometry, EveryConeListedTwiceGivesTheSameScenario) {
   const auto b = fsd::sim::make_scenario(twice, Discipline::trackdrive, fsd::VehicleParams{});
   ASSERT_TRUE(a) << a.error().message();
   ASSERT_TRUE(b) << b.error().message();
-  EXPECT_EQ(b->track.cone_count(), t.cone_count());
+  EXPECT_EQ(b->track.cone_count(), a->track.cone_count());
   EXPECT_EQ(a->path->length_m(), b->path->length_m());
   EXPECT_EQ(a->timing[0].s_m, b->timing[0].s_m);
 }
