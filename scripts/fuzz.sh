@@ -53,8 +53,10 @@ for t in "${TARGETS[@]}"; do
   log="build/fuzz/$t.log"
   start=$SECONDS
   rc=0
-  seeds=("tests/fuzz/corpus/$t")
-  [ "$t" = scenario ] && seeds+=(tests/fuzz/corpus/track)  # every track is a scenario seed too
+  seeds=()
+  for d in "tests/fuzz/corpus/$t" $([ "$t" = scenario ] && echo tests/fuzz/corpus/track); do  # every track is a scenario seed too
+    [ -d "$d" ] && seeds+=("$d")
+  done
   "$bin" "${opts[@]}" "$work" "${seeds[@]}" >"$log" 2>&1 || rc=$?
   runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)

@@ -260,7 +260,12 @@ ReadTrack read_fsd_csv(std::string_view content, const GeometryLimits& limits) {
     const std::string_view text = lines[i].text;
     if (is_comment(text)) continue;
     if (text.starts_with("name,")) {
-      track.name = std::string(text.substr(5));
+      // A name is one line of text: a control character in it is a broken file; spaces
+      // around it are layout and dropped (the writer refuses both, so a name reads back).
+      const std::string_view name = trim(text.substr(5));
+      for (unsigned char c : name)
+        if (c < 0x20 || c == 0x7f) throw ParseError(n, "name: contains a control character");
+      track.name = std::string(name);
       out.has_name = true;
       continue;
     }

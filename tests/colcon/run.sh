@@ -7,6 +7,8 @@
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 WS="${1:-$ROOT/build/colcon-ws}"
+mkdir -p "$WS"
+WS="$(cd "$WS" && pwd)"  # absolute: the script changes into it
 # FSD_COLCON_CMAKE_ARGS: more CMake arguments for both packages (e.g. a compiler launcher).
 read -r -a extra_args <<<"${FSD_COLCON_CMAKE_ARGS:-}"
 
@@ -41,6 +43,7 @@ colcon build --event-handlers console_cohesion+ --parallel-workers 1 \
 [ -f "$WS/install/fsd/lib/cmake/fsd/fsdConfig.cmake" ] || { echo "colcon: FAIL - fsd not installed" >&2; exit 1; }
 [ -x "$WS/install/fsd_colcon_consumer/bin/fsd_colcon_consumer" ] || { echo "colcon: FAIL - consumer not built" >&2; exit 1; }
 
-# As a team would run it: in a shell that sourced the workspace.
-bash -c "set -eu; source '$WS/install/setup.bash'; fsd_colcon_consumer"
+# As a team would run it: in a shell that sourced the workspace (colcon's setup scripts
+# read unset variables, so no -u).
+bash -c "set -e; source '$WS/install/setup.bash'; fsd_colcon_consumer"
 echo "colcon: ok"

@@ -30,8 +30,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   if (!finite_geometry(*track)) std::abort();
-  const std::string written = fsd::io::format_track(*track);
-  auto back = fsd::io::parse_track(written, "written.track");
+  const auto written = fsd::io::format_track(*track);
+  if (!written) std::abort();  // the writer refuses only what the reader refuses
+  auto back = fsd::io::parse_track(*written, "written.track");
   if (!back) std::abort();  // fsd reads back what it writes
   if (back->cone_count() != track->cone_count()) std::abort();
   return 0;

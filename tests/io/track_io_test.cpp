@@ -243,7 +243,10 @@ INSTANTIATE_TEST_SUITE_P(
         Broken{"fsd unknown record", "fsd_track,1\nclosed,1\nwheel,1,2\n", ":3: unknown record 'wheel'"},
         Broken{"fsd unknown colour", "fsd_track,1\ncone,green,1,2,0,0,0\n", ":2: unknown cone class 'green'"},
         Broken{"fsd field count", "fsd_track,1\ncone,blue,1,2\n", ":2: record 'cone' has 4 fields"},
-        Broken{"fsd bad covariance", "fsd_track,1\ncone,blue,1,2,0.01,x,0.01\n", ":2: cov_xy"}),
+        Broken{"fsd bad covariance", "fsd_track,1\ncone,blue,1,2,0.01,x,0.01\n", ":2: cov_xy"},
+        // Found by fuzzing: the writer refused the name the reader had accepted.
+        Broken{"fsd name with a control character", "fsd_track,1\nname,FSG\x1c19\ncone,blue,1,2,0,0,0\n",
+               ":2: name: contains a control character"}),
     [](const auto& info) {
       std::string n = info.param.name;
       for (char& c : n)
@@ -266,6 +269,17 @@ TEST(TrackIo, MissingFileAndBrokenCenterlineNameTheRightFile) {
   EXPECT_NE(t.error().message().find("t_center_line.csv:2: expected 4 columns"), std::string::npos)
       << t.error().message();
   std::filesystem::remove_all(dir);
+}
+
+TEST(TrackIo, AFsdCsvNameIsTrimmedAndWrittenBackTheSame) {
+  const auto t = fsd::io::parse_track("fsd_track,1\nname,  FSG 2019 \ncone,blue,1,2,0,0,0\n", "spaced.csv");
+  ASSERT_TRUE(t) << t.error().message();
+  EXPECT_EQ(t->name, "FSG 2019");
+  const auto written = fsd::io::format_track(*t);
+  ASSERT_TRUE(written) << written.error().message();
+  const auto back = fsd::io::parse_track(*written, "back.csv");
+  ASSERT_TRUE(back) << back.error().message();
+  EXPECT_EQ(back->name, "FSG 2019");
 }
 
 }  // namespace
