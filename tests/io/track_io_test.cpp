@@ -245,7 +245,7 @@ INSTANTIATE_TEST_SUITE_P(
         Broken{"fsd field count", "fsd_track,1\ncone,blue,1,2\n", ":2: record 'cone' has 4 fields"},
         Broken{"fsd bad covariance", "fsd_track,1\ncone,blue,1,2,0.01,x,0.01\n", ":2: cov_xy"},
         // Found by fuzzing: the writer refused the name the reader had accepted.
-        Broken{"fsd name with a control character", "fsd_track,1\nname,FSG\x1c19\ncone,blue,1,2,0,0,0\n",
+        Broken{"fsd name with a control character", "fsd_track,1\nname,FSG\x1c" "19\ncone,blue,1,2,0,0,0\n",
                ":2: name: contains a control character"}),
     [](const auto& info) {
       std::string n = info.param.name;
