@@ -4,16 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include "cone_at.hpp"
+
 namespace {
 
 using fsd::ConeColor;
 
-fsd::Coned cone(double x, double y, ConeColor c) {
-  fsd::Coned k;
-  k.position = {x, y};
-  k.color = c;
-  return k;
-}
+constexpr auto cone = fsd::testing::cone_at;
 
 TEST(DuplicateCones, FindsRepeatsOfTheSameClassOnly) {
   fsd::Track t;

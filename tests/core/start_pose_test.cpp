@@ -9,16 +9,13 @@
 #include <cmath>
 #include <numbers>
 
+#include "cone_at.hpp"
+
 namespace {
 
 using fsd::ConeColor;
 
-fsd::Coned cone(double x, double y, ConeColor c) {
-  fsd::Coned k;
-  k.position = {x, y};
-  k.color = c;
-  return k;
-}
+constexpr auto cone = fsd::testing::cone_at;
 
 /// A straight lane driven along -x (so its left, the blue side, is -y), cones
 /// every 5 m from x = 0 to x = -80.

@@ -305,8 +305,8 @@ TEST(AutonomousSystemClosedLoop, SteeringReserveKeepsComp2021HairpinsClean) {
     const StackRun r = drive(*t, sim::Discipline::trackdrive, laps, seed);
     EXPECT_TRUE(r.run.finished) << seed << ": " << r.run.dnf_reason;
     // The racing laps' cones (this test's claim). A cone hit after the last lap, while the
-    // car stops past the line the big orange cones mark, is counted in doo_total only:
-    // known and open at seed 8 (docs/missions.md).
+    // car stops past the line the big orange cones mark, is counted apart: a known, open
+    // failure of the stop (docs/missions.md).
     int in_laps = 0;
     for (const auto& l : r.run.laps) in_laps += l.doo;
     EXPECT_EQ(in_laps, 0) << seed;

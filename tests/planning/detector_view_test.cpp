@@ -325,8 +325,8 @@ TEST(DetectorView, TightRowKeepsAHairpinApexFrameInItsLane) {
 TEST(DetectorView, EufsComp2021IsReportedWithAFloor) {
   // Hairpins with ~1 m inner radius and 5 m gaps: see docs/planning.md.
   const Score s = score_track(load("eufs_sim/comp_2021.csv"), 3);
-  // A guard for the two features this track needs: without tight rows the planner passes
-  // 88.9 % of these frames, without the one-boundary fallback 84.1 %.
+  // A guard for the two features this track needs: the floor lies above what the planner
+  // passes without tight rows or without the one-boundary fallback (docs/planning.md).
   std::printf("comp_2021: %d/%d frames pass\n", s.passed, s.frames);
   EXPECT_GE(static_cast<double>(s.passed) / s.frames, 0.91);
   // The 98 % on the frames whose view holds a gate of the lane: measured 98.47 %

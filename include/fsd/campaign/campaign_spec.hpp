@@ -16,12 +16,13 @@ namespace fsd::campaign {
 enum class LayoutKind {
   file,       ///< a track file (--track FILE)
   builtin,    ///< a track compiled into fsd (--track builtin:NAME)
-  generator,  ///< a generator family at one track seed (--track generated:FAMILY:N, or random)
+  generator,  ///< a track the generator draws from a family and a track seed (--track generated:FAMILY:SEED)
   handbook,   ///< the rules' acceleration/skidpad layout (--track handbook)
 };
 
-/// Sensor seeds (fsd-sim --seed): absolute, or offsets added to each layout's seed
-/// (its generator seed, or its `seed:`, default 1).
+/// The sensor seeds of a layout's cases (fsd-sim --seed): the values themselves, or, when
+/// relative, offsets added to the layout's base seed, so that a generated track and its sensor
+/// noise can share one number.
 struct SeedSpec {
   bool relative = true;
   std::vector<std::int64_t> values{0};
@@ -32,10 +33,10 @@ struct Layout {
   LayoutKind kind = LayoutKind::file;
   std::filesystem::path file;         ///< LayoutKind::file: the track file
   std::string source;                 ///< builtin: its name; generator: the family ("random")
-  std::int64_t seed = 1;              ///< generator: the track seed; every kind: the base of relative sensor seeds
+  std::int64_t seed = 1;              ///< the base of relative sensor seeds; for a generator also its track seed
   int line = 0;                       ///< its line in the campaign file
   std::vector<std::string> missions;  ///< this layout's own missions; empty: the campaign's
-  std::optional<SeedSpec> seeds;      ///< this layout's own sensor seeds; none: the campaign's
+  std::optional<SeedSpec> seeds;      ///< sensor seeds for this layout alone; unset: the campaign's
 };
 
 /// One fsd-sim flag and its value ("laps" -> "--laps 2").

@@ -53,10 +53,11 @@ inline double curvature_energy(const RaceLane& lane, const std::vector<double>& 
 
 namespace detail {
 
-/// One Gauss-Newton step of the curvature energy within the lane and the trust region.
-inline Eigen::VectorXd curvature_step(const RaceLane& lane, const std::vector<double>& offset,
-                                      const DiscreteLineGeometry& g, double trust, double damping) {
-  const auto n = static_cast<Eigen::Index>(lane.size());
+/// The Jacobian of the closed line's discrete curvatures by its lateral offsets: row i holds
+/// the derivatives of kappa_i by the offsets of points i-1, i and i+1 (`g` computed with
+/// derivatives).
+inline Eigen::SparseMatrix<double> curvature_jacobian(const DiscreteLineGeometry& g) {
+  const auto n = static_cast<Eigen::Index>(g.dk.size());
   std::vector<Eigen::Triplet<double>> t;
   t.reserve(static_cast<std::size_t>(3 * n));
   for (Eigen::Index i = 0; i < n; ++i) {
@@ -66,8 +67,17 @@ inline Eigen::VectorXd curvature_step(const RaceLane& lane, const std::vector<do
     t.emplace_back(i, i, d[1]);
     t.emplace_back(i, (i + 1) % n, d[2]);
   }
-  Eigen::SparseMatrix<double> J(n, n), I(n, n);
+  Eigen::SparseMatrix<double> J(n, n);
   J.setFromTriplets(t.begin(), t.end());
+  return J;
+}
+
+/// One Gauss-Newton step of the curvature energy within the lane and the trust region.
+inline Eigen::VectorXd curvature_step(const RaceLane& lane, const std::vector<double>& offset,
+                                      const DiscreteLineGeometry& g, double trust, double damping) {
+  const auto n = static_cast<Eigen::Index>(lane.size());
+  const Eigen::SparseMatrix<double> J = curvature_jacobian(g);
+  Eigen::SparseMatrix<double> I(n, n);
   I.setIdentity();
   const Eigen::Map<const Eigen::VectorXd> kappa(g.kappa.data(), n);
   const Eigen::SparseMatrix<double> H = 2.0 * (Eigen::SparseMatrix<double>(J.transpose() * J) + damping * I);

@@ -207,16 +207,8 @@ class CurvatureMetric {
     DiscreteLineGeometry g;
     g.compute(lane, offset, true);
     const auto n = static_cast<Eigen::Index>(lane.size());
-    std::vector<Eigen::Triplet<double>> t;
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const Eigen::Vector3d& d = g.dk[static_cast<std::size_t>(i)];
-      if (d.isZero()) continue;
-      t.emplace_back(i, (i + n - 1) % n, d[0]);
-      t.emplace_back(i, i, d[1]);
-      t.emplace_back(i, (i + 1) % n, d[2]);
-    }
-    Eigen::SparseMatrix<double> J(n, n), I(n, n);
-    J.setFromTriplets(t.begin(), t.end());
+    const Eigen::SparseMatrix<double> J = curvature_jacobian(g);
+    Eigen::SparseMatrix<double> I(n, n);
     I.setIdentity();
     M_ = Eigen::SparseMatrix<double>(J.transpose() * J);
     const double scale = std::max(M_.diagonal().maxCoeff(), 1e-12);
