@@ -57,7 +57,12 @@ void BM_Cycle(benchmark::State& state) {
   FastSlamOptions o;
   o.particles = n;
   o.resample_threshold = 1.0;  // resample every cycle
-  Slam f(o);
+  auto made = Slam::create(o);
+  if (!made) {
+    state.SkipWithError(made.error().message().c_str());
+    return;
+  }
+  Slam& f = *made;
   f.reserve_map(static_cast<std::size_t>(m) + 64);
   (void)f.reset({0, 0, 0}, 0.02, 0.002);
   (void)f.seed_map(w.cones, 0.05);

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -33,7 +34,9 @@ struct Result {
 // One mapping lap: predict with the odometry, weight by the GNSS pose (when asked),
 // update with the cones of each frame; then the best particle against the truth.
 Result map_lap(const std::vector<Frame>& frames, const std::vector<Eigen::Vector2d>& true_cones, bool gnss) {
-  fsd::slam::FastSlam slam(fsd::slam::FastSlamOptions{});  // defaults: 200 particles, paper weights
+  auto created = fsd::slam::FastSlam::create(fsd::slam::FastSlamOptions{});  // defaults: 200 particles, paper weights
+  if (!created) throw std::invalid_argument(created.error().message());
+  fsd::slam::FastSlam& slam = *created;
   (void)slam.reset(frames.front().truth);                   // the car starts on its pose
   for (std::size_t k = 0; k < frames.size(); ++k) {
     if (k > 0) {

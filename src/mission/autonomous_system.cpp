@@ -17,14 +17,16 @@ Expected<AutonomousSystem> AutonomousSystem::create(const AutonomousSystemOption
   const std::size_t max_points = std::max(o.planner.max_path_gates, o.planner.one_boundary.max_cones) + 2;
   auto tracker = control::MappingLapTracker::create(o.vehicle, o.mapping, max_points);
   if (!tracker) return tracker.error();
-  return AutonomousSystem(o, std::move(*planner), std::move(*tracker));
+  auto slam = slam::FastSlam::create(o.slam);
+  if (!slam) return slam.error();
+  return AutonomousSystem(o, std::move(*planner), std::move(*tracker), std::move(*slam));
 }
 
 AutonomousSystem::AutonomousSystem(const AutonomousSystemOptions& o, planning::GateTreePlanner planner,
-                                          control::MappingLapTracker tracker)
+                                   control::MappingLapTracker tracker, slam::FastSlam slam)
     : o_(o),
       ekf_(o.ekf),
-      slam_(std::make_unique<slam::FastSlam>(o.slam)),
+      slam_(std::make_unique<slam::FastSlam>(std::move(slam))),
       planner_(std::move(planner)),
       tracker_(std::move(tracker)),
       as_(o.as),

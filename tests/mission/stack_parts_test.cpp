@@ -186,7 +186,9 @@ TEST(DegradedSensors, ScalesSlamNoiseByPhaseAndLoss) {
 TEST(SlamTimeAligner, BringsTheSlamPoseToNowWithTheEkfMotion) {
   slam::FastSlamOptions so;
   so.particles = 4;
-  slam::FastSlam fs(so);
+  auto created = slam::FastSlam::create(so);
+  ASSERT_TRUE(created.has_value());
+  slam::FastSlam& fs = *created;
   ASSERT_TRUE(fs.reset(Pose2d{1.0, 2.0, 0.5}).ok());
   SlamTimeAligner a;
   a.start(0.0);

@@ -124,7 +124,12 @@ std::vector<Frame> mapped_frames(const Track& track, const std::vector<Frame>& f
   o.position_noise_m_per_sqrt_s = o.position_noise_per_speed_per_sqrt_s = 0.0;
   o.yaw_noise_rad_per_sqrt_s = o.yaw_noise_per_yaw_rate_per_sqrt_s = 0.0;
   o.exploration_fraction = 0.0;
-  slam::FastSlam slam(o);
+  auto made = slam::FastSlam::create(o);
+  if (!made) {
+    ADD_FAILURE() << made.error().message();
+    return {};
+  }
+  slam::FastSlam& slam = *made;
   slam.reserve_map(2048);
   EXPECT_TRUE(slam.reset(frames.front().pose).ok());
   std::vector<slam::ConeObservation> observations;

@@ -13,6 +13,7 @@
 
 namespace {
 using namespace fsd::slam;
+using slam_test::make_filter;
 using slam_test::World;
 
 FastSlamOptions quiet(std::size_t n = 1) {
@@ -36,21 +37,39 @@ std::vector<fsd::Coned> one_cone(double x, double y) {
   return {c};
 }
 
-TEST(FastSlam, InvalidOptionsAreReported) {
+TEST(FastSlam, InvalidOptionsAreAnErrorNamingTheField) {
+  // Each impossible value is refused by create() with a message naming its field: no
+  // filter runs on other options than the ones given.
+  auto expect_refused = [](FastSlamOptions o, const char* field) {
+    const auto f = FastSlam::create(o);
+    ASSERT_FALSE(f) << field;
+    EXPECT_EQ(f.error().code(), fsd::StatusCode::invalid_argument) << field;
+    EXPECT_NE(f.error().message().find(field), std::string::npos) << f.error().message();
+  };
   FastSlamOptions o;
   o.gate_chi2 = -1;
-  FastSlam f(o);
-  EXPECT_EQ(f.status().code(), fsd::StatusCode::invalid_argument);
-  EXPECT_NE(f.status().message().find("gate_chi2"), std::string::npos);
-  EXPECT_EQ(f.size(), 1u);
-  FastSlam g(quiet());
+  expect_refused(o, "gate_chi2");
+  o = {};
+  o.particles = 0;
+  expect_refused(o, "particles");
+  o = {};
+  o.min_quality = std::nan("");
+  expect_refused(o, "min_quality");
+  o = {};
+  o.w_nc = 0.0;
+  expect_refused(o, "w_nc");
+  o = {};
+  o.cell_size_m = 0.1;
+  expect_refused(o, "cell_size_m");
+  EXPECT_TRUE(FastSlam::create(FastSlamOptions{}));  // the defaults are valid
+  FastSlam g = make_filter(quiet());
   EXPECT_EQ(g.reset({0, std::nan(""), 0}).code(), fsd::StatusCode::invalid_argument);
   EXPECT_EQ(g.predict(-0.1, 1, 0, 0), fsd::StatusCode::invalid_argument);
   EXPECT_EQ(g.predict(0.1, std::nan(""), 0, 0), fsd::StatusCode::invalid_argument);
 }
 
 TEST(FastSlam, EmptyMapAndEmptyObservations) {
-  FastSlam f(quiet(20));
+  FastSlam f = make_filter(quiet(20));
   ASSERT_TRUE(f.reset({1, 2, 0.3}).ok());
   const auto r = f.update({});
   EXPECT_EQ(r.status, fsd::StatusCode::ok);
@@ -73,7 +92,7 @@ TEST(FastSlam, MotionNoiseScaleWidensTheSpreadByExactlyThatFactor) {
     FastSlamOptions o = quiet(50);
     o.position_noise_m_per_sqrt_s = 0.01;
     o.yaw_noise_rad_per_sqrt_s = 0.003;
-    FastSlam f(o);
+    FastSlam f = make_filter(o);
     EXPECT_TRUE(f.reset({0, 0, 0}).ok());
     f.set_motion_noise_scale(k);
     EXPECT_EQ(f.predict(1.0, 2.0, 0.0, 0.0), fsd::StatusCode::ok);
@@ -90,13 +109,13 @@ TEST(FastSlam, MotionNoiseScaleWidensTheSpreadByExactlyThatFactor) {
   // Below 1 (and NaN) is 1: never narrower than the tuned noise.
   const Eigen::Matrix3d c_bad = spread(std::nan(""), &m_bad);
   EXPECT_NEAR(c_bad(0, 0), c1(0, 0), 1e-15);
-  FastSlam f(quiet(5));
+  FastSlam f = make_filter(quiet(5));
   f.set_motion_noise_scale(0.2);
   EXPECT_EQ(f.motion_noise_scale(), 1.0);
 }
 
 TEST(FastSlam, ObservationTenSigmaFromEveryConeIsANewCone) {
-  FastSlam f(quiet());
+  FastSlam f = make_filter(quiet());
   ASSERT_TRUE(f.reset({}).ok());
   ASSERT_TRUE(f.seed_map(one_cone(5.0, 0.0), 0.05).ok());
   // Summed sigma sqrt(0.05^2 + 0.05^2 + floor) ~ 0.0714 m; 10 sigma is inside
@@ -108,7 +127,7 @@ TEST(FastSlam, ObservationTenSigmaFromEveryConeIsANewCone) {
   EXPECT_EQ(r.new_cones, 1u);
   EXPECT_EQ(f.best_map_size(), 2u);
   // 2 sigma away: matched, the cone moves towards the observation by about half.
-  FastSlam g(quiet());
+  FastSlam g = make_filter(quiet());
   ASSERT_TRUE(g.reset({}).ok());
   ASSERT_TRUE(g.seed_map(one_cone(5.0, 0.0), 0.05).ok());
   const std::vector<ConeObservation> z2{obs(5.0 + 2 * sigma_sum, 0.0, 0.05)};
@@ -124,7 +143,7 @@ TEST(FastSlam, ObservationTenSigmaFromEveryConeIsANewCone) {
 TEST(FastSlam, ZeroAndHugeCovariancesNeitherCrashNorFalseMatch) {
   FastSlamOptions o = quiet();
   o.delete_low_quality = false;  // the empty updates below would judge the cones
-  FastSlam f(o);
+  FastSlam f = make_filter(o);
   ASSERT_TRUE(f.reset({}).ok());
   ASSERT_TRUE(f.seed_map(one_cone(5.0, 0.0), 1e-6).ok());
   // Zero covariance 0.3 m away: floored variances make it 20+ sigma: a new cone, finite.
@@ -157,7 +176,7 @@ TEST(FastSlam, ZeroAndHugeCovariancesNeitherCrashNorFalseMatch) {
 }
 
 TEST(FastSlam, DegenerateWeightsResetWithAFlagNeverNaN) {
-  FastSlam f(quiet(10));
+  FastSlam f = make_filter(quiet(10));
   ASSERT_TRUE(f.reset({}).ok());
   for (std::size_t i = 0; i < 10; ++i) f.debug_set_log_weight(i, -std::numeric_limits<double>::infinity());
   auto r = f.update({});
@@ -175,7 +194,7 @@ TEST(FastSlam, DegenerateWeightsResetWithAFlagNeverNaN) {
 TEST(FastSlam, OneGoodParticleDominatesAndResampling) {
   FastSlamOptions o = quiet(50);
   o.exploration_fraction = 0.0;
-  FastSlam f(o);
+  FastSlam f = make_filter(o);
   ASSERT_TRUE(f.reset({0, 0, 0}, 0.5, 0.0).ok());
   ASSERT_TRUE(f.seed_map(one_cone(5, 0), 0.02).ok());
   std::vector<ConeObservation> z{obs(5, 0, 0.02)};
@@ -271,7 +290,7 @@ TEST(FastSlam, MisAssociationBelowOnePercentOnASimulatedTrack) {
   const World w = World::loop();
   FastSlamOptions o;
   o.particles = 50;
-  FastSlam f(o);
+  FastSlam f = make_filter(o);
   const MappingRun r = map_loop(f, w, 1.2, 11, 0.05);
   std::printf("  synthetic loop %.0f m, %zu cones: %zu associations, mis-association %.3f %%, map RMSE %.3f m, "
               "duplicates %zu, missed %zu, max pose error %.3f m\n",
@@ -303,7 +322,7 @@ void check_negative_evidence(double spacing, int half, int min_checked) {
       FastSlamOptions o = quiet();
       o.sensor_fov_rad = fov_deg * pi / 180.0;
       o.delete_low_quality = false;
-      Slam f(o);
+      Slam f = make_filter<Slam>(o);
       f.reserve_map(grid.size() + 64);
       const fsd::Pose2d pose{0.4, -0.2, yaw};
       ASSERT_TRUE(f.reset(pose, 0.0, 0.0).ok());
@@ -341,8 +360,8 @@ TEST(FastSlam, NaiveMapGivesTheSameFilter) {
   FastSlamOptions o;
   o.particles = 20;
   o.association = AssociationMode::maximum_likelihood;
-  FastSlam a(o);
-  NaiveFastSlam b(o);
+  FastSlam a = make_filter(o);
+  NaiveFastSlam b = make_filter<NaiveFastSlam>(o);
   const MappingRun ra = map_loop(a, w, 0.3, 5);
   const MappingRun rb = map_loop(b, w, 0.3, 5);
   EXPECT_NEAR(ra.map_rmse, rb.map_rmse, 1e-9);
@@ -354,7 +373,7 @@ TEST(FastSlam, DeterministicForAFixedSeed) {
   const World w = World::loop();
   FastSlamOptions o;
   o.particles = 30;
-  FastSlam a(o), b(o);
+  FastSlam a = make_filter(o), b = make_filter(o);
   (void)map_loop(a, w, 0.2, 9);
   (void)map_loop(b, w, 0.2, 9);
   EXPECT_EQ(a.best_pose().x, b.best_pose().x);
@@ -366,7 +385,7 @@ TEST(FastSlam, SteadyStateUpdateAllocatesNothing) {
   const World w = World::loop();
   FastSlamOptions o;
   o.particles = 100;
-  FastSlam f(o);
+  FastSlam f = make_filter(o);
   ASSERT_TRUE(f.reset(w.pose_at(0)).ok());
   f.reserve_map(4 * w.cones.size());
   SlamRandom rng(2);

@@ -12,6 +12,7 @@
 
 namespace {
 using namespace fsd::slam;
+using slam_test::make_filter;
 
 TEST(AccelerationPrior, WidthAndStartPoseSettleWithinTwoSeconds) {
   for (double width : {3.0, 3.5, 4.0, 4.5, 5.0}) {
@@ -25,7 +26,7 @@ TEST(AccelerationPrior, WidthAndStartPoseSettleWithinTwoSeconds) {
     }
     FastSlamOptions o = options_for(SlamDiscipline::acceleration);
     o.particles = 1000;
-    FastSlam f(o);
+    FastSlam f = make_filter(o);
     // The car stands 0.3 m behind the start line, not exactly centred or aligned.
     const fsd::Pose2d truth0{-0.3, 0.25, 0.03};
     ASSERT_TRUE(f.start_acceleration({-0.3, 0.0, 0.0}, 0.3, 0.05).ok());
@@ -68,7 +69,7 @@ TEST(SkidpadPrior, PoseIsAccurateFromTheStart) {
     }
   FastSlamOptions o = options_for(SlamDiscipline::skidpad);
   o.particles = 200;
-  FastSlam f(o);
+  FastSlam f = make_filter(o);
   // Drive the right circle (radius d/2 around (0, -d/2), clockwise) from the crossing.
   const double R = 0.5 * g.centre_distance_m, v = 6.0, dt = 0.05;
   ASSERT_TRUE(f.start_skidpad({0.0, 0.0, 0.0}, 0.05, 0.01, g).ok());
@@ -97,7 +98,7 @@ KidnapOutcome kidnap_run(std::uint64_t seed) {
   FastSlamOptions o;
   o.particles = 300;
   o.seed = seed;
-  FastSlam f(o);
+  FastSlam f = make_filter(o);
   EXPECT_TRUE(f.reset(w.pose_at(0)).ok());
   EXPECT_TRUE(f.seed_map(w.as_cones(), 0.03).ok());
   f.freeze_map();

@@ -5,11 +5,22 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "fsd/slam.hpp"
 
 namespace slam_test {
+
+/// A filter on options the test means to be valid: an error is thrown (gtest reports
+/// it as a failure of the test) instead of a filter on other options.
+template <typename Slam = fsd::slam::FastSlam>
+Slam make_filter(const fsd::slam::FastSlamOptions& o) {
+  auto f = Slam::create(o);
+  if (!f) throw std::invalid_argument(f.error().message());
+  return std::move(f).value();
+}
 
 struct TrueObservation {
   fsd::slam::ConeObservation obs;

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <deque>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -102,7 +103,7 @@ class SlamDriver {
   SlamDriver(Inner& inner, const Track& track, const sim::SensorSuiteOptions& sensors,
              const SimSlamOptions& options = {}, const estimation::VehicleEkfOptions& ekf_options = {},
              bool steer_on_estimate = true)
-      : est_(inner, sensors, ekf_options, steer_on_estimate), o_(options), slam_(options.filter),
+      : est_(inner, sensors, ekf_options, steer_on_estimate), o_(options), slam_(make_filter(options.filter)),
         truth_cones_(sim::world_cones(track)) {
     slam_.reserve_map(2 * truth_cones_.size() + 64);
   }
@@ -160,6 +161,13 @@ class SlamDriver {
   struct Vel {
     double t, vx, vy, r;
   };
+  /// The glue's callers pass options they built (fsd-sim, the closed-loop tests): invalid
+  /// ones are a programming error of theirs, thrown rather than run with other values.
+  static slam::FastSlam make_filter(const slam::FastSlamOptions& o) {
+    auto f = slam::FastSlam::create(o);
+    if (!f) throw std::invalid_argument(f.error().message());
+    return std::move(f).value();
+  }
   struct TruthAt {
     double t;
     Pose2d pose;

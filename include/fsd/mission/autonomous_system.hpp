@@ -76,7 +76,7 @@ class AutonomousSystem {
   }
 
   AutonomousSystem(const AutonomousSystemOptions& o, planning::GateTreePlanner planner,
-                   control::MappingLapTracker tracker);
+                   control::MappingLapTracker tracker, slam::FastSlam slam);
   const VehicleParams& vehicle() const noexcept { return o_.vehicle; }
 
   bool estimate(const StackInput& in, estimation::VehicleEstimate& e) noexcept;
@@ -109,7 +109,7 @@ class AutonomousSystem {
 
   AutonomousSystemOptions o_;
   estimation::VehicleEkf ekf_;
-  std::unique_ptr<slam::FastSlam> slam_;  // FastSLAM is not movable; the system is
+  std::unique_ptr<slam::FastSlam> slam_;  // on the heap: the large filter stays put when the system moves
   planning::GateTreePlanner planner_;
   control::MappingLapTracker tracker_;
   AsStateMachine as_;

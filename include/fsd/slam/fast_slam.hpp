@@ -100,38 +100,23 @@ class BasicFastSlam {
     Handle map = Map::kNull;
   };
 
-  explicit BasicFastSlam(const FastSlamOptions& options = {}) : o_(options), map_(options.cell_size_m), rng_(options.seed) {
+  /// The filter with `options`; invalid options are an invalid_argument error naming
+  /// the field (FastSlamOptions::valid), never a filter running on other values.
+  static Expected<BasicFastSlam> create(const FastSlamOptions& options = {}) {
     std::string why;
-    if (!o_.valid(&why)) {
-      status_ = Status(StatusCode::invalid_argument, "FastSlamOptions: " + why);
-      o_ = FastSlamOptions{};
-      o_.particles = 1;
-    }
-    const std::size_t n = o_.particles;
-    particles_.resize(n);
-    next_.resize(n);
-    log_w_.assign(n, 0.0);
-    w_.assign(n, 1.0 / static_cast<double>(n));
-    parents_.resize(n);
-    matched_.resize(n);
-    assoc_.assign(n * kMaxObservations, kNoAssociation);
-    used_.resize(n);
-    obs_.reserve(kMaxObservations);
-    reloc_cones_.reserve(2048);
-    reserve_map(512);
-    // The paper's constant weights, in log space once (not per particle and update).
-    log_w_nc_ = std::log(o_.w_nc);
-    log_w_or_ = std::log(o_.w_or);
-    log_w_no_ = std::log(o_.w_no);
+    if (!options.valid(&why)) return Status(StatusCode::invalid_argument, "FastSlamOptions: " + why);
+    return BasicFastSlam(options);
   }
   ~BasicFastSlam() {
     for (auto& p : particles_) map_.release(p.map);
   }
+  /// Movable (the moved-from filter holds no particles); not copyable: the particles'
+  /// map handles belong to this filter's map store.
+  BasicFastSlam(BasicFastSlam&&) noexcept = default;
+  BasicFastSlam& operator=(BasicFastSlam&&) = delete;
   BasicFastSlam(const BasicFastSlam&) = delete;
   BasicFastSlam& operator=(const BasicFastSlam&) = delete;
 
-  /// Options were valid (otherwise the filter runs with defaults and one particle).
-  const Status& status() const noexcept { return status_; }
   const FastSlamOptions& options() const noexcept { return o_; }
   SlamMode mode() const noexcept { return mode_; }
   std::size_t size() const noexcept { return particles_.size(); }
@@ -357,6 +342,25 @@ class BasicFastSlam {
   }
 
  private:
+  explicit BasicFastSlam(const FastSlamOptions& options) : o_(options), map_(options.cell_size_m), rng_(options.seed) {
+    const std::size_t n = o_.particles;
+    particles_.resize(n);
+    next_.resize(n);
+    log_w_.assign(n, 0.0);
+    w_.assign(n, 1.0 / static_cast<double>(n));
+    parents_.resize(n);
+    matched_.resize(n);
+    assoc_.assign(n * kMaxObservations, kNoAssociation);
+    used_.resize(n);
+    obs_.reserve(kMaxObservations);
+    reloc_cones_.reserve(2048);
+    reserve_map(512);
+    // The paper's constant weights, in log space once (not per particle and update).
+    log_w_nc_ = std::log(o_.w_nc);
+    log_w_or_ = std::log(o_.w_or);
+    log_w_no_ = std::log(o_.w_no);
+  }
+
   struct Obs {
     Eigen::Vector2d z;  // vehicle frame
     Eigen::Matrix2d R;  // vehicle frame, floored
@@ -849,7 +853,6 @@ class BasicFastSlam {
 
   FastSlamOptions o_;
   double log_w_nc_ = 0.0, log_w_or_ = 0.0, log_w_no_ = 0.0;  ///< log of o_.w_nc, w_or, w_no
-  Status status_;
   Map map_;
   SlamRandom rng_;
   SlamMode mode_ = SlamMode::mapping;

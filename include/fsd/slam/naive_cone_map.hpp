@@ -20,6 +20,8 @@ class NaiveConeMap {
   explicit NaiveConeMap(double /*cell_size_m*/ = 4.0) noexcept {}
   NaiveConeMap(const NaiveConeMap&) = delete;
   NaiveConeMap& operator=(const NaiveConeMap&) = delete;
+  NaiveConeMap(NaiveConeMap&&) noexcept = default;
+  NaiveConeMap& operator=(NaiveConeMap&&) noexcept = default;
 
   /// `maps` vectors of `cones` capacity each (reused, so the copies of the
   /// steady state do not allocate).

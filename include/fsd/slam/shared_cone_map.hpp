@@ -51,6 +51,8 @@ class SharedConeMap {
   explicit SharedConeMap(double cell_size_m = 4.0) noexcept : cell_(cell_size_m > 0.0 ? cell_size_m : 4.0) {}
   SharedConeMap(const SharedConeMap&) = delete;
   SharedConeMap& operator=(const SharedConeMap&) = delete;
+  SharedConeMap(SharedConeMap&&) noexcept = default;
+  SharedConeMap& operator=(SharedConeMap&&) noexcept = default;
 
   /// Pre-allocates pool space so that the steady state allocates nothing.
   void reserve(std::size_t inner_nodes, std::size_t leaves) {
