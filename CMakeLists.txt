@@ -37,6 +37,11 @@ include(FsdData)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
+# fsd/version.hpp (fsd::version_string, ...) from project()'s VERSION, in the build tree's
+# include/ (every module's include path, cmake/FsdModule.cmake; installed by FsdPackage).
+set(FSD_GENERATED_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${FSD_GENERATED_INCLUDE_DIR}/fsd/version.hpp @ONLY)
+
 if(FSD_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
