@@ -1,3 +1,5 @@
-# The apps' JSON writer (until the apps write JSON with nlohmann-json): header only.
+# The apps' shared headers, header only: the JSON writer (until the apps write JSON with
+# nlohmann-json) and cli.hpp (--help/--version, exit codes, output-path checks), which
+# reads fsd/version.hpp from the build tree.
 add_library(fsd_app_common INTERFACE)
-target_include_directories(fsd_app_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(fsd_app_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR} ${FSD_GENERATED_INCLUDE_DIR})

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "campaign_plot.hpp"
+#include "cli.hpp"
 #include "fsd/campaign/campaign_file.hpp"
 #include "fsd/campaign/case_hash.hpp"
 #include "fsd/campaign/report.hpp"
@@ -22,7 +23,8 @@ namespace {
 namespace fs = std::filesystem;
 namespace fc = fsd::campaign;
 
-constexpr int kExitOk = 0, kExitFailed = 1, kExitBadInput = 2, kExitUsage = 64, kExitInterrupted = 130;
+constexpr int kExitOk = 0, kExitFailed = 1, kExitBadInput = 2, kExitUsage = fsd::app::kExitUsage,
+              kExitInterrupted = 130;
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
@@ -99,9 +101,7 @@ struct RunArgs {
 int run_command(const RunArgs& a) {
   auto loaded = load(a.file, a.fsd_sim);
   if (!loaded) return bad_input(loaded.error().message());
-  std::error_code ec;
-  fs::create_directories(a.out, ec);
-  if (ec) return bad_input("cannot create " + a.out + ": " + ec.message());
+  if (const std::string why = fsd::app::prepare_output_dir(a.out); !why.empty()) return bad_input(why);
   if (auto st = fc::write_manifest(fc::make_manifest(loaded->spec, loaded->cases), a.out); !st.ok()) return bad_input(st.message());
   fc::RunnerOptions o;
   o.jobs = a.jobs;
@@ -144,15 +144,14 @@ int report_command(const std::string& dir) {
   const auto rows = fc::load_rows(*m, dir);
   const auto agg = fc::aggregate(*m, rows);
   const fs::path out(dir);
-  auto write = [&](const char* name, const std::string& text) {
-    FILE* f = std::fopen((out / name).c_str(), "wb");
-    const bool ok = f && std::fwrite(text.data(), 1, text.size(), f) == text.size();
-    if (f) std::fclose(f);
-    return ok;
-  };
-  if (!write("results.csv", fc::results_csv(*m, rows)) || !write("timings.csv", fc::timings_csv(rows)) ||
-      !write("results.md", fc::results_md(*m, rows, agg)) || !fsd::app::write_campaign_png(*m, rows, agg, out / "campaign.png"))
-    return bad_input("cannot write the report to " + dir);
+  if (const std::string why = fsd::app::prepare_output_dir(out); !why.empty()) return bad_input(why);
+  const std::pair<const char*, std::string> files[] = {{"results.csv", fc::results_csv(*m, rows)},
+                                                       {"timings.csv", fc::timings_csv(rows)},
+                                                       {"results.md", fc::results_md(*m, rows, agg)}};
+  for (const auto& [name, text] : files)
+    if (const std::string why = fsd::app::write_text_file(out / name, text); !why.empty()) return bad_input(why);
+  if (!fsd::app::write_campaign_png(*m, rows, agg, out / "campaign.png"))
+    return bad_input("cannot write " + (out / "campaign.png").string());
   std::printf("%s: %d of %d cases passed (%.1f %%), %d failed, %d fsd-sim errors, %d not run\n", m->name.c_str(), agg.passed,
               agg.cases, agg.cases ? 100.0 * agg.passed / agg.cases : 0.0, agg.cases - agg.passed - agg.errors - agg.not_run,
               agg.errors, agg.not_run);
@@ -173,16 +172,12 @@ int slurm_command(const SlurmArgs& a) {
   auto loaded = load(a.file, a.fsd_sim);
   if (!loaded) return bad_input(loaded.error().message());
   const fs::path out = fs::absolute(a.out).lexically_normal();
-  std::error_code ec;
-  fs::create_directories(out / "slurm", ec);
-  if (ec) return bad_input("cannot create " + (out / "slurm").string() + ": " + ec.message());
+  if (const std::string why = fsd::app::prepare_output_dir(out / "slurm"); !why.empty()) return bad_input(why);
   if (auto st = fc::write_manifest(fc::make_manifest(loaded->spec, loaded->cases), out); !st.ok()) return bad_input(st.message());
   const fc::SlurmPaths paths{self_exe(), loaded->spec.file, out, loaded->fsd_sim};
   const fs::path script = out / "slurm" / "campaign.sbatch";
-  FILE* f = std::fopen(script.c_str(), "wb");
   const std::string text = fc::slurm_script(a.options, loaded->cases.size(), paths);
-  if (!f || std::fwrite(text.data(), 1, text.size(), f) != text.size() || std::fclose(f) != 0)
-    return bad_input("cannot write " + script.string());
+  if (const std::string why = fsd::app::write_text_file(script, text); !why.empty()) return bad_input(why);
   std::printf("fsd-campaign: %zu cases in %zu array tasks: %s\n", loaded->cases.size(),
               fc::chunk_count(loaded->cases.size(), a.options.chunk), script.c_str());
   if (a.dry_run) return kExitOk;
@@ -200,6 +195,7 @@ int slurm_command(const SlurmArgs& a) {
 int main(int argc, char** argv) {
   CLI::App app{"fsd-campaign: closed-loop fsd-sim campaigns on all local cores or on a Slurm cluster"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("fsd-campaign ") + fsd::version_string);
   RunArgs run;
   auto* r = app.add_subcommand("run", "run every case (resumable: cases with a result are skipped)");
   r->add_option("file", run.file, "campaign file (YAML)")->required();
@@ -225,11 +221,9 @@ int main(int argc, char** argv) {
   s->add_flag("--dry-run", sl.dry_run, "write the script, do not submit it");
   try {
     app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return kExitUsage;
+    // --help, --version: printed on stdout, exit 0; a usage error: on stderr, exit 2.
+    return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
   if (r->parsed()) return run_command(run);
   if (rep->parsed()) return report_command(report_dir);

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cli.hpp"
 #include "fsd/can/candump.hpp"
 #include "fsd/can/codec.hpp"
 #include "fsd/can/dbc.hpp"
@@ -17,16 +18,17 @@ namespace {
 
 constexpr int kExitOk = 0;
 constexpr int kExitBadInput = 2;  // unreadable or malformed DBC/log, bad signal values
-constexpr int kExitUsage = 64;
+constexpr int kExitUsage = fsd::app::kExitUsage;
 
 const char* kUsage =
     "usage: fsd-can info FILE.dbc [--json]          messages: id, name, length, signal count\n"
     "       fsd-can decode FILE.dbc LOG             each frame of a candump log as physical values\n"
     "       fsd-can encode FILE.dbc MESSAGE NAME=VALUE ... [--interface IF]\n"
     "                                               one candump line (VALUE: number or value name)\n"
+    "       fsd-can --help | --version\n"
     "--lenient: load a DBC as cantools' non-strict mode does (overlaps, signals past the end,\n"
     "           odd lengths, standard ids above 0x7FF), each problem a warning.\n"
-    "Errors name file:line:column on stderr. Exit codes: 0 ok, 2 bad input, 64 usage error.\n";
+    "Errors name file:line:column on stderr. Exit codes: 0 ok, 2 bad input or usage error.\n";
 
 int usage(const std::string& why) {
   std::cerr << "fsd-can: " << why << "\n" << kUsage;
@@ -214,6 +216,7 @@ int encode(const std::string& dbc_path, const std::string& message, const std::v
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (const auto rc = fsd::app::help_or_version(argc, argv, "fsd-can", kUsage)) return *rc;
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty()) return usage("missing command");
   const std::string cmd = args[0];
@@ -223,8 +226,10 @@ int main(int argc, char** argv) {
   for (std::size_t i = 1; i < args.size(); ++i) {
     if (args[i] == "--json") json = true;
     else if (args[i] == "--lenient") dbc_options.lenient = true;
-    else if (args[i] == "--interface" && i + 1 < args.size()) interface = args[++i];
-    else if (args[i].rfind("--", 0) == 0) return usage("unknown option '" + args[i] + "'");
+    else if (args[i] == "--interface") {
+      if (i + 1 >= args.size()) return usage("--interface needs a value");
+      interface = args[++i];
+    } else if (args[i].rfind("-", 0) == 0 && args[i].size() > 1) return usage("unknown option '" + args[i] + "'");
     else pos.push_back(args[i]);
   }
   if (cmd == "info") {
@@ -239,7 +244,7 @@ int main(int argc, char** argv) {
     if (pos.size() < 2) return usage("encode needs FILE.dbc and MESSAGE");
     return encode(pos[0], pos[1], std::vector<std::string>(pos.begin() + 2, pos.end()), interface);
   }
-  if (cmd == "-h" || cmd == "--help" || cmd == "help") {
+  if (cmd == "help") {
     std::cout << kUsage;
     return kExitOk;
   }

@@ -22,6 +22,6 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 
 add_executable(fsd-car main.cpp)
-target_link_libraries(fsd-car PRIVATE fsd_car_config fsd::car)
+target_link_libraries(fsd-car PRIVATE fsd_car_config fsd::car fsd_app_common)
 fsd_warnings(fsd-car PRIVATE)
 install(TARGETS fsd-car RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "cli.hpp"
 #include "config.hpp"
 #include "fsd/can/candump.hpp"
 #include "fsd/can/codec.hpp"
@@ -24,7 +25,7 @@
 
 namespace {
 
-constexpr int kExitOk = 0, kExitMismatch = 1, kExitBadInput = 2, kExitUsage = 64;
+constexpr int kExitOk = 0, kExitMismatch = 1, kExitBadInput = 2, kExitUsage = fsd::app::kExitUsage;
 
 constexpr const char* kUsage =
     "usage: fsd-car --check-config FILE     load FILE (and its DBC), print a summary\n"
@@ -38,7 +39,10 @@ constexpr const char* kUsage =
     "                                       on the log's clock; writes OUTDIR/can.log, OUTDIR/states.csv\n"
     "       fsd-car --compare-commands DBC A.log B.log [--tolerance LSB]\n"
     "                                       the DCU's command frames of two logs, signal by signal;\n"
-    "                                       exit 1 on the first difference above LSB x the signal's factor\n";
+    "                                       exit 1 on the first difference above LSB x the signal's factor\n"
+    "       fsd-car --help | --version\n"
+    "Exit codes: 0 ok, 1 the commands differ, 2 usage error, bad input or an --out folder that\n"
+    "cannot be written (checked before the run; the message names the path and why).\n";
 
 int fail(const std::string& why) {
   std::cerr << "fsd-car: " << why << "\n";
@@ -75,10 +79,13 @@ void log_line(std::string& log, std::int64_t t_ns, const fsd::can::Frame& f) {
   log += '\n';
 }
 
-bool write_file(const std::filesystem::path& p, const std::string& content) {
-  std::ofstream f(p, std::ios::binary | std::ios::trunc);
-  f << content;
-  return static_cast<bool>(f);
+/// Writes every (name, content) into `dir`; empty on success, else why not.
+std::string write_files(const std::filesystem::path& dir,
+                        std::initializer_list<std::pair<const char*, const std::string*>> files) {
+  for (const auto& [name, content] : files)
+    if (content)
+      if (std::string why = fsd::app::write_text_file(dir / name, *content); !why.empty()) return why;
+  return {};
 }
 
 /// A candump log, or the first bad line as "file:line:column: what".
@@ -136,6 +143,8 @@ int replay(const std::filesystem::path& dir, const std::filesystem::path& out) {
   if (!io) return fail(io.error().message());
   auto loop = fsd::car::CarLoop::create(*options, std::move(*io));
   if (!loop) return fail(loop.error().message());
+  // The output folder: created and checked after the inputs, before the drive.
+  if (const std::string why = fsd::app::prepare_output_dir(out); !why.empty()) return fail(why);
 
   std::string out_log, states(fsd::car::CarLoop::state_csv_header()), camera_cones(fsd::car::cone_csv_header());
   std::vector<fsd::can::Frame> tx;
@@ -168,11 +177,10 @@ int replay(const std::filesystem::path& dir, const std::filesystem::path& out) {
     loop->append_state_csv(states);
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (ec || !write_file(out / "can.log", out_log) || !write_file(out / "states.csv", states) ||
-      (cameras && !write_file(out / "cones.csv", camera_cones)))
-    return fail("cannot write to " + out.string());
+  if (const std::string why = write_files(out, {{"can.log", &out_log}, {"states.csv", &states},
+                                                {"cones.csv", cameras ? &camera_cones : nullptr}});
+      !why.empty())
+    return fail(why);
   const auto& last = loop->last();
   std::printf("replay: %lld ticks (%.1f s of driving) in %.2f s wall, %zu command frames\n",
               static_cast<long long>(meta->ticks),
@@ -350,6 +358,8 @@ int run(const std::string& config_file, const std::filesystem::path& out, double
     if (!s) return fail("can.interface: " + s.error().message());
     bus = std::move(*s);
   }
+  // The output folder: created and checked after the inputs, before the drive.
+  if (const std::string why = fsd::app::prepare_output_dir(out); !why.empty()) return fail(why);
   // Live cameras: detect/fit/dedup (~28 ms for two 960x600 frames) on a worker's thread,
   // not on the loop's (started at the bus's first frame, below); recorded cameras keep the
   // deterministic poll on the loop's clock.
@@ -404,11 +414,9 @@ int run(const std::string& config_file, const std::filesystem::path& out, double
     (void)loop->receive(f, stamp);
     if (duration_s > 0.0 && static_cast<double>(next_tick - first_tick) * 1e-9 >= duration_s) break;
   }
-  std::error_code ec;
-  std::filesystem::create_directories(out, ec);
-  if (ec || !write_file(out / "can.log", log) || !write_file(out / "states.csv", states) ||
-      !write_file(out / "cones.csv", cones_csv))
-    return fail("cannot write to " + out.string());
+  if (const std::string why = write_files(out, {{"can.log", &log}, {"states.csv", &states}, {"cones.csv", &cones_csv}});
+      !why.empty())
+    return fail(why);
   std::printf("rx frames: %s\n", loop->counts().summary().c_str());
   if (cameras || perception) {
     const fsd::car::CarCameraCounts n = perception ? perception->counts().cameras : cameras->counts();
@@ -440,6 +448,7 @@ int run(const std::string& config_file, const std::filesystem::path& out, double
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (const auto rc = fsd::app::help_or_version(argc, argv, "fsd-car", kUsage)) return *rc;
   const std::string cmd = argc > 1 ? argv[1] : "";
   if (cmd == "--check-config" && argc == 3) return check_config(argv[2]);
   if (cmd == "--print-default-config" && argc == 2) {
@@ -451,8 +460,12 @@ int main(int argc, char** argv) {
     double duration = 0.0;
     for (int i = 3; i < argc; ++i) {
       const std::string a = argv[i];
-      if (a == "--out" && i + 1 < argc) out = argv[++i];
-      else if (a == "--duration" && cmd == "--run" && i + 1 < argc) {
+      if ((a == "--out" || (a == "--duration" && cmd == "--run")) && i + 1 >= argc) {
+        std::cerr << "fsd-car: " << a << " needs a value\n" << kUsage;
+        return kExitUsage;
+      }
+      if (a == "--out") out = argv[++i];
+      else if (a == "--duration" && cmd == "--run") {
         char* end = nullptr;
         duration = std::strtod(argv[++i], &end);
         if (*end != '\0' || !(duration > 0.0)) return fail("--duration must be a positive number of seconds");
@@ -469,12 +482,13 @@ int main(int argc, char** argv) {
       char* end = nullptr;
       tol = std::strtod(argv[6], &end);
       if (std::string(argv[5]) != "--tolerance" || *end != '\0' || !(tol >= 0.0)) {
-        std::cerr << kUsage;
+        std::cerr << "fsd-car: expected --tolerance LSB (a number >= 0) after the two logs\n" << kUsage;
         return kExitUsage;
       }
     }
     return compare_commands(argv[2], argv[3], argv[4], tol);
   }
-  std::cerr << kUsage;
+  std::cerr << "fsd-car: " << (cmd.empty() ? std::string("missing command") : "unknown or incomplete command '" + cmd + "'")
+            << "\n" << kUsage;
   return kExitUsage;
 }

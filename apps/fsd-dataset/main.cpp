@@ -29,6 +29,7 @@
 #include <string>
 #include <vector>
 
+#include "cli.hpp"
 #include "cone_scene.hpp"
 #include "fsd/perception/cone_fitter.hpp"
 #include "fsd/perception/depth_cluster.hpp"
@@ -45,13 +46,25 @@ using namespace fsd;
 // is tuned on the test split).
 constexpr std::uint32_t kTrainSeed = 1, kTestSeed = 1000, kValidationSeed = 2000;
 
-int usage(const char* why) {
-  std::fprintf(stderr,
-               "error: %s\nusage: fsd-dataset render --out DIR [--split train|test] [--frames N] [--input WxH]\n"
-               "       fsd-dataset evaluate --model FILE.onnx [--split test|validation] [--frames N] [--max-range M]\n"
-               "                            [--score-threshold T | --sweep T1,T2,...] [--json FILE]\n",
-               why);
-  return 2;
+constexpr const char* kUsage =
+    "usage: fsd-dataset render --out DIR [--split train|test] [--frames N] [--input WxH]\n"
+    "       fsd-dataset evaluate --model FILE.onnx [--split test|validation] [--frames N] [--max-range M]\n"
+    "                            [--score-threshold T | --sweep T1,T2,...] [--json FILE]\n"
+    "       fsd-dataset --help | --version\n"
+    "render writes DIR/images.u8, labels.csv, meta.txt and previews; evaluate prints precision /\n"
+    "recall of the net and the colour detector (--json FILE: also as JSON).\n"
+    "Exit codes: 0 ok, 1 rendering or the model failed, 2 usage error or an output that cannot\n"
+    "be written (checked before the work; the message names the path and why).\n";
+
+int usage(const std::string& why) {
+  std::fprintf(stderr, "fsd-dataset: error: %s\n%s", why.c_str(), kUsage);
+  return fsd::app::kExitUsage;
+}
+
+/// An output that could not be written: the message names it and why, exit 2.
+int output_error(const std::string& why) {
+  std::fprintf(stderr, "fsd-dataset: %s\n", why.c_str());
+  return fsd::app::kExitOutput;
 }
 
 const char* class_name(ConeColor c) {
@@ -66,7 +79,7 @@ const char* class_name(ConeColor c) {
 }
 
 int render(const std::string& out_dir, const std::string& split, int frames, int in_w, int in_h) {
-  std::filesystem::create_directories(out_dir);
+  if (const std::string why = fsd::app::prepare_output_dir(out_dir); !why.empty()) return output_error(why);
   app::ConeSceneGenerator gen(false);
   std::ofstream images(out_dir + "/images.u8", std::ios::binary);
   std::ofstream labels(out_dir + "/labels.csv");
@@ -84,7 +97,8 @@ int render(const std::string& out_dir, const std::string& split, int frames, int
     }
     cv::resize(f.image, small, cv::Size(in_w, in_h), 0, 0, cv::INTER_LINEAR);
     images.write(reinterpret_cast<const char*>(small.data), static_cast<std::streamsize>(small.total() * 3));
-    if (i < 6) cv::imwrite(out_dir + "/preview_" + std::to_string(i) + ".png", f.image);
+    if (const std::string png = out_dir + "/preview_" + std::to_string(i) + ".png"; i < 6 && !cv::imwrite(png, f.image))
+      return output_error("cannot write " + png);
     const double sx = static_cast<double>(in_w) / f.image.cols, sy = static_cast<double>(in_h) / f.image.rows;
     for (const auto& l : f.labels) {
       const auto& b = l.truth.box;
@@ -105,11 +119,15 @@ int render(const std::string& out_dir, const std::string& split, int frames, int
       cones += l.ignore ? 0 : 1;
     }
   }
-  std::ofstream(out_dir + "/meta.txt") << "frames " << frames << "\nwidth " << in_w << "\nheight " << in_h << "\nseed "
-                                       << seed << "\n";
+  const std::string meta = "frames " + std::to_string(frames) + "\nwidth " + std::to_string(in_w) + "\nheight " +
+                           std::to_string(in_h) + "\nseed " + std::to_string(seed) + "\n";
+  for (std::string why : {fsd::app::close_checked(images, out_dir + "/images.u8"),
+                          fsd::app::close_checked(labels, out_dir + "/labels.csv"),
+                          fsd::app::write_text_file(out_dir + "/meta.txt", meta)})
+    if (!why.empty()) return output_error(why);
   std::printf("%s: %d frames, %ld labelled cones (plus ignored ones) -> %s\n", split.c_str(), frames, cones,
               out_dir.c_str());
-  return images.good() && labels.good() ? 0 : 1;
+  return 0;
 }
 
 double iou(const perception::BoundingBox& a, const perception::BoundingBox& b) {
@@ -306,7 +324,8 @@ int evaluate(const std::string& model, int frames, double max_range_m, std::uint
   std::printf("-- plain renderer background only (what fsd-sim shows) --\n");
   print_tally("net_plain", tn_plain, json);
   print_tally("classical_plain", tc_plain, json);
-  if (!json_path.empty()) std::ofstream(json_path) << json.str() << "\n";
+  if (json_path.empty()) return 0;
+  if (const std::string why = fsd::app::write_text_file(json_path, json.str() + "\n"); !why.empty()) return output_error(why);
   return 0;
 }
 
@@ -365,7 +384,8 @@ int sweep(const std::string& model, int frames, double max_range_m, std::uint32_
     std::snprintf(key, sizeof key, "threshold_%.2f", static_cast<double>(thresholds[k]));
     json.add(key, o);
   }
-  if (!json_path.empty()) std::ofstream(json_path) << json.str() << "\n";
+  if (json_path.empty()) return 0;
+  if (const std::string why = fsd::app::write_text_file(json_path, json.str() + "\n"); !why.empty()) return output_error(why);
   return 0;
 }
 
@@ -392,7 +412,16 @@ std::vector<float> parse_thresholds(const std::string& list) {
 
 }  // namespace
 
+/// The options that take a value.
+bool takes_value(const std::string& a) {
+  for (const char* o : {"--out", "--split", "--frames", "--model", "--json", "--max-range", "--score-threshold",
+                        "--sweep", "--input"})
+    if (a == o) return true;
+  return false;
+}
+
 int main(int argc, char** argv) {
+  if (const auto rc = fsd::app::help_or_version(argc, argv, "fsd-dataset", kUsage)) return *rc;
   if (argc < 2) return usage("missing command (render or evaluate)");
   const std::string cmd = argv[1];
   std::string out, split, model, json;  // split: train (render) / test (evaluate) by default
@@ -402,7 +431,8 @@ int main(int argc, char** argv) {
   std::vector<float> sweep_thresholds;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
-    const auto value = [&]() -> std::string { return i + 1 < argc ? argv[++i] : ""; };
+    if (takes_value(a) && i + 1 >= argc) return usage(a + " needs a value");
+    const auto value = [&]() -> std::string { return argv[++i]; };
     if (a == "--out") out = value();
     else if (a == "--split") split = value();
     else if (a == "--frames") {
@@ -429,7 +459,7 @@ int main(int argc, char** argv) {
       if (std::sscanf(v.c_str(), "%dx%d", &in_w, &in_h) != 2 || in_w <= 0 || in_h <= 0)
         return usage("--input must be WxH, e.g. 512x320");
     } else
-      return usage(("unknown option " + a).c_str());
+      return usage("unknown option " + a);
   }
   if (cmd == "render") {
     if (out.empty()) return usage("render needs --out DIR");
@@ -442,11 +472,13 @@ int main(int argc, char** argv) {
     if (split.empty()) split = "test";
     if (split != "test" && split != "validation") return usage("--split must be test or validation for evaluate");
     const std::uint32_t seed = split == "validation" ? kValidationSeed : kTestSeed;
+    if (!json.empty())
+      if (const std::string why = fsd::app::check_output_file(json); !why.empty()) return output_error(why);
     if (!sweep_thresholds.empty()) {
       if (score_threshold >= 0.0f) return usage("--sweep and --score-threshold exclude each other");
       return sweep(model, frames, max_range, seed, sweep_thresholds, json);
     }
     return evaluate(model, frames, max_range, seed, score_threshold, json);
   }
-  return usage(("unknown command " + cmd).c_str());
+  return usage("unknown command " + cmd);
 }

@@ -1,13 +1,15 @@
 // fsd-ebs: the EBS fault-injection campaign and single-fault scenarios.
 //
-//   fsd-ebs [--max-faults N] [--threads N] [--one-sensor] [--csv coverage.csv]
+//   fsd-ebs [--max-faults N] [--threads N] [--one-sensor] [--csv FILE]
 //           [--json FILE|-] [--quiet]
 //       Runs every set of 1..N faults (default 3) as manual and autonomous starts,
 //       prints the coverage by fault count and by component, lists every undetected
-//       unsafe combination and writes the per-combination CSV.
+//       unsafe combination and, with --csv, writes the per-combination CSV.
 //   fsd-ebs --fault "rear.regulator:too_high[+front.line_sensor:constant_low]"
 //           [--mode autonomous|manual] [--png FILE] [--trace-csv FILE] [--one-sensor]
-//       Runs one scenario and plots its pressure traces.
+//       Runs one scenario; --png plots its pressure traces, --trace-csv writes them.
+// Files are written only where a flag names them, each checked before the run
+// (apps/common/cli.hpp).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -19,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "cli.hpp"
 #include "fsd/ebs.hpp"
 #include "json_writer.hpp"
 
@@ -30,7 +33,7 @@ struct Args {
   unsigned threads = 0;
   bool one_sensor = false;
   bool quiet = false;
-  std::string csv = "coverage.csv";
+  std::string csv;  // empty: no CSV (nothing is written unless a flag names the file)
   std::string json;
   std::string fault;
   std::string mode = "autonomous";
@@ -38,11 +41,27 @@ struct Args {
   std::string trace_csv;
 };
 
-void usage() {
-  std::cerr << "usage: fsd-ebs [--max-faults N] [--threads N] [--one-sensor] [--csv FILE]\n"
-               "               [--json FILE|-] [--quiet]\n"
-               "       fsd-ebs --fault circuit.part:mode[+...] [--mode autonomous|manual]\n"
-               "               [--png FILE] [--trace-csv FILE] [--one-sensor]\n";
+constexpr const char* kUsage =
+    "usage: fsd-ebs [--max-faults N] [--threads N] [--one-sensor] [--csv FILE]\n"
+    "               [--json FILE|-] [--quiet]\n"
+    "       fsd-ebs --fault circuit.part:mode[+...] [--mode autonomous|manual]\n"
+    "               [--png FILE] [--trace-csv FILE] [--one-sensor]\n"
+    "       fsd-ebs --help | --version\n"
+    "The campaign runs every set of 1..N faults (default 3); --csv FILE writes one row per\n"
+    "combination, --json FILE (or - for stdout) the coverage. --fault runs one scenario;\n"
+    "--png FILE plots its pressure traces, --trace-csv FILE writes them. Nothing is written\n"
+    "unless a flag names the file; every output is checked before the run.\n"
+    "Exit codes: 0 ok, 1 the simulation failed, 2 usage error, bad input or an output\n"
+    "that cannot be written.\n";
+
+/// The whole of `s` as an unsigned integer in [lo, hi].
+bool parse_count(const std::string& s, unsigned long lo, unsigned long hi, unsigned long* out) {
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long v = std::strtoul(s.c_str(), &end, 10);
+  if (s.empty() || s[0] == '-' || errno != 0 || *end != '\0' || v < lo || v > hi) return false;
+  *out = v;
+  return true;
 }
 
 bool parse_args(int argc, char** argv, Args* a) {
@@ -57,16 +76,21 @@ bool parse_args(int argc, char** argv, Args* a) {
       return true;
     };
     std::string v;
+    unsigned long n = 0;
     if (s == "--max-faults") {
       if (!value(&v)) return false;
-      a->max_faults = static_cast<std::size_t>(std::strtoul(v.c_str(), nullptr, 10));
-      if (a->max_faults < 1 || a->max_faults > kMaxFaults) {
-        std::cerr << "fsd-ebs: --max-faults must be 1.." << kMaxFaults << "\n";
+      if (!parse_count(v, 1, kMaxFaults, &n)) {
+        std::cerr << "fsd-ebs: --max-faults must be 1.." << kMaxFaults << ", got '" << v << "'\n";
         return false;
       }
+      a->max_faults = n;
     } else if (s == "--threads") {
       if (!value(&v)) return false;
-      a->threads = static_cast<unsigned>(std::strtoul(v.c_str(), nullptr, 10));
+      if (!parse_count(v, 0, 4096, &n)) {
+        std::cerr << "fsd-ebs: --threads must be an integer in [0, 4096] (0: all cores), got '" << v << "'\n";
+        return false;
+      }
+      a->threads = static_cast<unsigned>(n);
     } else if (s == "--one-sensor") {
       a->one_sensor = true;
     } else if (s == "--quiet") {
@@ -87,12 +111,8 @@ bool parse_args(int argc, char** argv, Args* a) {
       if (!value(&a->png)) return false;
     } else if (s == "--trace-csv") {
       if (!value(&a->trace_csv)) return false;
-    } else if (s == "-h" || s == "--help") {
-      usage();
-      std::exit(0);
     } else {
-      std::cerr << "fsd-ebs: unknown argument '" << s << "'\n";
-      usage();
+      std::cerr << "fsd-ebs: unknown argument '" << s << "'\n" << kUsage;
       return false;
     }
   }
@@ -160,9 +180,9 @@ void print_coverage(const CampaignReport& r, std::size_t max_faults, std::ostrea
     }
 }
 
-bool write_csv(const CampaignReport& r, const std::string& path) {
+/// Empty when the CSV was written and closed, else why not.
+std::string write_csv(const CampaignReport& r, const std::string& path) {
   std::ofstream f(path);
-  if (!f) return false;
   f << "faults,fault_count,overall,autonomous,autonomous_step,autonomous_reason,manual,"
        "manual_step,manual_reason,detect_time_s,stop_mean_decel_mps2,stop_reaction_s,"
        "manual_max_ebs_bar\n";
@@ -176,7 +196,7 @@ bool write_csv(const CampaignReport& r, const std::string& path) {
     if (std::isfinite(x.stop_reaction_s)) f << x.stop_reaction_s;
     f << ',' << x.manual_max_ebs_bar << '\n';
   }
-  return static_cast<bool>(f);
+  return fsd::app::close_checked(f, path);
 }
 
 int run_campaign_cmd(const Args& a) {
@@ -225,9 +245,9 @@ int run_campaign_cmd(const Args& a) {
   unsafe_json += "]";
   if (n_unsafe == 0) out << "  none\n";
   if (!a.csv.empty()) {
-    if (!write_csv(*r, a.csv)) {
-      std::cerr << "fsd-ebs: cannot write " << a.csv << "\n";
-      return 1;
+    if (const std::string why = write_csv(*r, a.csv); !why.empty()) {
+      std::cerr << "fsd-ebs: " << why << "\n";
+      return fsd::app::kExitOutput;
     }
     out << "\nwrote " << a.csv << "\n";
   }
@@ -248,10 +268,9 @@ int run_campaign_cmd(const Args& a) {
     if (a.json == "-") {
       std::cout << j.str() << "\n";
     } else {
-      std::ofstream f(a.json);
-      if (!(f << j.str() << "\n")) {
-        std::cerr << "fsd-ebs: cannot write " << a.json << "\n";
-        return 1;
+      if (const std::string why = fsd::app::write_text_file(a.json, j.str() + "\n"); !why.empty()) {
+        std::cerr << "fsd-ebs: " << why << "\n";
+        return fsd::app::kExitOutput;
       }
       out << "wrote " << a.json << "\n";
     }
@@ -375,6 +394,35 @@ bool plot(const ScenarioResult& r, const std::string& title, const std::string& 
   return cv::imwrite(path, img);
 }
 
+/// The scenario's traces as CSV; empty when written and closed, else why not.
+std::string write_trace_csv(const ScenarioResult& r, const std::string& path) {
+  std::ofstream f(path);
+  f << "t_s,step,front_valve_energised,rear_valve_energised";
+  for (const char* c : {"front", "rear"})
+    for (const char* n : {"tank_bar", "inlet_bar", "outlet_bar", "supply_bar", "cylinder_bar",
+                          "brake_bar", "meas_tank_bar", "meas_line_bar", "meas_brake_bar"})
+      f << ',' << c << '_' << n;
+  f << '\n';
+  for (const TraceSample& s : r.trace) {
+    f << s.t_s << ',' << to_string(s.step) << ',' << s.valves.energised[0] << ',' << s.valves.energised[1];
+    for (std::size_t c = 0; c < kNumCircuits; ++c)
+      f << ',' << s.truth[c].tank_bar << ',' << s.truth[c].inlet_bar << ',' << s.truth[c].outlet_bar << ','
+        << s.truth[c].supply_bar << ',' << s.truth[c].cylinder_bar << ',' << s.brake_bar[c] << ','
+        << s.measured[c].tank_bar << ',' << s.measured[c].line_bar << ',' << s.measured[c].brake_bar;
+    f << '\n';
+  }
+  return fsd::app::close_checked(f, path);
+}
+
+/// Empty when every file the arguments name can be written (checked before any run).
+std::string check_outputs(const Args& a) {
+  for (const std::string* p : {&a.csv, &a.json, &a.png, &a.trace_csv}) {
+    if (p->empty() || (p == &a.json && *p == "-")) continue;
+    if (std::string why = fsd::app::check_output_file(*p); !why.empty()) return why;
+  }
+  return {};
+}
+
 int run_fault_cmd(const Args& a) {
   auto set = parse_fault_set(a.fault);
   if (!set) {
@@ -410,50 +458,36 @@ int run_fault_cmd(const Args& a) {
   if (mode == StartMode::manual && r->outcome != Outcome::detected_checkup)
     std::cout << "max EBS brake pressure while driving manually: " << r->manual_max_ebs_bar << " bar\n";
   if (!a.trace_csv.empty()) {
-    std::ofstream f(a.trace_csv);
-    f << "t_s,step,front_valve_energised,rear_valve_energised";
-    for (const char* c : {"front", "rear"})
-      for (const char* n : {"tank_bar", "inlet_bar", "outlet_bar", "supply_bar", "cylinder_bar",
-                            "brake_bar", "meas_tank_bar", "meas_line_bar", "meas_brake_bar"})
-        f << ',' << c << '_' << n;
-    f << '\n';
-    for (const TraceSample& s : r->trace) {
-      f << s.t_s << ',' << to_string(s.step) << ',' << s.valves.energised[0] << ','
-        << s.valves.energised[1];
-      for (std::size_t c = 0; c < kNumCircuits; ++c)
-        f << ',' << s.truth[c].tank_bar << ',' << s.truth[c].inlet_bar << ','
-          << s.truth[c].outlet_bar << ',' << s.truth[c].supply_bar << ','
-          << s.truth[c].cylinder_bar << ',' << s.brake_bar[c] << ',' << s.measured[c].tank_bar
-          << ',' << s.measured[c].line_bar << ',' << s.measured[c].brake_bar;
-      f << '\n';
+    if (const std::string why = write_trace_csv(*r, a.trace_csv); !why.empty()) {
+      std::cerr << "fsd-ebs: " << why << "\n";
+      return fsd::app::kExitOutput;
     }
     std::cout << "wrote " << a.trace_csv << "\n";
   }
-  std::string png = a.png;
-  if (png.empty()) {
-    png = "ebs_" + to_string(*set);
-    for (char& ch : png)
-      if (ch == ':' || ch == '+' || ch == '.') ch = '_';
-    png += ".png";
-  }
+  if (a.png.empty()) return 0;
   const std::string title = "EBS " + str(to_string(mode)) + " start, " + to_string(*set) + ": " +
                             str(to_string(r->outcome)) +
                             (r->outcome == Outcome::detected_checkup
                                  ? " (" + str(to_string(r->failed_step)) + ", " + str(to_string(r->reason)) + ")"
                                  : "");
-  if (!plot(*r, title, png)) {
-    std::cerr << "fsd-ebs: cannot write " << png << "\n";
-    return 1;
+  if (!plot(*r, title, a.png)) {
+    std::cerr << "fsd-ebs: cannot write " << a.png << "\n";
+    return fsd::app::kExitOutput;
   }
-  std::cout << "wrote " << png << "\n";
+  std::cout << "wrote " << a.png << "\n";
   return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (const auto rc = fsd::app::help_or_version(argc, argv, "fsd-ebs", kUsage)) return *rc;
   Args a;
-  if (!parse_args(argc, argv, &a)) return 2;
+  if (!parse_args(argc, argv, &a)) return fsd::app::kExitUsage;
+  if (const std::string why = check_outputs(a); !why.empty()) {
+    std::cerr << "fsd-ebs: " << why << "\n";
+    return fsd::app::kExitOutput;
+  }
   try {
     return a.fault.empty() ? run_campaign_cmd(a) : run_fault_cmd(a);
   } catch (const std::exception& e) {

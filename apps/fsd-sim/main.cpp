@@ -9,6 +9,8 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "fsd/closed_loop/camera_perception_driver.hpp"
 #include "fsd/closed_loop/estimating_driver.hpp"
@@ -19,6 +21,7 @@
 #include "fsd/closed_loop/stack_driver.hpp"
 #include "fsd/io/data_files.hpp"
 #include "fsd/io/track_io.hpp"
+#include "cli.hpp"
 #include "fsd/sim.hpp"
 #include "json_writer.hpp"
 #include "report.hpp"
@@ -27,7 +30,7 @@
 
 namespace {
 
-constexpr int kExitOk = 0, kExitDnf = 1, kExitBadInput = 2, kExitUsage = 64;
+constexpr int kExitOk = 0, kExitDnf = 1, kExitBadInput = 2, kExitUsage = fsd::app::kExitUsage;
 
 const char* kUsage =
     "usage: fsd-sim [--mission acceleration|skidpad|autocross|trackdrive]\n"
@@ -60,7 +63,9 @@ const char* kUsage =
     "Writes DIR/report.png, DIR/timeseries.csv, DIR/summary.json; with the stack also\n"
     "DIR/stack_trace.csv (its pose vs the truth per control step) and DIR/slam_map.csv (its\n"
     "final map, each cone matched to the true cones); the report shows both.\n"
-    "Exit codes: 0 finished, 1 DNF, 2 bad input (nothing written), 64 usage error.\n";
+    "--help, --version: this text, the version (stdout, exit 0).\n"
+    "Exit codes: 0 finished, 1 DNF, 2 usage error or bad input (nothing written), or --out /\n"
+    "--record cannot be written (checked before the run; the message names the path and why).\n";
 
 int bad_input(const std::string& why) {
   std::cerr << "fsd-sim: " << why << "\n";
@@ -74,12 +79,6 @@ bool parse_long(const std::string& s, long lo, long hi, long& out) {
   if (errno != 0 || end == s.c_str() || *end != '\0' || v < lo || v > hi) return false;
   out = v;
   return true;
-}
-
-bool write_file(const std::filesystem::path& p, const std::string& content) {
-  std::ofstream f(p, std::ios::binary | std::ios::trunc);
-  f << content;
-  return static_cast<bool>(f);
 }
 
 // The stack's end state: phase, fault, laps, map and the MPC's failures and restarts.
@@ -103,6 +102,7 @@ std::string stack_end_json(const fsd::mission::StackOutput& last, const fsd::mis
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (const auto rc = fsd::app::help_or_version(argc, argv, "fsd-sim", kUsage)) return *rc;
   std::string mission = "trackdrive", track_arg, driver, out_dir = "out";  // driver: empty = the stack
   std::string detector = "classical", net_model;  // --perception camera: cone detector
   long laps = 10, seed = 1;
@@ -171,6 +171,12 @@ int main(int argc, char** argv) {
       return kExitUsage;
     }
   }
+  // Output folders that could not be made fail here, before any work; they are created
+  // after the input checks below (bad input writes nothing).
+  if (out_dir.empty()) return bad_input("--out needs a folder name");
+  for (const std::string* dir : {&out_dir, &record_dir})
+    if (!dir->empty())
+      if (const std::string why = fsd::app::check_output_dir(*dir); !why.empty()) return bad_input(why);
   const auto discipline = fsd::sim::parse_discipline(mission);
   if (!discipline) return bad_input("unknown mission '" + mission + "' (acceleration, skidpad, autocross, trackdrive)");
   const bool driver_given = !driver.empty();
@@ -271,6 +277,10 @@ int main(int argc, char** argv) {
   const bool record = !record_dir.empty();
   if (record && !stack) return bad_input("--record DIR records the stack's inputs and commands: it needs --driver stack");
   const bool car_loop = record || (stack && camera);
+  // The output folders are created here, after the input checks, before the run.
+  for (const std::string* dir : {&out_dir, &record_dir})
+    if (!dir->empty())
+      if (const std::string why = fsd::app::prepare_output_dir(*dir); !why.empty()) return bad_input(why);
   std::optional<fsd::closed_loop::RenderedCarCameras> car_cameras;
   if (record) {  // a new recording: no frames of an earlier one in DIR/cameras
     std::error_code ec;
@@ -430,22 +440,22 @@ int main(int argc, char** argv) {
                 e.rmse_vx(), e.rmse_vy(), e.rmse_r(), e.rmse_pos(), e.rmse_yaw(), 100.0 * e.nees_in_bounds_fraction());
   }
 
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir, ec);
   const std::filesystem::path out(out_dir);
   std::string summary = fsd::app::summary_json(*scenario, result, info);
   if (const auto close = summary.rfind('}'); the_stack && close != std::string::npos)  // per-module timings, failures
     summary.insert(close, ", \"modules\": " + fsd::app::stack_modules_json(*the_stack, failures) + ", \"stack\": " +
                               stack_end_json(car_loop ? recorder->loop().last() : stack_driver->last(), *the_stack));
-  if (ec || !write_file(out / "summary.json", summary) ||
-      (the_stack && (!write_file(out / "stack_trace.csv", fsd::app::stack_trace_csv(*stack_view.trace)) ||
-                     !write_file(out / "slam_map.csv", fsd::app::slam_map_csv(stack_view)) ||
-                     !write_file(out / "true_cones.csv", fsd::app::true_cones_csv(stack_view)))) ||
-      !write_file(out / "timeseries.csv", fsd::app::timeseries_csv(result)) ||
-      !fsd::app::write_report_png(*scenario, result, info, out / "report.png")) {
-    std::cerr << "fsd-sim: cannot write the report to " << out_dir << "\n";
-    return kExitBadInput;
+  std::vector<std::pair<const char*, std::string>> files{{"summary.json", std::move(summary)},
+                                                         {"timeseries.csv", fsd::app::timeseries_csv(result)}};
+  if (the_stack) {
+    files.emplace_back("stack_trace.csv", fsd::app::stack_trace_csv(*stack_view.trace));
+    files.emplace_back("slam_map.csv", fsd::app::slam_map_csv(stack_view));
+    files.emplace_back("true_cones.csv", fsd::app::true_cones_csv(stack_view));
   }
+  for (const auto& [name, text] : files)
+    if (const std::string why = fsd::app::write_text_file(out / name, text); !why.empty()) return bad_input(why);
+  if (!fsd::app::write_report_png(*scenario, result, info, out / "report.png"))
+    return bad_input("cannot write " + (out / "report.png").string());
   std::cout << "report: " << (out / "report.png").string() << ", " << (out / "timeseries.csv").string() << ", "
             << (out / "summary.json").string() << "\n";
   return result.finished ? kExitOk : kExitDnf;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "cli.hpp"
 #include "fsd/io/track_io.hpp"
 #include "fsd/planning/centerline.hpp"
 #include "fsd/plot/canvas.hpp"
@@ -20,10 +21,11 @@
 namespace {
 
 constexpr int kExitOk = 0;
-constexpr int kExitFailure = 1;  // could not write output
-constexpr int kExitBadInput = 2; // unreadable or malformed track file
-constexpr int kExitRules = 3;      // track violates the rules / centerline not found
-constexpr int kExitUsage = 64;
+constexpr int kExitFailure = 1;   // the generator or the planner failed
+constexpr int kExitBadInput = 2;  // unreadable or malformed track file
+constexpr int kExitOutput = fsd::app::kExitOutput;  // an output that cannot be written
+constexpr int kExitRules = 3;     // track violates the rules / centerline not found
+constexpr int kExitUsage = fsd::app::kExitUsage;
 
 const char* kUsage =
     "usage: fsd-track info [FILE] [--json]\n"
@@ -36,10 +38,12 @@ const char* kUsage =
     "       fsd-track plan-local [FILE] --poses POSES.csv [--range-m 20] [--fov-deg 125]\n"
     "                 [--colour-blind] [--json]   plan on the cones seen from each pose\n"
     "                 (POSES.csv: header with columns x,y,heading [rad]; others ignored)\n"
+    "       fsd-track --help | --version\n"
     "FILE is a PacSim/fssim YAML, EUFS/EPFL CSV or fsd_csv track, or builtin:NAME\n"
     "(builtin: FSG19, acceleration, skidpad). Without FILE: builtin:FSG19.\n"
-    "Exit codes: 0 ok, 1 output not written, 2 bad track file, 3 rules violated or\n"
-    "no centerline found, 64 usage error.\n";
+    "Exit codes: 0 ok, 1 the generator or planner failed, 2 usage error, bad track file or\n"
+    "an output that cannot be written (checked before the work), 3 rules violated or no\n"
+    "centerline found.\n";
 
 int usage(const std::string& why) {
   std::cerr << "fsd-track: " << why << "\n" << kUsage;
@@ -226,7 +230,7 @@ int plot(const fsd::Track& t, const std::string& out) {
                  {"timekeeping", fsd::plot::colors::green}});
   if (!canvas.save(out)) {
     std::cerr << "fsd-track: cannot write " << out << "\n";
-    return kExitFailure;
+    return kExitOutput;
   }
   return kExitOk;
 }
@@ -281,7 +285,7 @@ int centerline(const fsd::Track& t, bool json, const std::string& png) {
     canvas.legend({{"centerline", fsd::plot::colors::purple}, {"gates", fsd::plot::colors::grey}});
     if (!canvas.save(png)) {
       std::cerr << "fsd-track: cannot write " << png << "\n";
-      return kExitFailure;
+      return kExitOutput;
     }
   }
   return cl->closed || !t.closed ? kExitOk : kExitRules;
@@ -289,7 +293,14 @@ int centerline(const fsd::Track& t, bool json, const std::string& png) {
 
 }  // namespace
 
+/// The file the command writes (OUT or -o), empty for none.
+std::string output_of(const Args& a) {
+  if (a.command == "convert" || a.command == "generate") return a.positional.size() == 2 ? a.positional[1] : "";
+  return a.command == "plot" || a.command == "centerline" ? a.output : "";
+}
+
 int main(int argc, char** argv) {
+  if (const auto rc = fsd::app::help_or_version(argc, argv, "fsd-track", kUsage)) return *rc;
   Args a;
   if (argc < 2) return usage("missing command");
   a.command = argv[1];
@@ -330,6 +341,11 @@ int main(int argc, char** argv) {
   const std::size_t max_pos = a.command == "convert" || a.command == "generate" ? 2 : 1;
   if (a.positional.size() > max_pos) return usage("too many arguments");
   if (a.command == "convert" && a.positional.size() != 2) return usage("convert needs IN and OUT");
+  if (const std::string out = output_of(a); !out.empty())
+    if (const std::string why = fsd::app::check_output_file(out); !why.empty()) {
+      std::cerr << "fsd-track: " << why << "\n";
+      return kExitOutput;
+    }
   if (a.command == "generate") {
     if (a.positional.size() != 2) return usage("generate needs SEED (or generated:FAMILY:SEED) and OUT");
     const bool family = a.positional[0].rfind("generated:", 0) == 0;
@@ -346,7 +362,7 @@ int main(int argc, char** argv) {
     const fsd::Status s = fsd::io::write_track(*t, a.positional[1]);
     if (!s.ok()) {
       std::cerr << "fsd-track: " << s.message() << "\n";
-      return kExitFailure;
+      return kExitOutput;
     }
     return kExitOk;
   }
@@ -366,7 +382,7 @@ int main(int argc, char** argv) {
   const fsd::Status s = fsd::io::write_track(*track, a.positional[1]);
   if (!s.ok()) {
     std::cerr << "fsd-track: " << s.message() << "\n";
-    return kExitFailure;
+    return kExitOutput;
   }
   return kExitOk;
 }

@@ -1,8 +1,30 @@
 # End-to-end tests of the command-line apps (exit codes, outputs, determinism).
+# Every app: --help / -h, --version and a usage error as the README's conventions say.
+foreach(_app fsd-sim fsd-track fsd-ebs fsd-can fsd-car fsd-dataset fsd-campaign)
+  if(TARGET ${_app})
+    string(REPLACE "-" "_" _name ${_app})
+    set(_before "")
+    if(_app STREQUAL "fsd-campaign")
+      set(_before "-DBOGUS_BEFORE=report|${CMAKE_CURRENT_BINARY_DIR}")
+    endif()
+    add_test(NAME app.${_name}_conventions COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:${_app}> -DAPP=${_app}
+             -DVERSION=${PROJECT_VERSION} ${_before} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_conventions.cmake)
+  endif()
+endforeach()
 if(TARGET fsd-track)
   add_test(NAME app.fsd_track COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fsd-track>
            -DDATA=${PROJECT_SOURCE_DIR}/data -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_track
            -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_track_cli.cmake)
+endif()
+if(TARGET fsd-sim AND TARGET fsd-ebs AND TARGET fsd-track)
+  # Output paths checked before the work, no "wrote" for a file that was not written.
+  set(_dataset "")
+  if(TARGET fsd-dataset)
+    set(_dataset -DDATASET=$<TARGET_FILE:fsd-dataset> -DMODEL=${PROJECT_SOURCE_DIR}/data/models/cone_centernet.onnx)
+  endif()
+  add_test(NAME app.cli_outputs COMMAND ${CMAKE_COMMAND} -DEBS=$<TARGET_FILE:fsd-ebs> -DSIM=$<TARGET_FILE:fsd-sim>
+           -DTRACK=$<TARGET_FILE:fsd-track> ${_dataset} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_outputs
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_outputs.cmake)
 endif()
 if(TARGET fsd-sim)
   add_test(NAME app.fsd_sim COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fsd-sim>

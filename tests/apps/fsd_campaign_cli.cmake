@@ -1,5 +1,5 @@
 # fsd-campaign: bad campaign files fail before any case runs (file, line, key; exit 2,
-# nothing written), usage errors (64), slurm --dry-run's script, report's exit code.
+# nothing written), usage errors (2), slurm --dry-run's script, report's exit code.
 include(${CMAKE_CURRENT_LIST_DIR}/cli_helpers.cmake)
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
@@ -26,10 +26,16 @@ run(2 o e report ${WORK})
 expect_contains("${e}" "campaign.json: no campaign here")
 
 # Usage errors.
-run(64 o e)
-run(64 o e frobnicate)
-run(64 o e run ${WORK}/unknown_key.yaml)
-run(64 o e run ${WORK}/unknown_key.yaml --out ${WORK}/x -j 0)
+run(2 o e)
+expect_contains("${e}" "A subcommand is required")
+run(2 o e frobnicate)
+expect_contains("${e}" "A subcommand is required")
+run(2 o e run ${WORK}/unknown_key.yaml)
+expect_contains("${e}" "--out is required")
+run(2 o e run ${WORK}/unknown_key.yaml --out ${WORK}/x -j 0)
+expect_contains("${e}" "--jobs: Value 0 not in range 1 to 4096")
+run(2 o e run ${WORK}/unknown_key.yaml --out ${WORK}/x -j abc)
+expect_contains("${e}" "--jobs")
 run(0 o e --help)
 expect_contains("${o}" "slurm")
 
@@ -37,6 +43,11 @@ expect_contains("${o}" "slurm")
 file(WRITE ${WORK}/seven.yaml "layouts:\n  - builtin: FSG19\nsensor_seeds: 1-7\nsim:\n  laps: 1\n")
 run(2 o e run ${WORK}/seven.yaml --out ${WORK}/x --fsd-sim ${WORK}/no-such-sim)
 expect_contains("${e}" "--fsd-sim: '${WORK}/no-such-sim' is not an executable")
+# An output folder that cannot be made: exit 2 before any case, naming it and why.
+run(2 o e run ${WORK}/seven.yaml --out /proc/x --fsd-sim ${SIM})
+expect_contains("${e}" "fsd-campaign: cannot create the folder /proc/x: ")
+run(2 o e slurm ${WORK}/seven.yaml --out /proc/x --dry-run --fsd-sim ${SIM})
+expect_contains("${e}" "fsd-campaign: cannot create the folder /proc/x/slurm: ")
 run(0 o e slurm ${WORK}/seven.yaml --out ${WORK}/slurm-out --chunk 3 --partition debug --dry-run --fsd-sim ${SIM})
 expect_contains("${o}" "7 cases in 3 array tasks")
 file(READ ${WORK}/slurm-out/slurm/campaign.sbatch script)

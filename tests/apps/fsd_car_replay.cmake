@@ -75,7 +75,17 @@ expect_contains("${e}" "can.log:")
 file(REMOVE ${WORK}/bad/record.yaml)
 run(2 o e --replay ${WORK}/bad)
 expect_contains("${e}" "record.yaml")
-run(64 o e --replay ${WORK}/rec --frobnicate)
+run(2 o e --replay ${WORK}/rec --frobnicate)
+expect_contains("${e}" "fsd-car: unknown argument '--frobnicate'")
+run(2 o e --replay ${WORK}/rec --out)
+expect_contains("${e}" "fsd-car: --out needs a value")
+# An --out folder that cannot be made fails before the replay, naming it and why.
+run(2 o e --replay ${WORK}/rec --out /proc/x)
+expect_contains("${e}" "fsd-car: cannot create the folder /proc/x: ")
+string(FIND "${o}" "wrote" pos)
+if(NOT pos EQUAL -1)
+  message(FATAL_ERROR "fsd-car --out /proc/x printed 'wrote':\n${o}")
+endif()
 
 # With the car's cameras (--perception camera): the stack's cones come from rendered
 # frames through the car's own pipeline; the record holds the frames (DIR/cameras/left,

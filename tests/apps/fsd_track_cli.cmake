@@ -28,8 +28,12 @@ run(2 o e info ${WORK}/does_not_exist.yaml)
 expect_contains("${e}" "cannot open file")
 run(2 o e info builtin:Monza)
 # Usage errors.
-run(64 o e frobnicate)
-run(64 o e plot)
+run(2 o e frobnicate)
+expect_contains("${e}" "fsd-track: unknown command 'frobnicate'")
+run(2 o e plot)
+expect_contains("${e}" "fsd-track: plot needs -o OUT.png")
+run(2 o e plot -o)
+expect_contains("${e}" "fsd-track: -o needs a file name")
 
 # Rules check: real layouts pass; a generated track passes; a hand-broken one fails (exit 3).
 run(0 o e check)
@@ -44,7 +48,7 @@ run(3 o e check ${WORK}/tiny.csv)
 # Centerline search closes the FSG19 lap.
 run(0 o e centerline --json)
 expect_contains("${o}" "\"closed\": true")
-run(64 o e generate notanumber ${WORK}/x.csv)
+run(2 o e generate notanumber ${WORK}/x.csv)
 
 # plan-local: one JSON line per pose; the EPFL start line looks straight up the first
 # straight (+y), so the path's last point lies ~20 m ahead at x ~ 0; a pose with no cones
@@ -71,6 +75,6 @@ expect_contains("${e}" "poses_bad.csv:2: 'y' is not a finite number")
 file(WRITE ${WORK}/poses_nohead.csv "x,y\n1,2\n")
 run(2 o e plan-local --poses ${WORK}/poses_nohead.csv)
 expect_contains("${e}" "header has no column 'heading'")
-run(64 o e plan-local)
-run(64 o e plan-local --poses ${WORK}/poses.csv --fov-deg 0)
-run(64 o e plan-local --poses ${WORK}/poses.csv --range-m abc)
+run(2 o e plan-local)
+run(2 o e plan-local --poses ${WORK}/poses.csv --fov-deg 0)
+run(2 o e plan-local --poses ${WORK}/poses.csv --range-m abc)
