@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "cli.hpp"
 #include "fsd/closed_loop/camera_perception_driver.hpp"
 #include "fsd/closed_loop/estimating_driver.hpp"
 #include "fsd/closed_loop/mpc_driver.hpp"
@@ -21,7 +22,6 @@
 #include "fsd/closed_loop/stack_driver.hpp"
 #include "fsd/io/data_files.hpp"
 #include "fsd/io/track_io.hpp"
-#include "cli.hpp"
 #include "fsd/sim.hpp"
 #include "json_writer.hpp"
 #include "report.hpp"
