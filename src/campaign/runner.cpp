@@ -188,7 +188,7 @@ class CaseScheduler {
     ++sum_.ran;
     ++progress_.done;
     if (e.exit_code != 0 || e.signal != 0) ++progress_.failed;
-    if (e.signal == 0 && (e.exit_code == 2 || e.exit_code == 64) && sum_.refused++ == 0)
+    if (e.signal == 0 && e.exit_code == 2 && sum_.refused++ == 0)
       sum_.first_refusal = r.pc->c.id + ": " + detail::last_line_of(case_dir(o_.out_dir, r.pc->c.id) / "stderr.txt");
     changed_ = true;  // reported once the freed job slot is filled again
   }

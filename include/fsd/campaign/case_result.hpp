@@ -23,7 +23,7 @@ struct Figure {
 struct RunRecord {
   std::string id;
   std::string hash;
-  int exit_code = 0;   ///< fsd-sim's exit code (0 finished, 1 DNF, 2 bad input, 64 usage)
+  int exit_code = 0;   ///< fsd-sim's exit code (0 finished, 1 DNF, 2 bad input or usage)
   int signal = 0;      ///< the signal that ended it, 0 when it exited
   double wall_s = 0.0; ///< wall-clock duration [s]
 };
@@ -44,7 +44,7 @@ Expected<RunRecord> parse_run_record(const std::string& json, const std::string&
 Expected<CaseResult> parse_summary(const std::string& json, const std::string& source);
 
 /// The case in `case_dir`: not run when there is no record or its hash is not `hash`; an
-/// error (with fsd-sim's last stderr line) when fsd-sim exited with 2/64 or a signal.
+/// error (with fsd-sim's last stderr line) when fsd-sim exited with 2 or a signal.
 CaseResult load_case_result(const std::filesystem::path& case_dir, const std::string& hash);
 
 /// True when `case_dir` holds a complete result for `hash` (the case need not run again).
