@@ -101,6 +101,10 @@ bool parse_args(int argc, char** argv, Args* a) {
       if (!value(&a->json)) return false;
     } else if (s == "--fault") {
       if (!value(&a->fault)) return false;
+      if (a->fault.empty()) {  // an empty set would silently run the whole campaign instead
+        std::cerr << "fsd-ebs: --fault needs a fault set such as front.regulator:too_high, got ''\n";
+        return false;
+      }
     } else if (s == "--mode") {
       if (!value(&a->mode)) return false;
       if (a->mode != "autonomous" && a->mode != "manual") {

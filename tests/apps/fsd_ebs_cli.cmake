@@ -34,6 +34,12 @@ foreach(f ebs.png trace.csv)
 endforeach()
 
 # Bad input names what was wrong, exit 2.
+# An empty fault set is an error, not the whole campaign (run() would drop the "").
+execute_process(COMMAND ${EXE} --fault "" RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e TIMEOUT 10)
+if(NOT rc EQUAL 2)
+  message(FATAL_ERROR "fsd-ebs --fault '': exit ${rc}, expected 2\nstderr: ${e}")
+endif()
+expect_contains("${e}" "--fault needs a fault set")
 run(2 o e --fault bogus:mode)
 expect_contains("${e}" "fault 'bogus:mode' is not of the form circuit.part:mode")
 run(2 o e --fault front.regulator:melted)
