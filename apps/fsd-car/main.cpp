@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "config.hpp"
+#include "fsd/car/config.hpp"
 #include "fsd/can/candump.hpp"
 #include "fsd/can/codec.hpp"
 #include "fsd/can/dbc.hpp"

@@ -32,10 +32,10 @@ if(TARGET fsd-can)
            -DCORPUS=${PROJECT_SOURCE_DIR}/tests/can/corpus
            -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_can_cli.cmake)
 endif()
-if(TARGET fsd_car_config)
+if(TARGET fsd_car)
   # fsd-car's configuration: a unit test of the library and the --check-config CLI.
   add_executable(fsd_car_config_test fsd_car_config_test.cpp)
-  target_link_libraries(fsd_car_config_test PRIVATE fsd_car_config fsd_test_support GTest::gtest GTest::gtest_main)
+  target_link_libraries(fsd_car_config_test PRIVATE fsd::car fsd_test_support GTest::gtest GTest::gtest_main)
   fsd_warnings(fsd_car_config_test PRIVATE)
   gtest_discover_tests(fsd_car_config_test DISCOVERY_MODE PRE_TEST WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()

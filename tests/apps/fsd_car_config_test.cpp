@@ -12,8 +12,8 @@
 #include <utility>
 
 #include "source_dir.hpp"
-#include "config.hpp"
-#include "config_schema.hpp"
+#include "fsd/car/config.hpp"
+#include "fsd/car/config_schema.hpp"
 
 namespace fsd::car {
 namespace {

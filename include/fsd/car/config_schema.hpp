@@ -6,11 +6,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include <functional>
+#include <string_view>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "config.hpp"
+#include "fsd/car/config.hpp"
 
 namespace fsd::car {
 
@@ -44,5 +45,11 @@ struct ConfigSchema {
 
 /// The schema bound to `config` (its cameras vector must not be resized afterwards).
 ConfigSchema config_schema(FsdCarConfig& config);
+
+/// Reads the YAML tree `root` into the values `schema` is bound to, by the rules of
+/// load_config: a missing key keeps the value, an unknown or duplicate key or a value of
+/// the wrong type is a parse_error; with `validate`, each group's valid() runs afterwards
+/// (invalid_argument). Messages: "name:line:column: key.path: what".
+Status read_config_tree(const YAML::Node& root, ConfigSchema& schema, std::string_view name, bool validate = true);
 
 }  // namespace fsd::car
