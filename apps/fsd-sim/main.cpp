@@ -15,6 +15,7 @@
 #include "fsd/closed_loop/mpc_driver.hpp"
 #include "fsd/closed_loop/recording_stack_driver.hpp"
 #include "fsd/closed_loop/rendered_car_cameras.hpp"
+#include "fsd/closed_loop/sim_config.hpp"
 #include "fsd/closed_loop/slam_driver.hpp"
 #include "fsd/closed_loop/stack_driver.hpp"
 #include "fsd/io/data_files.hpp"
@@ -34,6 +35,7 @@ const char* kUsage =
     "               [--track FILE|builtin:NAME|handbook|random|generated:FAMILY:SEED]\n"
     "               [--laps N] [--seed N] [--driver stack|oracle|mpc] [--estimator on|off] [--slam on|off]\n"
     "               [--perception sim|camera [--camera-scale K]] [--out DIR] [--record DIR [--dbc FILE]] [--quiet]\n"
+    "               [--config FILE.yaml] [--print-config]\n"
     "Defaults: trackdrive, 10 laps, builtin:FSG19, seed 1, stack driver, --out out.\n"
     "Acceleration and skidpad default to the handbook layouts ('handbook'); 'random'\n"
     "generates a rules-compliant closed track from --seed; generated:FAMILY:SEED one layout of a\n"
@@ -60,6 +62,8 @@ const char* kUsage =
     "Writes DIR/report.png, DIR/timeseries.csv, DIR/summary.json; with the stack also\n"
     "DIR/stack_trace.csv (its pose vs the truth per control step) and DIR/slam_map.csv (its\n"
     "final map, each cone matched to the true cones); the report shows both.\n"
+    "--config FILE.yaml: vehicle, sensors, detector and stack options (docs/sim.md; config/sim/);\n"
+    "--print-config prints the effective configuration (after --config) as YAML and exits.\n"
     "Exit codes: 0 finished, 1 DNF, 2 bad input (nothing written), 64 usage error.\n";
 
 int bad_input(const std::string& why) {
@@ -111,6 +115,8 @@ int main(int argc, char** argv) {
   double camera_scale = 0.5;  // --perception camera with the stack: image scale of 1920x1200
   bool camera_scale_given = false;
   std::string record_dir, record_dbc;  // record_dbc empty: the shipped fsd.dbc
+  std::string config_file;  // --config: empty = the built-in configuration
+  bool print_config = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* name) -> const char* {
@@ -127,6 +133,8 @@ int main(int argc, char** argv) {
     else if (a == "--quiet") quiet = true;
     else if (a == "--record") record_dir = value("--record");
     else if (a == "--dbc") record_dbc = value("--dbc");
+    else if (a == "--config") config_file = value("--config");
+    else if (a == "--print-config") print_config = true;
     else if (a == "--estimator") {
       const std::string v = value("--estimator");
       if (v != "on" && v != "off") return bad_input("--estimator must be on or off");
@@ -170,6 +178,16 @@ int main(int argc, char** argv) {
       std::cerr << "fsd-sim: unknown argument '" << a << "'\n" << kUsage;
       return kExitUsage;
     }
+  }
+  fsd::closed_loop::SimConfig sim_config;
+  if (!config_file.empty()) {
+    auto loaded = fsd::closed_loop::load_sim_config(config_file);
+    if (!loaded) return bad_input(loaded.error().message());
+    sim_config = std::move(*loaded);
+  }
+  if (print_config) {
+    std::cout << fsd::closed_loop::sim_config_yaml(sim_config);
+    return kExitOk;
   }
   const auto discipline = fsd::sim::parse_discipline(mission);
   if (!discipline) return bad_input("unknown mission '" + mission + "' (acceleration, skidpad, autocross, trackdrive)");
@@ -217,6 +235,7 @@ int main(int argc, char** argv) {
   fsd::sim::RunOptions opt;
   opt.laps = static_cast<int>(laps);
   opt.seed = static_cast<std::uint64_t>(seed);
+  fsd::closed_loop::apply(sim_config, opt);
   std::string why;
   if (!opt.valid(&why)) return bad_input(why);
   auto scenario = fsd::sim::make_scenario(*track, *discipline, opt.vehicle);
@@ -262,7 +281,7 @@ int main(int argc, char** argv) {
   // The simulator's disciplines are named as the stack's missions.
   stack_options.mission = fsd::mission::mission_spec(*fsd::mission::parse_mission(fsd::sim::to_string(*discipline)));
   if (*discipline == fsd::sim::Discipline::trackdrive) stack_options.mission.laps = static_cast<int>(laps);
-  stack_options.vehicle = opt.vehicle;
+  fsd::closed_loop::apply(sim_config, stack_options);
   auto stack_driver = stack ? fsd::closed_loop::StackDriver::create(stack_options, opt.sensors)
                             : fsd::Expected<fsd::closed_loop::StackDriver>(fsd::Status(fsd::StatusCode::internal, "not used"));
   if (stack && !stack_driver) return bad_input("stack: " + stack_driver.error().message());
@@ -349,6 +368,10 @@ int main(int argc, char** argv) {
   info.seed = static_cast<unsigned long>(seed);
   info.realtime_factor = result.sim_time_s / std::max(wall, 1e-9);
   info.wall_s = wall;
+  fsd::app::JsonObject profile;
+  profile.add("path", config_file.empty() ? std::string("built-in") : config_file)
+      .add("hash", fsd::closed_loop::sim_config_hash(sim_config));
+  info.config = profile.str();
   if (estimator) {
     const auto& est = slam ? slamming.estimator() : estimating;
     info.estimation = fsd::app::estimation_json(est.errors(), est.ekf());

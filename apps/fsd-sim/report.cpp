@@ -285,6 +285,7 @@ std::string summary_json(const sim::Scenario& sc, const sim::RunResult& r, const
   JsonObject o;
   o.add("mission", info.mission).add("track", info.track).add("driver", info.driver);
   o.add("seed", info.seed).add("finished", r.finished).add("dnf", r.dnf);
+  if (!info.config.empty()) o.raw("config", info.config);
   if (r.dnf) o.add("dnf_reason", r.dnf_reason);
   std::string laps = "[";
   for (std::size_t i = 0; i < r.laps.size(); ++i) {

@@ -50,6 +50,7 @@ struct RunInfo {
   std::string slam;        ///< JSON object with the FastSLAM figures, empty without --slam
   std::string control;     ///< JSON object with the MPC's solve times, empty unless --driver mpc
   std::string perception;  ///< JSON object with the camera perception figures, empty unless --perception camera
+  std::string config;      ///< JSON object naming the configuration profile (--config: path and hash)
   std::vector<Eigen::Vector2d> slam_map;  ///< FastSLAM's final map (best particle), drawn over the true cones
   const StackView* stack = nullptr;       ///< --driver stack: the stack's path and map vs the truth
 };

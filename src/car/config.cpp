@@ -716,11 +716,20 @@ class Loader {
       if (g.valid(&why)) continue;
       // The key the message names first, among the keys (and sub-groups) the file sets
       // below this group; else the group itself, at its own or its nearest parent's line.
+      // A key named beside one of its groups ("near_camera.miss_probability") is the key.
       std::string path = g.path;
       YAML::Mark mark = nearest_mark(g.path);
       std::size_t best = std::string::npos;
+      const auto named = [&](const std::string& p) {
+        return (p.starts_with(g.path + ".") || p.starts_with(g.path + "[")) &&
+               find_word(why, last_component(p)) != std::string::npos;
+      };
       for (const auto& [p, m] : marks_) {
-        if (!(p.starts_with(g.path + ".") || p.starts_with(g.path + "["))) continue;
+        if (!named(p)) continue;
+        const bool inner_named = std::any_of(marks_.begin(), marks_.end(), [&](const auto& q) {
+          return (q.first.starts_with(p + ".") || q.first.starts_with(p + "[")) && named(q.first);
+        });
+        if (inner_named) continue;
         const std::size_t at = find_word(why, last_component(p));
         if (at < best || (at == best && at != std::string::npos && p.size() > path.size())) {
           best = at;
