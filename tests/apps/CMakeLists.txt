@@ -8,6 +8,10 @@ if(TARGET fsd-sim)
   add_test(NAME app.fsd_sim COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fsd-sim>
            -DDATA=${PROJECT_SOURCE_DIR}/data -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_sim
            -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_sim_cli.cmake)
+  # --config / --print-config: the shipped profiles (config/sim), bad files refused.
+  add_test(NAME app.fsd_sim_config COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fsd-sim>
+           -DCONFIG=${PROJECT_SOURCE_DIR}/config/sim -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_sim_config
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_sim_config_cli.cmake)
 endif()
 if(TARGET fsd-sim AND TARGET fsd-track)
   # The stack's report (default driver): figures recomputed from the written files.
