@@ -18,7 +18,7 @@
 namespace fsd::car {
 namespace {
 
-using namespace config_detail;  // the schema builder and its scalar helpers (config_builder.hpp)
+using namespace detail;  // the schema builder and its scalar helpers (config_builder.hpp)
 
 // ---------------------------------------------------------------------------------------
 // The key tree, module by module.

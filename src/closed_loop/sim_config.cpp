@@ -13,7 +13,7 @@
 namespace fsd::closed_loop {
 namespace {
 
-using namespace car::config_detail;  // the schema builder's scalar helpers
+using namespace car::detail;  // the schema builder's scalar helpers
 using car::ConfigBuilder;
 using car::ConfigField;
 using car::ConfigSchema;

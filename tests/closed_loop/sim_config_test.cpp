@@ -68,13 +68,13 @@ int line_of(const std::string& path) { return 1 + static_cast<int>(std::count(pa
 
 std::string reals(std::size_t n) {
   std::string s = "[";
-  for (std::size_t i = 0; i < n; ++i) s += (i ? ", " : "") + fsd::car::config_detail::shortest(0.375 + 0.125 * double(i));
+  for (std::size_t i = 0; i < n; ++i) s += (i ? ", " : "") + fsd::car::detail::shortest(0.375 + 0.125 * double(i));
   return s + "]";
 }
 
 /// A value of the key's type other than `now`, written as the schema writes it.
 std::string other_value(const ConfigField& f, const std::string& now) {
-  using fsd::car::config_detail::shortest;
+  using fsd::car::detail::shortest;
   switch (f.kind) {
     case FieldKind::real: {
       if (now.find("inf") != std::string::npos || now.find("nan") != std::string::npos) return "1.5";

@@ -22,7 +22,7 @@
 #include "fsd/models/vehicle_params.hpp"
 
 namespace fsd::car {
-namespace config_detail {
+namespace detail {
 
 // ---------------------------------------------------------------------------------------
 // Scalar text <-> values. The parsers are strict: "1.5" is no integer, "-3" no count.
@@ -302,9 +302,9 @@ std::function<bool(std::string*)> checker(const T& o) {
 }
 
 
-}  // namespace config_detail
+}  // namespace detail
 
-using ConfigBuilder = config_detail::Builder;
+using ConfigBuilder = detail::Builder;
 
 /// The `vehicle` group's fields (fsd::VehicleParams), as fsd-car's file has them.
 void describe(ConfigBuilder& b, VehicleParams& v);
