@@ -13,7 +13,7 @@ set(FSD_DATA_FILES
     tracks/eufs_sim/comp_2021.csv
     tracks/track_database/fsds_competition_1_cones.csv
     tracks/track_database/fsds_competition_1_center_line.csv)
-set(FSD_CONFIG_FILES fsd-car.yaml)
+set(FSD_CONFIG_FILES fsd-car.yaml sim/default.yaml sim/harsh.yaml)
 
 set(FSD_INSTALL_DATA_DIR ${CMAKE_INSTALL_DATADIR}/fsd/data)
 set(FSD_BUILD_SHARE_DIR ${PROJECT_BINARY_DIR}/share/fsd)
