@@ -737,6 +737,17 @@ class Loader {
           mark = m;
         }
       }
+      // The message names no key the file sets ("force limits must be >= 0"): the defaults
+      // are valid, so when the file sets one value below the group, that value is it.
+      if (path == g.path) {
+        std::vector<std::string> set;
+        for (const auto& [p, m] : marks_)
+          if (p.starts_with(g.path + ".") && field_at_.count(p)) set.push_back(p);
+        if (set.size() == 1) {
+          path = set.front();
+          mark = marks_.at(path);
+        }
+      }
       return error(StatusCode::invalid_argument, mark, path, why);
     }
     return Status::ok_status();

@@ -439,7 +439,7 @@ TEST(FsdCarConfig, ImpossibleValuesAreRejectedByTheModules) {
   EXPECT_EQ(error_of("perception: {processing_latency_s: .nan}\n"),
             "car.yaml:1:14: perception.processing_latency_s: processing_latency_s must be finite (< 0: measured)");
   EXPECT_EQ(error_of("cameras:\n  - name: a\n    source: {path: /dev/video0}\n    intrinsics: {fx: 0}\n"),
-            "car.yaml:4:5: cameras[0].intrinsics: focal lengths must be positive and finite");
+            "car.yaml:4:18: cameras[0].intrinsics.fx: focal lengths must be positive and finite");
   EXPECT_EQ(error_of("cameras:\n  - name: a\n"),
             "car.yaml:2:5: cameras[0].source: path must name the device, video file or image directory");
   EXPECT_EQ(error_of("cameras:\n  - {name: a, source: {path: '0'}}\n  - {name: a, source: {path: '1'}}\n"),

@@ -178,6 +178,8 @@ TEST(SimConfig, OutOfRangeValuesNameTheKeyAndLine) {
       {"sensors.gss.velocity_sigma_mps", "-0.5"},
       {"sensors.gnss.schedule.outages", "[[20.0, 10.0]]"},
       {"vehicle.mass_kg", "-230.0"},
+      {"vehicle.drag_area_m2", "-1.0"},        // "aerodynamic coefficients must be ...": the one key set
+      {"vehicle.max_brake_force_N", "-5.0"},
       {"stack.control.horizon", "0"},
   };
   for (const auto& c : cases) {
