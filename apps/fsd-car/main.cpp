@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "cli.hpp"
-#include "config.hpp"
+#include "fsd/car/config.hpp"
 #include "fsd/can/candump.hpp"
 #include "fsd/can/codec.hpp"
 #include "fsd/can/dbc.hpp"
