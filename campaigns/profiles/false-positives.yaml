@@ -1,4 +1,3 @@
 # fsd-sim --config profile: 1.5 false cones per detector frame (~14 % of the detections).
-sensors:
-  cones:
-    false_positive_mean_per_frame: 1.5
+detector:
+  false_positive_mean_per_frame: 1.5

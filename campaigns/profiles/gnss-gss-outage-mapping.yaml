@@ -2,9 +2,7 @@
 sensors:
   gnss:
     schedule:
-      outages:
-        - {start_s: 10.0, end_s: 25.0}
+      outages: [[10.0, 25.0]]   # [start_s, end_s]
   gss:
     schedule:
-      outages:
-        - {start_s: 10.0, end_s: 25.0}
+      outages: [[10.0, 25.0]]   # [start_s, end_s]

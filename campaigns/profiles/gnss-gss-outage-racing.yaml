@@ -3,9 +3,7 @@
 sensors:
   gnss:
     schedule:
-      outages:
-        - {start_s: 50.0, end_s: 70.0}
+      outages: [[50.0, 70.0]]   # [start_s, end_s]
   gss:
     schedule:
-      outages:
-        - {start_s: 50.0, end_s: 70.0}
+      outages: [[50.0, 70.0]]   # [start_s, end_s]

@@ -2,5 +2,4 @@
 sensors:
   gss:
     schedule:
-      outages:
-        - {start_s: 50.0, end_s: 70.0}
+      outages: [[50.0, 70.0]]   # [start_s, end_s]

@@ -278,4 +278,32 @@ TEST(SimConfig, HarshProfileIsHarsh) {
   }
 }
 
+// The campaigns' sensor-fault profiles are fsd-sim --config files too: each loads and sets
+// what its comment says it sets (a profile the loader refuses would stop its campaign).
+TEST(SimConfig, CampaignProfilesLoadAndSetTheirFault) {
+  const auto dir = std::filesystem::path(fsd::testing::source_dir()) / "campaigns" / "profiles";
+  auto load = [&](const char* name) {
+    auto c = fsd::closed_loop::load_sim_config(dir / name);
+    EXPECT_TRUE(c.has_value()) << name << ": " << c.error().message();
+    return c.has_value() ? *c : fsd::closed_loop::SimConfig{};
+  };
+  auto only_window = [](const auto& outages, double start_s, double end_s) {
+    return outages.size() == 1 && outages[0].start_s == start_s && outages[0].end_s == end_s;
+  };
+  EXPECT_TRUE(only_window(load("gnss-outage-racing.yaml").sensors.gnss.schedule.outages, 50.0, 70.0));
+  EXPECT_TRUE(only_window(load("gnss-outage-mapping.yaml").sensors.gnss.schedule.outages, 10.0, 25.0));
+  EXPECT_TRUE(only_window(load("gss-outage.yaml").sensors.gss.schedule.outages, 50.0, 70.0));
+  const auto both = load("gnss-gss-outage-racing.yaml");
+  EXPECT_TRUE(only_window(both.sensors.gnss.schedule.outages, 50.0, 70.0));
+  EXPECT_TRUE(only_window(both.sensors.gss.schedule.outages, 50.0, 70.0));
+  const auto both_mapping = load("gnss-gss-outage-mapping.yaml");
+  EXPECT_TRUE(only_window(both_mapping.sensors.gnss.schedule.outages, 10.0, 25.0));
+  EXPECT_TRUE(only_window(both_mapping.sensors.gss.schedule.outages, 10.0, 25.0));
+  EXPECT_EQ(load("false-positives.yaml").sensors.cones.false_positive_mean_per_frame, 1.5);
+  EXPECT_EQ(load("colour-confusion.yaml").sensors.cones.color_confusion_probability, 0.3);
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) files += e.path().extension() == ".yaml";
+  EXPECT_EQ(files, 7u) << "a new profile in campaigns/profiles needs its line above";
+}
+
 }  // namespace
