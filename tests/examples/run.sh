@@ -48,6 +48,9 @@ perception nees                     <=  3.5
 planning   closed                   ==  1
 planning   length_error_percent     <=  2
 planning   max_offset_m             <=  0.8
+control    laps_completed           >=  2
+control    max_deviation_m          <=  0.8
+control    failed_solves            ==  0
 "
 examples=("$@")
 if [ ${#examples[@]} -eq 0 ]; then
