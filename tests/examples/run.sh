@@ -17,7 +17,9 @@ trap 'rm -rf "$WORK"' EXIT
 # 0.8 m of the truth; the EKF must beat its best sensor (ratio < 1) and the SLAM map a
 # single look at a cone (0.125 m at mid range); the cone fitter's covariance must tell
 # the truth (mean NEES of a 2-D position about 2); the EBS and CAN
-# figures are exact (rules' 10 m/s^2 and 0.2 s; values worked out by hand).
+# figures are exact (rules' 10 m/s^2 and 0.2 s; values worked out by hand); the MPC must
+# not fail a solve, and the full stack must drive its mission's laps and stop by itself
+# with no fault, no cone down or out (each costs 2 s) and all four wheels on the track.
 CHECKS="
 ebs        healthy_checkup_passed   ==  1
 ebs        healthy_stop_decel_mps2  >=  10
@@ -51,6 +53,12 @@ planning   max_offset_m             <=  0.8
 control    laps_completed           >=  2
 control    max_deviation_m          <=  0.8
 control    failed_solves            ==  0
+mission    finished                 ==  1
+mission    laps_completed           ==  2
+mission    cones_hit                ==  0
+mission    off_course               ==  0
+mission    max_deviation_m          <=  0.8
+mission    stack_fault              ==  0
 "
 examples=("$@")
 if [ ${#examples[@]} -eq 0 ]; then
