@@ -36,23 +36,24 @@ struct StackDriver {
     // and SLAM's cone frames. Only the sensors are read, never the truth's pose or speed.
     samples.clear();
     frames.clear();
-    cones.assign(in.sensors->cones.size(), {});
-    for (const auto& g : in.sensors->gnss) {
-      const Eigen::Matrix2d I = Eigen::Matrix2d::Identity();
+    cones.assign(in.sensors->cones.size(), {});  // (in.sensors: RunOptions::simulate_sensors is on)
+    const Eigen::Matrix2d I = Eigen::Matrix2d::Identity();
+    for (const auto& g : in.sensors->gnss) {  // with the sigmas the receiver reports
       const Eigen::Rotation2Dd to_car(-g.yaw_rad);  // the receiver's velocity is earth-frame
       samples.push_back(est::GnssPositionSample{g.t_s, g.position_m, I * g.position_sigma_m * g.position_sigma_m});
       samples.push_back(est::GnssHeadingSample{g.t_s, g.yaw_rad, g.yaw_sigma_rad * g.yaw_sigma_rad});
       samples.push_back(est::GnssVelocitySample{g.t_s, to_car * g.velocity_enu_mps,
                                                 I * g.velocity_sigma_mps * g.velocity_sigma_mps});
     }
+    // IMU and ground speed with the noise the simulator was told to add.
     const double sa = sensors.imu.accel_sigma_mps2, sr = sensors.imu.yaw_rate_sigma_radps;
     const double sv = sensors.gss.velocity_sigma_mps;
     for (const auto& m : in.sensors->imu) {
-      samples.push_back(est::ImuAccelSample{m.t_s, m.accel_mps2, Eigen::Matrix2d::Identity() * sa * sa});
+      samples.push_back(est::ImuAccelSample{m.t_s, m.accel_mps2, I * sa * sa});
       samples.push_back(est::ImuYawRateSample{m.t_s, m.yaw_rate_radps, sr * sr});
     }
     for (const auto& v : in.sensors->gss)
-      samples.push_back(est::GssSample{v.t_s, v.velocity_mps, Eigen::Matrix2d::Identity() * sv * sv});
+      samples.push_back(est::GssSample{v.t_s, v.velocity_mps, I * sv * sv});
     samples.push_back(est::SteeringSample{in.t_s, in.truth.steer_rad});
     std::stable_sort(samples.begin(), samples.end(),
                      [](const auto& a, const auto& b) { return est::sample_time(a) < est::sample_time(b); });
@@ -71,12 +72,12 @@ struct StackDriver {
 int main(int argc, char** argv) {
   const auto seed = static_cast<std::uint64_t>(argc > 1 ? std::atoi(argv[1]) : 1);
   // 1. The world: a rules-compliant generated track, the simulated car and its sensors.
-  auto track = fsd::sim::generate_track(seed);
+  const auto track = fsd::sim::generate_track(seed);
+  if (!track) return std::fprintf(stderr, "track: %s\n", track.error().message().c_str()), 1;
   fsd::sim::RunOptions run;  // 500 Hz physics, the stack at 100 Hz, default sensor noise
   run.laps = 2;
-  auto scenario = track ? fsd::sim::make_scenario(*track, fsd::sim::Discipline::trackdrive, run.vehicle)
-                        : fsd::Expected<fsd::sim::Scenario>(track.error());
-  if (!scenario) return std::fprintf(stderr, "track: %s\n", scenario.error().message().c_str()), 1;
+  const auto scenario = fsd::sim::make_scenario(*track, fsd::sim::Discipline::trackdrive, run.vehicle);
+  if (!scenario) return std::fprintf(stderr, "scenario: %s\n", scenario.error().message().c_str()), 1;
 
   // 2. The stack: the trackdrive mission of the rules with 2 laps, everything else default.
   fsd::mission::AutonomousSystemOptions options;
@@ -105,9 +106,10 @@ int main(int argc, char** argv) {
               driver.out.laps);
   for (std::size_t i = 0; i < r.laps.size(); ++i)
     std::printf("  lap %zu: %.2f s (%s)\n", i + 1, r.laps[i].time_s, i == 0 ? "mapping" : "racing");
-  std::printf("result finished %d\nresult laps_completed %zu\nresult cones_hit %d\nresult off_course %d\n",
-              r.finished ? 1 : 0, r.laps.size(), r.doo_total, r.off_course_total);
-  std::printf("result max_deviation_m %.3f\nresult stack_fault %d\n", r.max_lateral_error_m,
+  // The simulator's score: laps timed, cones down or out, off-course, distance from the centerline.
+  std::printf("result finished %d\nresult laps_completed %zu\nresult cones_hit %d\nresult off_course %d\n"
+              "result max_deviation_m %.3f\nresult stack_fault %d\n", r.finished ? 1 : 0, r.laps.size(),
+              r.doo_total, r.off_course_total, r.max_lateral_error_m,
               driver.out.fault == fsd::mission::StackFault::none ? 0 : 1);
   return 0;
 }
