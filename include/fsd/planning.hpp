@@ -14,3 +14,4 @@
 #include "fsd/planning/one_boundary_path.hpp"
 #include "fsd/planning/race_lane.hpp"
 #include "fsd/planning/race_line.hpp"
+#include "fsd/planning/reference_lines.hpp"

@@ -15,4 +15,5 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/detector_view_test.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/generated_tracks_test.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/local_view_test.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/race_line_test.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/reference_lines_test.cpp
                             PROPERTIES COMPILE_OPTIONS "-O2")
