@@ -359,6 +359,7 @@ int main(int argc, char** argv) {
   info.seed = static_cast<unsigned long>(seed);
   info.realtime_factor = result.sim_time_s / std::max(wall, 1e-9);
   info.wall_s = wall;
+  info.reference = fsd::app::race_reference(*scenario, opt.vehicle);  // trackdrive/autocross: the minimum-time lap
   if (estimator) {
     const auto& est = slam ? slamming.estimator() : estimating;
     info.estimation = fsd::app::estimation_json(est.errors(), est.ekf());

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "fsd/plot/canvas.hpp"
 #include "fsd/core/angle.hpp"
 #include "json_writer.hpp"
+#include "lap_plots.hpp"
 #include "time_plot.hpp"
 
 namespace fsd::app {
@@ -23,6 +25,14 @@ std::string fmt(const char* f, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
   return buf;
+}
+
+/// The minimum-time lap [s] of the run's reference; NaN (JSON null) when it failed.
+double min_time_lap_s(const RaceReference& ref) {
+  return ref.lines ? ref.lines->min_time.profile.lap_s : std::numeric_limits<double>::quiet_NaN();
+}
+double min_curvature_lap_s(const RaceReference& ref) {
+  return ref.lines ? ref.lines->min_curvature.profile.lap_s : std::numeric_limits<double>::quiet_NaN();
 }
 
 std::string status_text(const sim::RunResult& r) {
@@ -291,6 +301,7 @@ std::string summary_json(const sim::Scenario& sc, const sim::RunResult& r, const
     const auto& l = r.laps[i];
     JsonObject lap;
     lap.add("time_s", l.time_s).add("bound_s", l.bound_s).add("ratio", l.ratio);
+    if (info.reference.applies) lap.add("min_time_ratio", l.time_s / min_time_lap_s(info.reference));
     if (l.standing_bound_s > 0.0) lap.add("standing_bound_s", l.standing_bound_s).add("standing_ratio", l.standing_ratio);
     lap.add("doo", l.doo).add("off_course", l.off_course);
     laps += (i ? ", " : "") + lap.str();
@@ -300,6 +311,8 @@ std::string summary_json(const sim::Scenario& sc, const sim::RunResult& r, const
   o.add("max_lateral_error_m", r.max_lateral_error_m);
   o.add("time_s", r.time_s).add("penalised_time_s", r.penalised_time_s);
   o.add("bound_flying_lap_s", sc.profile.flying_lap_s);
+  if (info.reference.applies)
+    o.add("min_time_lap_s", min_time_lap_s(info.reference)).add("min_curvature_lap_s", min_curvature_lap_s(info.reference));
   o.add("sim_time_s", r.sim_time_s).add("realtime_factor", info.realtime_factor);
   if (!info.estimation.empty()) o.raw("estimation", info.estimation);
   if (!info.slam.empty()) o.raw("slam", info.slam);
@@ -358,14 +371,25 @@ std::string timeseries_csv(const sim::RunResult& r) {
 
 std::string results_table(const sim::RunResult& r, const RunInfo& info) {
   std::string t;
-  t += "lap   time [s]  bound [s]  ratio   DOO  OC\n";
+  // bound / ratio: the centerline's QSS lap; vs min time: lap time / the minimum-time lap.
+  const bool vs_min = info.reference.applies;
+  t += vs_min ? "lap   time [s]  bound [s]  ratio  vs min time   DOO  OC\n" : "lap   time [s]  bound [s]  ratio   DOO  OC\n";
   for (std::size_t i = 0; i < r.laps.size(); ++i) {
     const auto& l = r.laps[i];
     char buf[128];
-    std::snprintf(buf, sizeof buf, "%3zu  %9.3f  %9.3f  %5.3f  %4d  %2d\n", i + 1, l.time_s, l.bound_s, l.ratio,
-                  l.doo, l.off_course);
+    if (vs_min)
+      std::snprintf(buf, sizeof buf, "%3zu  %9.3f  %9.3f  %5.3f  %11.3f  %4d  %2d\n", i + 1, l.time_s, l.bound_s,
+                    l.ratio, l.time_s / min_time_lap_s(info.reference), l.doo, l.off_course);
+    else
+      std::snprintf(buf, sizeof buf, "%3zu  %9.3f  %9.3f  %5.3f  %4d  %2d\n", i + 1, l.time_s, l.bound_s, l.ratio,
+                    l.doo, l.off_course);
     t += buf;
   }
+  if (vs_min)
+    t += info.reference.lines ? "bound: the centerline's QSS lap; vs min time: lap / the minimum-time lap " +
+                                    fmt("%.3f s", min_time_lap_s(info.reference)) + " (minimum curvature " +
+                                    fmt("%.3f s)\n", min_curvature_lap_s(info.reference))
+                              : "no minimum-time reference: the race-line computation failed\n";
   if (!r.laps.empty() && r.laps[0].standing_bound_s > 0.0) {
     char line[160];
     std::snprintf(line, sizeof line,
@@ -409,6 +433,8 @@ bool write_report_png(const sim::Scenario& sc, const sim::RunResult& r, const Ru
     const cv::Vec3b c = colors.at<cv::Vec3b>(0, k);
     canvas.line({r.log[i - 1].x_m, r.log[i - 1].y_m}, {r.log[i].x_m, r.log[i].y_m}, cv::Scalar(c[0], c[1], c[2]), 2);
   }
+  // The minimum-time line beside the driven path.
+  if (info.reference.lines) canvas.polyline(info.reference.lines->min_time.points, colors::dark, 1, true);
   const auto cones = sim::world_cones(sc.track);
   for (std::size_t i : r.hit_cones) {
     const cv::Point q = canvas.px(cones[i].position);
@@ -423,6 +449,7 @@ bool write_report_png(const sim::Scenario& sc, const sim::RunResult& r, const Ru
                                                           {"orange", colors::orange}, {"cone hit (x)", colors::purple},
                                                           {"start pose", colors::red}};
   if (!info.slam_map.empty()) legend.push_back({"SLAM map (o)", colors::red});
+  if (info.reference.lines) legend.push_back({"minimum-time line", colors::dark});
   canvas.legend(legend);
   // Speed scale, top right of the track area.
   cv::Mat& img = canvas.image();
@@ -446,6 +473,7 @@ bool write_report_png(const sim::Scenario& sc, const sim::RunResult& r, const Ru
     out = vconcat_left(out, error_plot(r, *v, pe, out.cols));
     table += v->modules_text;
   }
+  if (const cv::Mat laps = lap_plots(sc, r, info.reference, out.cols); !laps.empty()) out = vconcat_left(out, laps);
   out = vconcat_left(out, text_panel(table, out.cols));
   try {
     return cv::imwrite(png.string(), out);

@@ -11,6 +11,7 @@
 #include "fsd/sim/runner.hpp"
 #include "fsd/sim/scenario.hpp"
 #include "fsd/closed_loop/slam_driver.hpp"
+#include "race_reference.hpp"
 #include "stack_observer.hpp"
 
 namespace fsd::app {
@@ -52,6 +53,7 @@ struct RunInfo {
   std::string perception;  ///< JSON object with the camera perception figures, empty unless --perception camera
   std::vector<Eigen::Vector2d> slam_map;  ///< FastSLAM's final map (best particle), drawn over the true cones
   const StackView* stack = nullptr;       ///< --driver stack: the stack's path and map vs the truth
+  RaceReference reference;                ///< trackdrive/autocross: the minimum-time and minimum-curvature lines
 };
 
 std::string summary_json(const sim::Scenario& sc, const sim::RunResult& r, const RunInfo& info);

@@ -1,0 +1,17 @@
+#pragma once
+// fsd-sim report's lap traces (issue 38 item 7): speed, steering angle and lateral
+// acceleration against the distance along the centerline from the timing line, one colour
+// per lap so that the laps overlay, with the minimum-time line's QSS profile beside them.
+#include <opencv2/core.hpp>
+
+#include "race_reference.hpp"
+#include "fsd/sim/runner.hpp"
+#include "fsd/sim/scenario.hpp"
+
+namespace fsd::app {
+
+/// The three plots stacked, `width` pixels wide; an empty image when the run timed no lap
+/// of a closed path (acceleration, skidpad, a DNF before the first lap).
+cv::Mat lap_plots(const sim::Scenario& sc, const sim::RunResult& r, const RaceReference& ref, int width);
+
+}  // namespace fsd::app
