@@ -12,7 +12,9 @@
 #include "cli.hpp"
 #include "fsd/io/track_io.hpp"
 #include "fsd/planning/centerline.hpp"
+#include "fsd/planning/reference_lines.hpp"
 #include "fsd/plot/canvas.hpp"
+#include "fsd/sim/scenario.hpp"
 #include "fsd/sim/track_families.hpp"
 #include "fsd/sim/track_generator.hpp"
 #include "fsd/sim/track_rules.hpp"
@@ -38,12 +40,14 @@ const char* kUsage =
     "       fsd-track plan-local [FILE] --poses POSES.csv [--range-m 20] [--fov-deg 125]\n"
     "                 [--colour-blind] [--json]   plan on the cones seen from each pose\n"
     "                 (POSES.csv: header with columns x,y,heading [rad]; others ignored)\n"
+    "       fsd-track raceline [FILE] [--json]   minimum-curvature and minimum-time lap times of a\n"
+    "                 closed track for the default car (--json: both lines as x, y arrays too)\n"
     "       fsd-track --help | --version\n"
     "FILE is a PacSim/fssim YAML, EUFS/EPFL CSV or fsd_csv track, or builtin:NAME\n"
     "(builtin: FSG19, acceleration, skidpad). Without FILE: builtin:FSG19.\n"
     "Exit codes: 0 ok, 1 the generator or planner failed, 2 usage error, bad track file or\n"
-    "an output that cannot be written (checked before the work), 3 rules violated or no\n"
-    "centerline found.\n";
+    "an output that cannot be written (checked before the work), 3 rules violated, no\n"
+    "centerline found or (raceline) an open track.\n";
 
 int usage(const std::string& why) {
   std::cerr << "fsd-track: " << why << "\n" << kUsage;
@@ -291,6 +295,50 @@ int centerline(const fsd::Track& t, bool json, const std::string& png) {
   return cl->closed || !t.closed ? kExitOk : kExitRules;
 }
 
+/// `name`: {"x": [...], "y": [...]} of a line's points.
+std::string line_json(const std::vector<Eigen::Vector2d>& points) {
+  std::string x = "[", y = "[";
+  char buf[32];
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "%s%.4f", i ? ", " : "", points[i].x());
+    x += buf;
+    std::snprintf(buf, sizeof buf, "%s%.4f", i ? ", " : "", points[i].y());
+    y += buf;
+  }
+  fsd::app::JsonObject o;
+  o.raw("x", x + "]").raw("y", y + "]");
+  return o.str();
+}
+
+// The minimum-curvature and minimum-time lines of a closed track (fsd::planning::reference_lines)
+// on the simulator's centerline, for the default car.
+int raceline(const fsd::Track& t, bool json) {
+  const fsd::VehicleParams car;
+  const auto sc = fsd::sim::make_scenario(t, fsd::sim::Discipline::trackdrive, car);
+  if (!sc) {
+    std::cerr << "fsd-track: raceline: " << sc.error().message() << "\n";
+    return kExitRules;
+  }
+  const auto lines = fsd::planning::reference_lines(sc->path->points(), sc->track.positions(fsd::ConeColor::blue),
+                                                    sc->track.positions(fsd::ConeColor::yellow), car);
+  if (!lines) {
+    std::cerr << "fsd-track: raceline: " << lines.error().message() << "\n";
+    return kExitFailure;
+  }
+  const double mc = lines->min_curvature.profile.lap_s, mt = lines->min_time.profile.lap_s;
+  if (json) {
+    fsd::app::JsonObject o;
+    o.add("track", t.name).add("min_curvature_lap_s", mc).add("min_time_lap_s", mt)
+        .add("centerline_lap_s", sc->profile.flying_lap_s)
+        .raw("min_curvature", line_json(lines->min_curvature.points)).raw("min_time", line_json(lines->min_time.points));
+    std::cout << o.str() << "\n";
+  } else {
+    std::printf("%s: minimum curvature %.3f s, minimum time %.3f s (centerline %.3f s; QSS flying laps, default car)\n",
+                t.name.c_str(), mc, mt, sc->profile.flying_lap_s);
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 /// The file the command writes (OUT or -o), empty for none.
@@ -336,7 +384,7 @@ int main(int argc, char** argv) {
   }
   const bool known = a.command == "info" || a.command == "plot" || a.command == "convert" ||
                      a.command == "check" || a.command == "generate" || a.command == "centerline" ||
-                     a.command == "plan-local";
+                     a.command == "plan-local" || a.command == "raceline";
   if (!known) return usage("unknown command '" + a.command + "'");
   const std::size_t max_pos = a.command == "convert" || a.command == "generate" ? 2 : 1;
   if (a.positional.size() > max_pos) return usage("too many arguments");
@@ -379,6 +427,7 @@ int main(int argc, char** argv) {
   if (a.command == "check") return check(*track);
   if (a.command == "centerline") return centerline(*track, a.json, a.output);
   if (a.command == "plan-local") return plan_local(*track, a);
+  if (a.command == "raceline") return raceline(*track, a.json);
   const fsd::Status s = fsd::io::write_track(*track, a.positional[1]);
   if (!s.ok()) {
     std::cerr << "fsd-track: " << s.message() << "\n";
