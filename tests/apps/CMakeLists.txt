@@ -38,6 +38,12 @@ if(TARGET fsd-sim AND TARGET fsd-track)
            -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_sim_report.cmake)
 endif()
 if(TARGET fsd-sim AND TARGET fsd-track)
+  # The minimum-time reference in summary.json and fsd-track raceline.
+  add_test(NAME app.fsd_sim_reference COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fsd-sim>
+           -DTRACK_EXE=$<TARGET_FILE:fsd-track> -DDATA=${PROJECT_SOURCE_DIR}/data
+           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_sim_reference -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_sim_reference.cmake)
+endif()
+if(TARGET fsd-sim AND TARGET fsd-track)
   # Track input end to end: absurd geometry refused, plausible files read, warnings printed.
   add_test(NAME app.track_input COMMAND ${CMAKE_COMMAND} -DTRACK_EXE=$<TARGET_FILE:fsd-track>
            -DSIM_EXE=$<TARGET_FILE:fsd-sim> -DDATA=${PROJECT_SOURCE_DIR}/data -DSRC=${PROJECT_SOURCE_DIR}
