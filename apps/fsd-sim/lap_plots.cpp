@@ -105,7 +105,7 @@ cv::Mat distance_plot(const sim::Scenario& sc, const sim::RunResult& r, const pl
   }
   if (ref) {
     plot.series(reference.d_m, reference.v, colors::dark, 2);
-    legend.emplace_back("minimum-time line (QSS)", colors::dark);
+    legend.emplace_back("min-time line (QSS)", colors::dark);
   }
   plot.legend(legend);
   return plot.finish().clone();

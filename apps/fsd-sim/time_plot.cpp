@@ -52,7 +52,9 @@ void TimePlot::series(const std::vector<double>& x, const std::vector<double>& y
 void TimePlot::legend(const std::vector<std::pair<std::string, cv::Scalar>>& entries) {
   int width = 0;
   for (const auto& e : entries) width += 40 + 9 * static_cast<int>(e.first.size());
-  int x = std::max(left_, w_ - right_ - width);
+  // Right-aligned, but never over the y label drawn at the same height on the left.
+  const int label_end = 8 + cv::getTextSize(yl_, cv::FONT_HERSHEY_SIMPLEX, 0.5, 1, nullptr).width + 40;
+  int x = std::max({left_, label_end, w_ - right_ - width});
   const int y = top_ - 14;
   for (const auto& [label, c] : entries) {
     cv::rectangle(img_, {x, y - 6}, {x + 18, y + 2}, c, cv::FILLED);
