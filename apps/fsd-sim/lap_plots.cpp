@@ -129,8 +129,16 @@ cv::Mat lap_plots(const sim::Scenario& sc, const sim::RunResult& r, const RaceRe
       sc, r, line, width, "lateral acceleration per lap and the minimum-time line's (left positive)",
       "lateral acceleration [m/s^2]", [](const sim::LogRow& l) { return l.ay_mps2; },
       [](const planning::LineProfile& p, std::size_t i) { return p.lateral_mps2[i]; }, true);
+  std::vector<cv::Mat> plots{speed, steer, lateral};
+  // With simulated sensors: the cones in the detector's latest frame (where perception sees few).
+  const bool detections = std::any_of(r.log.begin(), r.log.end(), [](const sim::LogRow& l) { return l.cones_seen > 0; });
+  if (detections)
+    plots.push_back(distance_plot(
+        sc, r, nullptr, width, "cones per detector frame (the latest frame at each log row)", "cones [count]",
+        [](const sim::LogRow& l) { return static_cast<double>(l.cones_seen); },
+        [](const planning::LineProfile&, std::size_t) { return 0.0; }, false));
   cv::Mat out;
-  cv::vconcat(std::vector<cv::Mat>{speed, steer, lateral}, out);
+  cv::vconcat(plots, out);
   return out;
 }
 

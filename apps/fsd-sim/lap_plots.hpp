@@ -1,7 +1,8 @@
 #pragma once
 // fsd-sim report's lap traces (issue 38 item 7): speed, steering angle and lateral
 // acceleration against the distance along the centerline from the timing line, one colour
-// per lap so that the laps overlay, with the minimum-time line's QSS profile beside them.
+// per lap so that the laps overlay, with the minimum-time line's QSS profile beside them;
+// with simulated sensors also the cones per detector frame.
 #include <opencv2/core.hpp>
 
 #include "race_reference.hpp"
@@ -10,7 +11,7 @@
 
 namespace fsd::app {
 
-/// The three plots stacked, `width` pixels wide; an empty image when the run timed no lap
+/// The plots stacked, `width` pixels wide; an empty image when the run timed no lap
 /// of a closed path (acceleration, skidpad, a DNF before the first lap).
 cv::Mat lap_plots(const sim::Scenario& sc, const sim::RunResult& r, const RaceReference& ref, int width);
 
