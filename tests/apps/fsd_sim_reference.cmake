@@ -1,8 +1,10 @@
 # The run report's true limit (issue 39 item 2): summary.json's min_time_lap_s and
 # min_curvature_lap_s of a trackdrive, each lap's min_time_ratio = time_s / min_time_lap_s
 # (checked in micro-units: CMake has integers only), no reference for acceleration, and
-# fsd-track raceline's two lap times (minimum time <= minimum curvature).
+# fsd-track raceline's two lap times (minimum time <= minimum curvature); null and a warning
+# on a track whose race line cannot be computed.
 include(${CMAKE_CURRENT_LIST_DIR}/cli_helpers.cmake)
+set(SIM_EXE ${EXE})
 file(REMOVE_RECURSE ${WORK})
 file(MAKE_DIRECTORY ${WORK})
 
@@ -78,3 +80,23 @@ foreach(line min_curvature min_time)
 endforeach()
 run(3 o e raceline builtin:acceleration)
 expect_contains("${e}" "is open")
+
+# A track on which the race line cannot be computed (one blue cone): the run goes on,
+# summary.json says null and stderr says why.
+set(EXE ${SIM_EXE})
+run(0 o e --driver mpc --laps 1 --track ${CMAKE_CURRENT_LIST_DIR}/data/one_blue_cone.csv --out ${WORK}/odd --quiet)
+expect_contains("${e}" "fsd-sim: warning: no minimum-time reference (min_time_lap_s is null): race lane: each boundary needs at least 2 cones")
+file(READ ${WORK}/odd/summary.json s)
+foreach(key min_time_lap_s min_curvature_lap_s)
+  string(JSON ty TYPE "${s}" ${key})
+  if(NOT ty STREQUAL "NULL")
+    message(FATAL_ERROR "one_blue_cone: ${key} is ${ty}, expected null")
+  endif()
+endforeach()
+string(JSON ty TYPE "${s}" laps 0 min_time_ratio)
+if(NOT ty STREQUAL "NULL")
+  message(FATAL_ERROR "one_blue_cone: laps[0].min_time_ratio is ${ty}, expected null")
+endif()
+set(EXE ${TRACK_EXE})
+run(1 o e raceline ${CMAKE_CURRENT_LIST_DIR}/data/one_blue_cone.csv)
+expect_contains("${e}" "each boundary needs at least 2 cones")
