@@ -382,6 +382,7 @@ int main(int argc, char** argv) {
   profile.add("path", config_file.empty() ? std::string("built-in") : config_file)
       .add("hash", fsd::closed_loop::sim_config_hash(sim_config));
   info.config = profile.str();
+  info.reference = fsd::app::race_reference(*scenario, opt.vehicle);  // trackdrive/autocross: the minimum-time lap
   if (estimator) {
     const auto& est = slam ? slamming.estimator() : estimating;
     info.estimation = fsd::app::estimation_json(est.errors(), est.ekf());
