@@ -34,9 +34,9 @@ struct CameraPerceptionOptions {
   /// Image scale relative to the 1920×1200 near cameras (0.5: 960×600, ~4× faster;
   /// a 20 m cone is then ~11 px tall, still found by the colour detector).
   double image_scale = 0.5;
-  /// Cones farther away are not rendered. With the stereo depth noise (0.4 m at 20 m,
-  /// ∝ range²) fits beyond ~18 m err by 0.3–0.8 m (p95) and FastSLAM starts duplicating
-  /// cones: FSG19 lap 1 at 25 m gave 50 duplicates and 25 false cones, at 18 m none.
+  /// Cones farther away are not rendered: the stereo depth noise grows with range², and
+  /// beyond this the fits err by more than FastSLAM's association gate, so it duplicates
+  /// cones (docs/decisions/stack-defaults.md).
   double max_range_m = 18.0;
   double yaw_rad = 27.5 * M_PI / 180.0;
   double match_radius_m = 1.0;    ///< a fitted cone within this of a true cone is that cone (stats only)

@@ -77,16 +77,10 @@ class MpcDriver {
   }
   /// End of the run: the MPC keeps racing (progress reward, lane, friction ellipse) under a
   /// soft speed limit set kStopSpeedStep_mps below the measured speed at every solve, so
-  /// it brakes as the friction ellipse allows (Acceleration ends at 30 m/s with 75 m of exit
-  /// lane; a 0.4 m/s step gave only 4 m/s^2, as the plan meets the limit at stage 1 and then
-  /// holds its speed, and the car ran past the end). Why not the oracle's ramped brake
-  /// floor on top of the racing MPC: the MPC planned for the force it commanded, not the
-  /// one applied, and on
-  /// generated track 6 the car slid 1.6 m wide braking into the corner after the finish.
-  /// Why not a speed cost (bang-bang braking): the switch from the racing plan was too big
-  /// a step for one RTI iteration, the plans went wild (0.9 m wide on track 9). Why not a
-  /// limit of 0 at once: the one slack S relaxes every soft row, so a 20 m/s excess would
-  /// open the lane by 20 m; 1 m/s below the speed keeps S below ~0.4 at stage 1, 0 after.
+  /// it brakes as hard as the friction ellipse allows and plans for the braking it gets.
+  /// The step must be large enough that the plan keeps braking beyond stage 1, and small
+  /// enough that the one slack of the soft rows (which also relaxes the lane) stays small
+  /// (docs/decisions/control.md: the alternatives that failed).
   void request_stop() noexcept { stopping_ = true; }
   static constexpr double kStopSpeedStep_mps = 1.0;  ///< per 50 ms solve
   /// Swaps the centerline while driving (RtiMpcSolver::set_centerline: same rules).

@@ -1,10 +1,9 @@
 #pragma once
 // The pure-pursuit target on a polyline: the point where the path leaves the circle of
 // radius `look` around the car, interpolated on that segment. The mapping lap's path is
-// a chain of gate points 2-6 m apart; aiming at the first *vertex* beyond the lookahead
-// made the effective lookahead jump with the gate spacing, turned the car in late and let
-// it run wide out of EUFS comp_2021's hairpins (autocross: 19 cones hit, 1 with the
-// interpolated point; docs/missions.md).
+// a chain of gate points 2-6 m apart: aiming at the first *vertex* beyond the lookahead
+// would make the effective lookahead jump with the gate spacing and turn the car in late
+// (docs/decisions/control.md).
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>

@@ -43,10 +43,9 @@ inline void rollout(const Ocp& ocp, Trajectory& t) noexcept {
 /// pursuit of the centerline point a speed-dependent distance ahead, within the plan's
 /// steering bound and the steering-rate bound. Force: towards the resistance at the start
 /// speed (holding it), within the force-rate bound. Progress: the rolled-out position
-/// projected onto the centerline. The old guess held the start steering and force instead:
-/// it rolled off the lane whenever the car started with some steering at speed (0.05 rad
-/// at 10.7 m/s turned it 0.7 rad over the 2 s horizon), and 30 full SQP steps from there
-/// ended in a plan that weaved and braked to a standstill (comp_2021's take-over).
+/// projected onto the centerline. A guess that holds the start steering rolls off
+/// the lane whenever the car starts with some steering at speed, and SQP steps from there
+/// can end in a plan that weaves and brakes to a standstill (docs/decisions/control.md).
 inline void initial_guess(const Ocp& ocp, const OcpX<double>& x0, Trajectory& t) noexcept {
   const OcpBounds& b = ocp.bounds();
   const VehicleParams& vp = ocp.params();

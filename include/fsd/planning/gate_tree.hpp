@@ -95,9 +95,8 @@ struct GateTreeOptions {
   /// paths as if each level it could not fill cost this much: `dead_end_level_cost` when
   /// cones lie ahead of it (it stopped inside the view, e.g. at a false positive),
   /// `view_end_level_cost` when none do (it reached the edge of the view). A huge value
-  /// gives the old rule "a full path always wins", which made the search add a same-side
-  /// or diagonal gate at the end of a view just to reach depth D (the zig-zags of the
-  /// colour-blind local views). Tuned on the local-view and detector figures.
+  /// makes a full path always win, and the search then adds a same-side or diagonal gate
+  /// at the end of a view just to reach depth D (zig-zags in colour-blind local views).
   double dead_end_level_cost = 17.0;
   double view_end_level_cost = 15.0;
   double close_radius_m = 2.0;         ///< a gate this close to the start closes the loop

@@ -216,8 +216,7 @@ class BasicFastSlam {
   /// Multiplies the four prediction noise densities from now on (>= 1; NaN and values
   /// below 1 give 1). For localisation on a frozen map that lost its GNSS weights: the
   /// map does not drift with the particles, and a narrow spread cannot follow the
-  /// estimator's velocity error (FSG19 racing laps, 20 s GNSS outage: 2-3 m of drift at
-  /// 1x, <= 0.12 m at 10x; docs/slam.md). While mapping keep 1: the map drifts with it.
+  /// estimator's velocity error (docs/slam.md). While mapping keep 1: the map drifts with it.
   void set_motion_noise_scale(double k) noexcept { noise_scale_ = k >= 1.0 ? k : 1.0; }
   double motion_noise_scale() const noexcept { return noise_scale_; }
 
