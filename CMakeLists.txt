@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 cmake_minimum_required(VERSION 3.22)
 project(fsd VERSION 0.1.0 LANGUAGES CXX
         DESCRIPTION "Formula Student Driverless autonomous stack")

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Thin command-line apps; each lives in apps/<name>/ with its own CMakeLists.txt.
 # The apps' shared JSON writer first, then every apps/<name>/.
 add_subdirectory(common)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # One Google Benchmark binary per module: benchmarks/<module>_bench.cpp -> fsd_<module>_bench.
 # A benchmark is built only when its module was built. Benchmarks that need extra
 # libraries (NLopt, OpenCV) list them in FSD_BENCH_LIBS_<module> below.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Google Benchmark main that also prints, for registered (ours, baseline) pairs,
 // how many times faster ours was in the same run:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // CAN: decoding a frame (all signals of a message) with the byte-wise extractor vs a
 // naive bit-by-bit decoder, and parsing candump lines.
 #include <cstdint>

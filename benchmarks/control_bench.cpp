@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // MPC solve times: the fast RTI-SQP (1 iteration, as on the car) and the NLopt reference
 // on the same problems at H = 20, 40, 80, and the linearisation alone.
 #include <benchmark/benchmark.h>

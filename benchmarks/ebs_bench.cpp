@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // EBS benchmarks.
 //  * One simulated autonomous check-up: our specialised circuit vs a naive generic
 //    netlist integrator (element list, per-step current vector) driving the same

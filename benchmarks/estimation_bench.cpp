@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // fsd::estimation benchmark: the fixed-size EKF (predict, each update type, one
 // IMU-rate cycle, and the full VehicleEkf::process path) beside a
 // straightforward dynamic-size (Eigen::MatrixXd) implementation of the same

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Vehicle model cost: one RK4 step, and the state/input Jacobian by automatic
 // differentiation (ceres::Jet) beside central differences.
 #include <ceres/jet.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Perception benchmarks (issue 9): the ConeFitter per cone beside cv::solvePnP on the
 // same keypoints, RANSAC ground plane on a 100k-point cloud beside scoring every
 // hypothesis on the full cloud, and the classical colour detector on a 1920x1200 frame.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Gate-tree search vs an exhaustive search of the same depth (same gates, same costs,
 // same limits; every feasible gate expanded instead of the cheapest 3), in one run.
 // Each tree benchmark also times the exhaustive search on the same input and reports

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Racing lines on FSG19 (301 m) and generated track 2 (316 m), each beside its baseline in
 // the same run:
 //  * the minimum-curvature line (Gauss-Newton + sparse interior-point box QP) against

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // fsd::sim benchmarks.
 //
 // Sensor models: per physics step cost of GNSS, IMU, GSS and the cone detector

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // FastSLAM: one filter cycle (predict + update with 20 observations, then
 // resampling) for N particles x M mapped cones, on the shared copy-on-write
 // map and on the naive per-particle vectors, in the same run. Resampling is

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # FindLibYAML: the libyaml C parser (Debian: libyaml-dev), as LibYAML::LibYAML.
 include(FindPackageHandleStandardArgs)
 find_path(LibYAML_INCLUDE_DIR yaml.h)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The data the apps use at run time (the car's DBC, the cone model, the track files) and
 # the shipped configuration: installed to <prefix>/share/fsd/{data,config} and copied to
 # the same place in the build tree, <build>/share/fsd/..., so a program finds them next

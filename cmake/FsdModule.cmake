@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # fsd_add_module(<name> [HEADER_ONLY] [SOURCES ...] [DEPS ...] [PRIVATE_DEPS ...]
 #                [FIND_DEPENDENCIES "<find_dependency args>;..."])
 #

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Install rules and the fsdConfig.cmake package (also exported from the build tree).
 # Each module has its own export set (fsd_<m>Targets.cmake); fsdTargets.cmake holds the
 # umbrella fsd::fsd. fsdConfig.cmake loads only the requested components, the modules

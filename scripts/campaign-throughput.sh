@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Campaign throughput on this machine: one campaign at -j 1 and at -j 2 (or the given job
 # counts), back to back, each into a fresh folder. Prints cases per hour for each and the
 # scaling ratio, and checks that the results tables are identical.

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """The house rules on size: no public header over 500 lines, no function over 80 lines
 outside tests. Prints every violation and exits 1 when there is one.
 

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Builds the libFuzzer targets (the `fuzz` preset: clang, ASan + UBSan) and runs each one
 # for a fixed time over its seed corpus. Fails when any target finds a crash, a leak, a
 # sanitizer error, an input slower than the timeout or one that needs too much memory.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Installs fsd's build dependencies from Debian/Ubuntu packages. Idempotent:
 # packages already present are skipped, and apt is not touched if nothing is missing.
 #   scripts/install-deps.sh [GROUP...]   GROUP: colcon (colcon with its CMake and ROS

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The project's main job, run by `./scripts/fsd run`: the closed-loop simulator
 # on its built-in default (Trackdrive, 10 laps, FSG19 layout, driven by the full
 # stack; ~10-15 s wall on a shared 2-core machine). Extra arguments go to fsd-sim

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Unit tests: one gtest binary per module, built from tests/<module>/*_test.cpp.
 # Shared test helpers (allocation counter, data paths) live in tests/support.
 add_library(fsd_test_support STATIC support/alloc_counter.cpp support/source_dir.cpp)

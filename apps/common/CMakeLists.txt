@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The apps' shared headers, header only: the JSON writer (until the apps write JSON with
 # nlohmann-json) and cli.hpp (--help/--version, exit codes, output-path checks), which
 # reads fsd/version.hpp from the build tree.

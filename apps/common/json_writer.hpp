@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Minimal JSON object writer for the apps' machine-readable output.
 #include <charconv>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 find_package(CLI11 REQUIRED)
 add_executable(fsd-campaign main.cpp campaign_plot.cpp)
 target_link_libraries(fsd-campaign PRIVATE fsd::campaign fsd::plot fsd_app_common CLI11::CLI11)

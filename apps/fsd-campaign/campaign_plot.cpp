@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "campaign_plot.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // campaign.png: the pass/fail grid (layouts x sensor seeds), the distribution of lap times
 // over their QSS bound, and the failure reasons by count.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // fsd-campaign: many closed-loop fsd-sim runs from one campaign file, on all local cores
 // or as a Slurm job array, merged into one results table (docs/campaigns.md).
 #include <unistd.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // fsd-can: inspect DBC files, decode candump logs and encode frames (what cantools users expect).
 #include <charconv>
 #include <cmath>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # fsd-car: the stack on the car: --check-config, --run (CAN bus or log), --replay (a
 # fsd-sim --record directory) and --compare-commands. Its configuration (YAML ->
 # FsdCarConfig, fsd/car/config.hpp) is part of fsd::car and covers every module, so it

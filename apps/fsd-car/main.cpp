@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // fsd-car: runs the stack on the car (CAN in, AutonomousSystem, commands on CAN), replays
 // a recorded drive (fsd-sim --record) and compares the commands of two runs.
 #include <algorithm>

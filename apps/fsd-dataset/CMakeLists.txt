@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 add_executable(fsd-dataset main.cpp)
 # Renders the CenterNet training/test data (tools/train/) and evaluates a model on the
 # held-back test split through cv::dnn beside the classical colour detector.

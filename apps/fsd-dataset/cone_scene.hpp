@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Randomised cone scenes for training and testing the CenterNet cone detector (issue 12).
 // The project's SyntheticCamera draws the cones (exact stripe corners = model keypoints);

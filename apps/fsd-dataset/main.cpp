@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // fsd-dataset: rendered training data for the CenterNet cone detector, and its evaluation
 // on a held-back rendered test set through cv::dnn, beside the classical colour detector.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // fsd-ebs: the EBS fault-injection campaign and single-fault scenarios.
 //
 //   fsd-ebs [--max-faults N] [--threads N] [--one-sensor] [--csv FILE]

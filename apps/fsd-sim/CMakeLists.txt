@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 add_executable(fsd-sim main.cpp report.cpp time_plot.cpp summary_blocks.cpp race_reference.cpp lap_plots.cpp)
 # The simulator wires every module of the stack through fsd::closed_loop: the EKF, FastSLAM,
 # the MPC (--driver mpc), camera perception on rendered images (--perception camera) and

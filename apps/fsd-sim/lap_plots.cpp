@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "lap_plots.hpp"
 
 #include <algorithm>

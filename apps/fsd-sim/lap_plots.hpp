@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // fsd-sim report's lap traces (issue 38 item 7): speed, steering angle and lateral
 // acceleration against the distance along the centerline from the timing line, one colour

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // fsd-sim: the closed-loop simulator, the project's main job.
 #include <unistd.h>
 

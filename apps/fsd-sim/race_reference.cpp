@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "race_reference.hpp"
 
 #include <iostream>

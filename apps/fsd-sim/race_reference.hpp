@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // fsd-sim's minimum-time reference (issue 39): the lane's minimum-curvature and
 // minimum-time lines of the true track for the run's car, computed once per run of a

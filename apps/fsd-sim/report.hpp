@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // fsd-sim outputs: report.png, timeseries.csv, summary.json.
 #include <filesystem>

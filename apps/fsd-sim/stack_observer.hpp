@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // fsd-sim --driver stack: what the stack did, next to the truth. Wraps the stack's
 // simulator glue (closed_loop::StackDriver, or closed_loop::RecordingStackDriver with --record) and after each

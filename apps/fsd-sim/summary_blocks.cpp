@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "summary_blocks.hpp"
 
 #include <cstdio>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // fsd-sim's summary.json blocks and console lines of the closed-loop drivers' figures
 // (fsd::closed_loop): the EKF's errors, FastSLAM's map, the MPC's solves, the camera

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A small line chart for fsd-sim's report: axes with round ticks and labels in their
 // units, a title, shaded intervals, vertical markers and line series with a legend.

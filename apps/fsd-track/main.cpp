@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // fsd-track: inspect, convert and plot track files.
 #include <chrono>
 #include <cmath>

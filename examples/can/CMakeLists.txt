@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # CAN example: decode a candump log (drive.log) with a DBC (vehicle.dbc).
 #   cmake -S . -B build -DCMAKE_PREFIX_PATH=/path/to/fsd/install && cmake --build build
 #   ./build/can_example [vehicle.dbc drive.log]   (run from this folder)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Decodes a candump log (`candump -L` format) with a DBC and prints every signal with
 // its unit or value name. drive.log holds frames whose values were worked out by hand
 // (see the README beside it), one frame of an id the DBC does not know, one frame too

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Minimal project using fsd. Copy this folder, then:
 #   cmake -S . -B build -DCMAKE_PREFIX_PATH=/path/to/fsd/install && cmake --build build
 cmake_minimum_required(VERSION 3.22)

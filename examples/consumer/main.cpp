@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Reads a track (a file given on the command line, or the built-in FSG19) and
 // drives the blended vehicle model straight off the start line for two seconds.
 #include <cstdio>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Control example: the MPC (real-time-iteration SQP) drives two laps of an oval centerline
 # in closed loop against the blended vehicle model; how far the car strays from the line.
 #   cmake -S . -B build -DCMAKE_PREFIX_PATH=/path/to/fsd/install && cmake --build build

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Drives the MPC in closed loop: an oval centerline (two 50 m straights, 12 m radius
 // half circles), the car at rest on the line, the RTI solver every 50 ms on the true
 // state, the blended vehicle model integrated in between with the command held. Prints

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # EBS example: the check-up of a healthy emergency brake system, the same start with
 # one sensor fault, and the campaign over every single fault.
 #   cmake -S . -B build -DCMAKE_PREFIX_PATH=/path/to/fsd/install && cmake --build build

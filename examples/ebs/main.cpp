@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The emergency brake system of the rules: a healthy autonomous start passes the
 // check-up and then brakes as required; a start with a failed front tank-pressure
 // sensor is refused; every single fault is detected or proven harmless.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # EKF example: the 8-state vehicle EKF on a CSV of IMU, GNSS and ground-speed samples
 # (samples.csv, truth.csv; written by make_samples.py), with a GNSS outage at the end.
 #   cmake -S . -B build -DCMAKE_PREFIX_PATH=/path/to/fsd/install && cmake --build build

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Runs the vehicle EKF over samples.csv (time order, one sample a line) and compares the
 // estimate with truth.csv at every truth time: the position error while GNSS is there,
 // beside the raw GNSS fixes' own error, and the drift after the GNSS is lost.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Mission example: the full autonomous stack (fsd::mission::AutonomousSystem: EKF, FastSLAM,
 # gate tree, MPC) drives a two-lap trackdrive on a generated track in the simulator, which
 # makes the sensor samples and cone detections and scores the run (laps, cones hit).

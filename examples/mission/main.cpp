@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The full stack in the simulator: fsd::sim generates a track, drives the true car and
 // simulates GNSS, IMU, ground speed and the cone detector; the driver below hands those
 // readings to fsd::mission::AutonomousSystem as StackInputs and sends back the steering

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Perception example: the Ceres ConeFitter on cone keypoints (projected by the camera
 # model with pixel noise, and a stereo depth with 2 % noise).
 #   cmake -S . -B build -DCMAKE_PREFIX_PATH=/path/to/fsd/install && cmake --build build

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Fits cones from their keypoints: a camera of the paper's set-up sees blue cones 6-20 m
 // ahead; each detection's keypoints get 1.5 px of noise and its stereo depth 2 %. The
 // fitter returns the base position and its covariance; the example measures the error

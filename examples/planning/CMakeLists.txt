@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Planning example: the gate-tree centerline of a cones file (track.csv, written by
 # make_track.py), compared with the file's true centerline.
 #   cmake -S . -B build -DCMAKE_PREFIX_PATH=/path/to/fsd/install && cmake --build build

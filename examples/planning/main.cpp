@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Reads a cones file, searches its centerline with the gate tree from the start pose
 // and compares it with the true centerline stored in the file (fsd_csv `centerline`
 // records): the lengths, and how far the planned line strays from the true one.

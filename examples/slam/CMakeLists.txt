@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # FastSLAM example: one mapping lap over recorded cone frames (frames.csv, written by
 # make_frames.py), the map and the pose compared with the truth in the same file.
 #   cmake -S . -B build -DCMAKE_PREFIX_PATH=/path/to/fsd/install && cmake --build build

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // FastSLAM 1.0 over a lap of cone frames: each frame brings the odometry since the last
 // one (predict), an RTK GNSS pose (particle weights) and the cones seen, in the vehicle
 // frame (update). At the end the best particle's map is compared with the true cones and

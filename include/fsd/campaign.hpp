@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // fsd::campaign — campaigns of fsd-sim runs (compiled library; docs/campaigns.md).
 #include "fsd/campaign/campaign_file.hpp"

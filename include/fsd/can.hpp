@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // fsd::can — DBC databases, the signal codec, candump logs, replay and CAN transports
 // (SocketCAN, candump replay, in-process loopback). A compiled module used by the apps.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // fsd::car — the stack on the car: CAN I/O over the car's DBC, the loop that steps
 // AutonomousSystem, the cameras' perception (on the loop's thread or its own), cone-frame

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // fsd::closed_loop — the simulator joined with the stack (header-only but for the
 // configuration file; depends on fsd::sim, fsd::mission, fsd::car, fsd::vision): simulated

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // fsd::control: model predictive contouring control with blended vehicle models.
 #include "fsd/control/linearise.hpp"

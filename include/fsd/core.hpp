@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // fsd::core — vocabulary types shared by every module (header-only, Eigen only).
 #include "fsd/core/angle.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // fsd::ebs — emergency brake system: pneumatic/hydraulic circuit simulation, failure
 // modes, check-up sequence, driving monitor and the fault-injection campaign.

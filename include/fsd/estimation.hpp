@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // fsd::estimation — generic EKF and the paper's 8-state vehicle EKF with sensor
 // health, fallback modes and out-of-sequence handling (header-only).

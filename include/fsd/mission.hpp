@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // fsd::mission — the AS state machine, the missions, and the full stack
 // (AutonomousSystem) with its parts.

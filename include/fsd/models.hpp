@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // fsd::models — vehicle parameters and continuous-time vehicle models (header-only).
 #include "fsd/models/blended_model.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // fsd::perception: cone perception from cameras and stereo depth (paper, "Perception").
 #include "fsd/perception/camera_model.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // fsd::planning — track centerline: gates, gate-tree search, arc-length cubic spline,
 // Acceleration/Skidpad mission paths, racing lines (minimum curvature, minimum time) inside

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // fsd::sim — the world: truth vehicle, sensors, tracks, scoring and the runner.
 #include "fsd/sim/actuators.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // fsd::slam: FastSLAM 1.0 on cones (landmark EKFs, data association, weights,
 // low-variance resampling), shared copy-on-write maps, prior maps

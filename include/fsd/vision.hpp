@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // fsd::vision: the OpenCV-dependent half of cone perception (detectors, synthetic
 // camera, solvePnP baseline).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 

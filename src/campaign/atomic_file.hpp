@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Files that appear whole or not at all: written to a unique temporary name in the same
 // folder, then renamed (rename is atomic within a file system, also on NFS for one client).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/campaign/campaign_spec.hpp"
 
 #include <cerrno>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/campaign/case_hash.hpp"
 
 #include <cstdio>

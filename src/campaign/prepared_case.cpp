@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/campaign/prepared_case.hpp"
 
 #include <yaml-cpp/yaml.h>

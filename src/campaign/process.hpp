@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Child processes of the campaign runner (POSIX): start one with its output in files,
 // collect whichever ends first.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/campaign/progress.hpp"
 
 #include <algorithm>

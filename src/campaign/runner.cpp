@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/campaign/runner.hpp"
 
 #include <unistd.h>

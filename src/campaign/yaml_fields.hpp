@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Reading typed values from a campaign file's YAML nodes. Every failure throws a
 // CampaignError carrying the node's line and the key's path ("layouts[2].seeds: ...");

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # CAN: DBC parser and codec, candump logs, replay, transports. Linux only (SocketCAN).
 find_package(Threads REQUIRED)
 fsd_add_module(can

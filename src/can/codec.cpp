@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/can/codec.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "dbc_lexer.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Tokens of a DBC file with their line and column. Internal to fsd::can.
 #include <cstddef>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // DBC parser: a recursive-descent reader over the tokens of dbc_lexer, then a validation
 // pass (multiplexing, layout: fit and overlap) once every statement is known, because
 // SG_MUL_VAL_, SIG_VALTYPE_ and the VFrameFormat attribute come after the messages.

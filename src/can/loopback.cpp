@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/can/loopback.hpp"
 
 #include <algorithm>

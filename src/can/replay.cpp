@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/can/replay.hpp"
 
 #include <thread>

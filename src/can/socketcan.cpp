@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/can/socketcan.hpp"
 
 #include <linux/can.h>

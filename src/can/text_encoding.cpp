@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // cp1252 -> UTF-8: DBC files written by Windows tools carry units like "°C" and German
 // comments in Windows-1252; everything inside fsd::can is UTF-8.
 #include <cstdint>

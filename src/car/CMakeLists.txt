@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The car: CAN I/O over the car's DBC, the loop that steps the stack, the cameras'
 # perception (on the loop's thread or a worker's), cone-frame logs and recordings, and
 # fsd-car's configuration (YAML -> FsdCarConfig; its schema builder and loader are also

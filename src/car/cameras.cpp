@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/car/cameras.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/car/can_io.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/car/car_loop.hpp"
 
 #include <algorithm>

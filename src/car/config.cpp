@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/car/config.hpp"
 
 #include <yaml-cpp/yaml.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/car/perception_worker.hpp"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The simulator joined with the stack (fsd::sim and fsd::mission never include each other):
 # simulated sensors -> EKF samples and SLAM frames, the stack, EKF, SLAM and MPC drivers,
 # camera perception on rendered images, the stack driven through the car's CAN loop, and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/closed_loop/sim_config.hpp"
 
 #include <yaml-cpp/yaml.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # fsd::control: the MPC. The OCP, the RTI-SQP and its Riccati interior-point QP are
 # header-only templates; the NLopt reference backend is compiled (NLopt stays private).
 find_package(Ceres REQUIRED)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // NLopt reference backend (see nlopt_solver.hpp).
 #include "fsd/control/nlopt_solver.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/ebs/checkup.hpp"
 
 #include "option_checks.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Small helpers the EBS options' valid(why) functions share (internal).
 #include <cmath>

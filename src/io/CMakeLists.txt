@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Track YAML is read with libyaml's event parser (fast, memory proportional to the file).
 find_package(LibYAML REQUIRED)
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Track files compiled into the library (generated from data/tracks at configure time).
 #include <span>

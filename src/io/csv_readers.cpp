@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Readers for the CSV formats: EUFS, EPFL track_database and fsd's canonical one.
 #include <algorithm>
 #include <array>

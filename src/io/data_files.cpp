@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/io/data_files.hpp"
 
 #include <cstdlib>

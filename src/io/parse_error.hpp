@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Internal helpers for the track readers: a parse error carrying the line, strict
 // number parsing, and CSV splitting. Readers throw ParseError internally; the

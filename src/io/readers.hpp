@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Per-format readers. Each throws detail::ParseError on malformed input and on
 // geometry outside the limits (finite, extent, cone_count of

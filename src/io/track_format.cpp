@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Content-based format detection, as lenient as the readers.
 #include <algorithm>
 #include <string>

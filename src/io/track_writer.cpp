@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The fsd_csv writer. It writes only what its reader reads back to the same
 // values: anything the reader would refuse is refused here, with the reason.
 #include <charconv>

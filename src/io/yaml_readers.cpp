@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Readers for the YAML formats: PacSim and AMZ fssim (on a YamlTree: libyaml events).
 #include <algorithm>
 #include <cctype>

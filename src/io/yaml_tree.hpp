@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A YAML document as a compact tree, built from libyaml's event parser: about
 // 40 bytes per node plus the scalar text, so memory stays proportional to the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // AutonomousSystem's member functions: the orchestration of the stack's parts (the data
 // flow is in the header's comment).
 #include "fsd/mission/autonomous_system.hpp"

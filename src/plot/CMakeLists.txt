@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # PNG figures in world metres with OpenCV: fsd-sim's report, fsd-track plot, the tests'
 # failure figures.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)

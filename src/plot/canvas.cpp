@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/plot/canvas.hpp"
 
 #include <algorithm>

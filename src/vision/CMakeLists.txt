@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d dnn)
 find_package(Threads REQUIRED)  # LiveFrameSource's capture thread
 fsd_add_module(vision

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/vision/frame_source.hpp"
 
 #include <opencv2/imgcodecs.hpp>

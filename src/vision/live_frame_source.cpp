@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/vision/live_frame_source.hpp"
 
 #include <exception>

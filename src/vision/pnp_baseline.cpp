@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/vision/pnp_baseline.hpp"
 
 #include <opencv2/calib3d.hpp>

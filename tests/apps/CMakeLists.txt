@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # End-to-end tests of the command-line apps (exit codes, outputs, determinism).
 # Every app: --help / -h, --version and a usage error as the README's conventions say.
 foreach(_app fsd-sim fsd-track fsd-ebs fsd-can fsd-car fsd-dataset fsd-campaign)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # run(<expected exit code> <stdout var> <stderr var> args...)
 function(run expected out err)
   execute_process(COMMAND ${EXE} ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)

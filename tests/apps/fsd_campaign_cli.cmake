@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # fsd-campaign: bad campaign files fail before any case runs (file, line, key; exit 2,
 # nothing written), usage errors (2), slurm --dry-run's script, report's exit code.
 include(${CMAKE_CURRENT_LIST_DIR}/cli_helpers.cmake)

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # A killed campaign, resumed, ends with the same results.csv as an uninterrupted one:
 #   fsd_campaign_resume.sh FSD_CAMPAIGN FSD_SIM DATA_DIR WORK_DIR [short]
 # Four one-lap trackdrive cases with the real fsd-sim ("short": four acceleration runs, for

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // fsd-car's YAML configuration: the shipped file, every key's mapping to its C++ field,
 // the errors (unknown key, wrong type, impossible value, malformed YAML, missing file).
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # fsd-sim --driver stack --record DIR, then fsd-car --replay DIR: the replay's command
 # frames equal the recorded ones (fsd-car --compare-commands), a perturbed log does not,
 # and bad record directories give errors naming the file and line.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # fsd-sim --config and --print-config: the shipped profiles, the profile in summary.json,
 # printing then reading back, and a bad file refused (exit 2, key and line, nothing written).
 include(${CMAKE_CURRENT_LIST_DIR}/cli_helpers.cmake)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The run report's true limit (issue 39 item 2): summary.json's min_time_lap_s and
 # min_curvature_lap_s of a trackdrive, each lap's min_time_ratio = time_s / min_time_lap_s
 # (checked in micro-units: CMake has integers only), no reference for acceleration, and

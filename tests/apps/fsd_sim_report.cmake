@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # fsd-sim's report of the full stack (the default driver): summary.json's estimated_path,
 # slam and modules blocks are recomputed here from the written files and the true cones
 # (fsd-track convert builtin:FSG19), independently of fsd-sim's code: a brute-force

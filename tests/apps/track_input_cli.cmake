@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Track input end to end (issues 35 and 41): fsd-track and fsd-sim on files that
 # crashed or ran away (exit 2 with file, line or element and rule), on plausible
 # files they refused (BOM, comments, reordered columns, shuffled lists), and the

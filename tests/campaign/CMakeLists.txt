@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # fsd::campaign: the campaign file, case expansion and hashes, the runner (with a stand-in
 # simulator script), criteria and the report's aggregation.
 find_package(yaml-cpp REQUIRED)

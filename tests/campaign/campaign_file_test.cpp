@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/campaign/campaign_file.hpp"
 
 #include <gtest/gtest.h>

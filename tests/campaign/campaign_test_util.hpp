@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Temporary folders and files for the campaign tests.
 #include <unistd.h>

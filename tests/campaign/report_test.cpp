@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/campaign/report.hpp"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The 10^6-line mutation test is optimised even in Debug builds to keep the suite fast.
 fsd_add_test_suite(can)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/candump_mutation_test.cpp

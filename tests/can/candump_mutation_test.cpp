@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // 10^6 mutated candump lines never crash and every rejection names a column on the line.
 // Built with -O2 (tests/can/CMakeLists.txt) so it stays fast in Debug and under ASan.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // candump reader and writer: every form can-utils prints, errors with columns, round trips.
 #include <gtest/gtest.h>
 

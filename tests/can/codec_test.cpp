@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Signal codec: the byte-wise extractor against a naive bit-by-bit decoder written from
 // the DBC definition, scaling, encode -> decode round trips and multiplexing.
 #include <gtest/gtest.h>

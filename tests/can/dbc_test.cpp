@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // DBC parser: the car's database, the features real files use, and line:column errors.
 #include <gtest/gtest.h>
 

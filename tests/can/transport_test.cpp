@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Transports: the loopback bus, candump replay (timing and as fast as possible) and the
 // SocketCAN framing (the socket itself needs kernel CAN support, which CI may not have).
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The car: its CAN <-> stack mapping, cones.csv and record.yaml, its cameras (rendered
 # image directories, live cameras behind a LiveFrameSource) and the perception worker.
 # With the apps built, the camera tests also run fsd-car --run on what they wrote.

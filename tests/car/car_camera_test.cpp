@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The car's cameras in its loop (fsd/car/cameras.hpp) and `fsd-car --run` with
 // image-directory cameras: a known cone layout is rendered by fsd::vision's synthetic
 // camera for a car driving along it, written as image directories (the `images` frame

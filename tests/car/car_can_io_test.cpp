@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The car's CAN <-> stack mapping (fsd/car/can_io.hpp) and the loop's logs
 // (cones.csv, record.yaml): round trips against fsd.dbc's quantisation (the factors are
 // written out here from the DBC text, not taken from the parser), the local plane against

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Live cameras in the car loop: CarCameras (fsd/car/cameras.hpp) over a
 // vision::LiveFrameSource gives the same cone frames as over the source itself when the
 // frames come at their capture times, and `fsd-car --run` with `type: device` cameras

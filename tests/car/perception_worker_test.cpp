@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The car's camera perception on its own thread (fsd/car/perception_worker.hpp):
 // PerceptionWorker over closed vision::MemoryFrameSources of rendered frames, with a fixed
 // processing latency and a clock the test sets, gives the cone frames a single-threaded

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Test frames for the car's camera pipeline: a straight lane (blue cones at y = +1.6 m,
 // yellow at -1.6 m) ahead of a car driving along +x at 3 m/s, rendered by one camera at

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The AS start sequence a simulated run goes through before t = 0 (fsd/closed_loop/as_start.hpp)
 // and the two drivers that run it (StackDriver, RecordingStackDriver): the times come from the
 // stack's AsStateMachineOptions, checked against the state machine itself: the car may move at

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The simulator's configuration file: every key of the schema reaches the options the
 // run and the stack get, every key refuses a wrong value naming itself and its line, the
 // shipped profiles, and printing then reading gives the same configuration.

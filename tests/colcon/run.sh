@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # colcon test: a workspace whose src/ holds this repository (as a team would clone it)
 # and tests/colcon/fsd_colcon_consumer; `colcon build` builds fsd's libraries into the
 # install space, then the consumer against it; the consumer's program must pass.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Control tests: the closed-loop and backend-agreement suites simulate/solve a lot, so
 # they are optimised even in Debug builds (like tests/estimation). The closed loop needs
 # the simulator and the sim<->MPC glue (fsd::closed_loop).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The fast backend (RTI-SQP iterated to convergence) against the NLopt reference on
 // random feasible problems: same OCP, same start, independent solvers and derivatives
 // (Gauss-Newton QP + Riccati interior point vs SLSQP on exact Jet gradients).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The MPC in closed loop in fsd::sim on the true state and the true centerline (issue 7's
 // goals): 10 laps of FSG19 and of 20 generated tracks, Acceleration, Skidpad, and swapping
 // the centerline while driving. The truth is the simulator's: its cone contacts (DOO), its

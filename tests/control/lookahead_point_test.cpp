@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // control::lookahead_point against a brute-force walk along a densely sampled polyline.
 #include "fsd/control/lookahead_point.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The mapping lap's tracker against the pure-pursuit law and the speed rules by hand.
 #include "fsd/control/mapping_lap_tracker.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The Riccati interior-point QP against a dense KKT solve (independent truth) on random
 // stage-wise problems, with and without active inequality rows.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The fast backend on its own: it solves, the command is sensible, the QP's KKT residual
 // is below its tolerance, bad input and impossible options are reported, no allocation.
 #include <gtest/gtest.h>

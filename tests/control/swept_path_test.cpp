@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // control::swept_path against a brute-force footprint: the car's outline, sampled densely
 // and swept around the corner, must cover a band centred on the lane centre.
 #include "fsd/control/swept_path.hpp"

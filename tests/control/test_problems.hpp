@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Shared fixtures of the control tests: simple centerlines and random feasible starts.
 #include <Eigen/Core>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/core/cone.hpp"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Duplicate cones: same class within the distance are one cone (the first
 // listed is kept); different classes and cones just outside it are not.
 #include "fsd/core/duplicate_cones.hpp"

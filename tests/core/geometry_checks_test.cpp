@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Geometry plausibility rules: each rule refuses what it must (the message
 // starts with the rule id and names the element), and accepts the boundary value.
 #include "fsd/core/geometry_checks.hpp"

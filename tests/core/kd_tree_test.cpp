@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // KdTree2d against brute force: nearest, nearest_except and radius queries on
 // random, clustered and coincident points, before and after removals.
 #include "fsd/core/kd_tree.hpp"

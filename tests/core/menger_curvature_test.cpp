@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/core/menger_curvature.hpp"
 
 #include <gtest/gtest.h>

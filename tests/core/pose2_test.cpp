@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/core/pose2.hpp"
 
 #include <gtest/gtest.h>

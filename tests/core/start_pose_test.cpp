@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Derived start pose: behind the big orange start line (the first line along
 // the lane when the layout also marks a finish), facing along the lane with
 // blue on the left; at the first blue cone's gate without big orange cones.

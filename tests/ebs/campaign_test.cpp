@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/ebs/campaign.hpp"
 
 #include <gtest/gtest.h>

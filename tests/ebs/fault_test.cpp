@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/ebs/fault.hpp"
 
 #include <gtest/gtest.h>

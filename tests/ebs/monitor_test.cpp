@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/ebs/monitor.hpp"
 
 #include <gtest/gtest.h>

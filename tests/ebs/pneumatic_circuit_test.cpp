@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/ebs/pneumatic_circuit.hpp"
 
 #include <gtest/gtest.h>

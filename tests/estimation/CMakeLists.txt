@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Ceres only for ceres::Jet (fsd/estimation/autodiff.hpp is tested against the
 # analytic Jacobians). The statistical/stress suites run 1e5..1e6 filter cycles
 # and the closed-loop suite simulates minutes of driving, so those files are

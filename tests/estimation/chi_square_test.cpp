@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/estimation/chi_square.hpp"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The vehicle EKF in closed loop: the simulator's sensors feed the filter and
 // the oracle steers on the estimate. Figures are printed for docs/estimation.md.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Statistical consistency (NEES, NIS) on a self-generated open-loop drive of the
 // blended bicycle, and the fallback scenarios with sensors dropped out.
 // (Compiled with -O2, see CMakeLists.txt.)

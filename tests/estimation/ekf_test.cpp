@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The generic EKF against an independently written linear Kalman filter
 // (standard form, explicit inverse, dynamic matrices) and hand-computed cases.
 #include "fsd/estimation/ekf.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Long random runs: covariance stays symmetric PSD over 1e6 valid cycles, and
 // 1e5 fuzzed samples (NaN, Inf, huge, out-of-order, unknown ids) never give a
 // non-finite state. (Compiled with -O2, see CMakeLists.txt.)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Test helper: a ground-truth drive of the blended bicycle (fsd::models,
 // integrated with fsd::rk4_step) and noisy synthetic sensors with a fixed seed.

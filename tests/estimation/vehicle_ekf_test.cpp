@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // VehicleEkf: gating, bad input, initialisation, out-of-sequence processing,
 // health monitors, fallback modes and the allocation-free hot path.
 #include "fsd/estimation/vehicle_ekf.hpp"

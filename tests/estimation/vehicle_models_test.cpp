@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Analytic Jacobians of the vehicle EKF models against ceres::Jet autodiff and
 // central differences; the discretised transition against numeric
 // differentiation of the RK4 step; autodiff and analytic EKF updates agree; the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # libFuzzer targets (the `fuzz` preset: clang, every library built with ASan + UBSan and
 # fuzzer coverage). One harness per untrusted input: track files, the simulator's set-up
 # from a track, DBC files, candump logs, fsd-car's configuration. scripts/fuzz.sh builds

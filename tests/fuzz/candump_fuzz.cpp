@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libFuzzer target for the candump reader: every line parses into a valid frame that the
 // writer round-trips, or is rejected with a column on the line.
 #include <cstddef>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libFuzzer target for fsd-car's configuration loader (YAML text -> FsdCarConfig, every
 // module's valid() and the cross-checks): any text is a configuration or an error that
 // names the file; a configuration that loads can be summarised (fsd-car --check-config).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libFuzzer target for the DBC parser, strict and lenient: any input parses or fails with
 // a position; whatever parses, strict or lenient, decodes every message from any frame
 // without reading outside it (ASan checks), and encodes a frame the transports accept.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Splitting one fuzz input into a main file and an optional companion file (an EPFL
 // centerline beside its cones): the bytes after the first NUL are the companion.

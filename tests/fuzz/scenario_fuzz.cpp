@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libFuzzer target for the simulator's set-up: a track any reader accepts becomes a
 // scenario for every discipline, or a clear error; nothing crashes, runs away or
 // allocates without bound (libFuzzer's -timeout and -rss_limit_mb catch both).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // libFuzzer target for the track readers (every format, through fsd::io::parse_track):
 // any input is a track or an error that names the source; a track that was read has
 // finite geometry and survives fsd's own writer and reader.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Where the shipped data is found at run time (fsd/io/data_files.hpp): $FSD_DATA_DIR when set,
 // else share/fsd/data next to the executable (here the build tree's copy beside the test
 // binary), never the source tree.

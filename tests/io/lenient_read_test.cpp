@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Plausible files are never refused (issue 41 item 2, issue 35 item 1) and
 // implausible geometry is refused with file, line and rule (issue 41 item 1);
 // what a reader assumes is a warning (issue 41 item 4).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Arbitrary bytes never crash a reader: mutated copies of every upstream file
 // (bit flips, byte insertions and deletions, truncation, spliced lines) and
 // random bytes are either read, with every value within the geometry limits, or

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/io/track_io.hpp"
 
 #include <gtest/gtest.h>

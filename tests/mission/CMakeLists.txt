@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Mission tests. The full-stack closed loop needs the simulator and the sim<->stack glue
 # (fsd::closed_loop); it simulates a lot, so that file is optimised even in Debug builds.
 fsd_add_test_suite(mission LIBS fsd::closed_loop fsd::io)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/mission/as_state_machine.hpp"
 
 #include <gtest/gtest.h>

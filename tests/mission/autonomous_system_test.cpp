@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // AutonomousSystem: options, the supervisor's safe stop, and the full stack in closed
 // loop in fsd::sim (EKF -> FastSLAM -> gate tree -> control on the simulated sensors;
 // the truth is only used by the simulator to score the run).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The allocation tests' probe: one AutonomousSystem::step() with the heap allocations
 // counted around that call alone (not the simulator's or the driver glue's).

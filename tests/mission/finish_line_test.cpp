@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The finish line is where the track says it is: the stack counts laps on the line marked
 // by the big orange cones it maps (the simulator places them when a layout gives only the
 // timing points), or on a configured offset without any, and after the last lap it stops

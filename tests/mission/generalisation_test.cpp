@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The generalisation suite in CI: the first 30 layouts of sim::generalisation_suite()
 // (every track family), trackdrive 10 laps with the full stack at sensor seed 1, held to
 // the bounds a new venue asks for: finished, no cone down or out, never off course, the

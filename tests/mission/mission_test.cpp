@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/mission/mission.hpp"
 
 #include <gtest/gtest.h>

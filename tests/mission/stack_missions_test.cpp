@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // AutonomousSystem on the non-lap missions (issue 8): Acceleration (lane 3, 4, 5 m) and
 // Skidpad in closed loop in fsd::sim on the simulated sensors, the EBS test on the
 // acceleration layout, Inspection at the library level (the car does not drive; the

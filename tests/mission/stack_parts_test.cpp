@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The stack's parts, each alone against hand-computed values: GNSS pose pairing, the
 // start-pose average, the lap counter, the supervisor, the degraded-sensor rules, the SLAM
 // time alignment and the mission-path runner.

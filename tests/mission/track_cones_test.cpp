@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Cones that are not the track: venue cones lying outside the lane (class unknown in the
 // layout files) are mapped, but never planned with.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
 

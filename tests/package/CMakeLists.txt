@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Consumes an installed fsd exactly as another team would, asking only for the
 # components that need Eigen (and yaml-cpp for io). tests/package/run.sh configures it
 # with a prefix whose Ceres, OpenCV and NLopt package configs stop CMake with an error,

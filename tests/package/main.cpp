@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Uses the installed headers and libraries of core, models, io and planning; exits
 // non-zero on a wrong result.
 #include <algorithm>

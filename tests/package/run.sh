@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # Package test: install fsd from BUILD_DIR into a fresh prefix, then against it
 #  - build and run tests/package (COMPONENTS core models io planning) with a trap prefix
 #    first on CMAKE_PREFIX_PATH whose Ceres, OpenCV and NLopt configs stop CMake: the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The RANSAC and fitter statistics run 1e5-point clouds and hundreds of fits; they
 # are optimised even in Debug builds to keep the suite fast.
 fsd_add_test_suite(perception)

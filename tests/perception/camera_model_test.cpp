@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/perception/camera_model.hpp"
 
 #include <ceres/jet.h>

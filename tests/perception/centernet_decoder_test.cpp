@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/perception/centernet_decoder.hpp"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/perception/cone_fitter.hpp"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/perception/dedup.hpp"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/perception/depth_cluster.hpp"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/perception/ground_plane.hpp"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/perception/keypoint_noise.hpp"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Camera set-up shared by the perception tests: a 1920x1200 camera with ~70 deg HFOV
 // at 1 m height looking forward (one of the two near cameras of the paper).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Ceres is used only for ceres::Jet (the spline is differentiated by the MPC).
 # fsd::sim and fsd::io give the detector-view evaluation its tracks, oracle lap and
 # simulated cone detector (tests only: the planning library depends on neither).

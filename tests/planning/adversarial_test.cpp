@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Hard layouts for the gate-tree search, built from their geometry: a missing cone, a
 // hairpin whose returning lane runs 2 m beside it, a slalom-like sinusoidal lane and a
 // chicane, and views where only one boundary is visible. Each is run with true colours

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/planning/centerline_spline.hpp"
 
 #include <ceres/jet.h>

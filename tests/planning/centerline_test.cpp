@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/planning/centerline.hpp"
 
 #include <gtest/gtest.h>

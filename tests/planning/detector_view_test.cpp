@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Local views from the simulator's cone detector along the true trajectory of the
 // oracle driver (issue: range 20 m, 125 deg FOV, 10 % unknown colour, 5 % blue/yellow
 // swapped, 5 % misses, 1 false positive per frame): a frame passes when the first 10 m

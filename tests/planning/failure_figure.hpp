@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // With FSD_PLANNING_FIGURES=DIR (and the apps' OpenCV canvas built), the local-view
 // tests draw their first failures to DIR/<track>-frame<N>.png for docs/planning.md:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/planning/gate_tree.hpp"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Full-map centerline search on 100 generated tracks (fsd::sim's generator gives the
 // true centerline): the gate polyline covers >= 99 % of it within 0.3 m and never
 // crosses a boundary; plus the same on the colour-blind map.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Test-only: could a correct gate path start at all from this view? Used to tell the
 // planner's failures from views that hold no gate of the lane (local views and the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Local-view evaluation: the car on the true centerline every 2 m, the cones it sees
 // within 20 m / 125 deg, the planner run in the vehicle frame; a pose passes when the
 // first 10 m of the path stay inside the lane. Perfect cones, true colours and

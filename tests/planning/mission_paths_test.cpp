@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/planning/mission_paths.hpp"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Racing lines (issue 39 item 1): the lane from the cones, the box QP, the discrete
 // geometry and lap-time gradients against numeric differentiation, the minimum-curvature
 // and minimum-time lines against closed forms (a circular lane), the shape a hairpin

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The reference lines of a track (issue 39 item 2): on a circular lane of constant width
 // the minimum-time lap is the closed form of the innermost circle the car fits on and the
 // minimum-curvature lap that of the outermost one; the minimum-time lap never exceeds the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Test-only track helpers (the library does no I/O): the EPFL track_database CSVs, a
 // local-view emulator and lane checks against a ground-truth centerline.

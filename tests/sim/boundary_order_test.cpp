@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Boundary ordering (fsd/core/boundary_order.hpp) on layouts whose true order
 // is known: generated tracks (both driving directions) and hand-made paperclip
 // hairpins whose legs run 1-3 m apart, their lists shuffled, rotated and

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Cone detector simulator: FOV and range limits (vs an independent brute force),
 // noise sigma vs range and covariance consistency, colour confusion, misses,
 // false positives, occlusion, determinism, validation, zero allocations.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // GNSS simulator: noise statistics per channel (RTK and degraded), degraded
 // intervals, outages, determinism, option validation.
 #include "fsd/sim/gnss_sim.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Ground-speed sensor simulator: lever arm vs closed form, noise statistics,
 // wet-track outages, determinism, validation.
 #include "fsd/sim/gss_sim.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // IMU simulator: noise and bias statistics per channel, determinism, validation.
 #include "fsd/sim/imu_sim.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The paperclip layout: exact geometry (centerline length, hairpin diameter, lane width,
 // start pose before the line) checked with the rules checker, and bad options refused.
 #include <gtest/gtest.h>

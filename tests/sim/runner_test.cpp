@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The closed loop: oracle driver on real layouts, determinism, bad input.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The simulator's scenario set-up on absurd geometry (issue 41 item 1): every
 // input that crashed or ran away (all cones of a side at one point, a ring and
 // a point, coordinates of 1.682e9 and 1e308, 100 000 cones) is refused with the

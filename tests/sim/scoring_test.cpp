@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Scoring on hand-built trajectories with known results.
 #include <gtest/gtest.h>
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Timing shared by all sensor simulators: exact sample times, rates, latencies,
 // outages, skipped samples, rejected input; and the deterministic RNG.
 #include "fsd/sim/sensor_schedule.hpp"

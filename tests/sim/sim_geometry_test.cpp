@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // ReferencePath, QSS speed profile and actuators against closed-form results.
 #include <gtest/gtest.h>
 

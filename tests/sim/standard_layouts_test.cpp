@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Acceleration and Skidpad layouts: the handbook numbers measured back from
 // the generated cones (circle fits, distances), colours and the driven sequence.
 #include "fsd/sim/standard_layouts.hpp"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The simulator's big orange cones at unmarked timekeeping lines (fsd/sim/timing_cones.hpp),
 // checked against positions computed by hand on a straight lane.
 #include <gtest/gtest.h>

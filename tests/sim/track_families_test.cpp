@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Track families: every suite layout generates, deterministically, and each family has
 // the feature it is for, measured on the layout (not on the drawer's parameters).
 #include "fsd/sim/track_families.hpp"

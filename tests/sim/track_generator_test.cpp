@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Track generator: 200 seeds all pass the rules checker and have the promised
 // structure (colours, start line, start pose, centerline); deterministic per seed.
 #include "fsd/sim/track_generator.hpp"

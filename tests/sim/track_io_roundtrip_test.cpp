@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Writers round-trip (issue 41 item 3): every track the project writes reads
 // back through the same reader to the same values, over generated tracks with
 // awkward values (colour beliefs, covariances, unknown widths, empty names,

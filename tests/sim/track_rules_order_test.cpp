@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The rules checker on lists out of driving order and on duplicates (issue 35
 // item 1, issue 41 item 2), and its O(n log n) kernels against the all-pairs
 // versions they replaced (lane width, crossings, curvature windows, turn chords).

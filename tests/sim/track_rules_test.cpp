@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Track rules checker: accepts the upstream competition layouts and exact
 // rule-abiding layouts, rejects one hand-made violation per rule with the
 // right rule id and the measured value.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The closed-loop suite simulates laps in fsd::sim with the vehicle EKF (glue in
 # fsd/closed_loop/slam_driver.hpp); it and the kidnap/prior suite are optimised even in
 # Debug builds to keep the suite fast.

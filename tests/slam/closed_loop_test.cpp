@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // FastSLAM in closed loop: the simulator's cone detector and the vehicle EKF
 // feed the filter (fsd/closed_loop/slam_driver.hpp) while the oracle drives; lap 1
 // maps, then the map is frozen and the filter localises. Figures are printed

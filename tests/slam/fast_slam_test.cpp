@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/slam/fast_slam.hpp"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The prior-map modes (acceleration lane with unknown width, skidpad circles)
 // and localisation mode with a kidnapped car.
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/slam/resampling.hpp"
 
 #include <gtest/gtest.h>

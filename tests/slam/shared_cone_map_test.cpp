@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/slam/shared_cone_map.hpp"
 
 #include <gtest/gtest.h>

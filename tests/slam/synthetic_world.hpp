@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A small synthetic world for the unit tests: a curvy closed lane with cones
 // on both sides, a car driving its centreline, and a cone sensor with known

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # The Slurm path of fsd-campaign on a real, single-node Slurm cluster started here:
 # munged, slurmctld and slurmd with a generated slurm.conf and munge key in a temporary
 # folder, on free local ports, stopped by their pids at the end. campaigns/smoke.yaml is

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Replaces global operator new/delete for test binaries to count allocations.
 #include "alloc_counter.hpp"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Counts heap allocations made by the current thread, to prove hot loops are
 // allocation-free:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A cone of class `c` at (x, y), the one-liner the geometry tests build layouts from.
 #include "fsd/core/cone.hpp"

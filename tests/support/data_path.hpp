@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Location of the repository's data/ folder for tests (FSD_DATA_DIR overrides).
 #include <cstdlib>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Running mean / standard deviation (Welford) and the noise check the sensor
 // tests share: mean within 5 standard errors, standard deviation within 5 %.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Whether this test binary is the AddressSanitizer build (CI's `asan` preset).
 // Long closed-loop tests drive a shorter scenario there: the sanitizer checks memory

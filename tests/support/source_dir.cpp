@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "source_dir.hpp"
 
 namespace fsd::testing {

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The repository's source folder for tests (data files, corpora, shipped configs).
 // Defined in source_dir.cpp, the one file compiled with the path, so the compiler cache

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The accuracy-vs-range figure (thousands of fits) and the end-to-end test on
 # full-resolution rendered frames are optimised even in Debug builds.
 fsd_add_test_suite(vision)

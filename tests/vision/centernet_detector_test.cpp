@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/vision/centernet_detector.hpp"
 
 #include <gtest/gtest.h>

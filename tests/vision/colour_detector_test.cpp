@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/vision/colour_detector.hpp"
 
 #include <gtest/gtest.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The shipped CenterNet cone model (data/models/cone_centernet.onnx, tools/train/) in
 // cv::dnn: same outputs as PyTorch, the expected cones in a rendered frame, none in a
 // blank one, and a clear error for a damaged file.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // End to end on rendered images: two near cameras (125 deg combined, slightly
 // overlapping) render a track section with stereo depth; the classical detector,
 // depth clustering and the ConeFitter recover the cones, dedup merges the cones in

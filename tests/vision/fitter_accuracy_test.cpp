@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // The accuracy-vs-range figure of issue 9: ConeFitter with stereo depth, mono
 // ConeFitter, depth-only ConeFitter and cv::solvePnP on the same noisy keypoints.
 //   stereo depth sigma = 0.4 m * (z / 20 m)^2, keypoint pixel noise sigma = 1.5 px,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // LiveFrameSource: a capture thread over another source, newest frame only.
 //
 // The capture thread runs on its own schedule, so every test asserts what holds under

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #include "fsd/vision/synthetic_camera.hpp"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """Loader for real annotated cone images in FSOCO's bounding-box format (Supervisely JSON),
 plus optional keypoints, for fine-tuning the CenterNet cone detector on a team's own data.
 

@@ -1,4 +1,5 @@
 #!/usr/bin/python3
+# SPDX-License-Identifier: MIT
 """Train the small CenterNet-style cone detector on fsd-dataset renders and export ONNX.
 
 One reproducible command (fixed seeds, one thread; see data/models/cone_centernet.md) renders

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Reading a campaign file (YAML). Every error names the file, the line and the key, and
 // comes before any case runs: unknown keys, missing or unreadable layouts and profiles,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A campaign as read from its YAML file (docs/campaigns.md): which layouts, missions,
 // sensor seeds, simulator profiles and option sweeps make its cases, and what a case must

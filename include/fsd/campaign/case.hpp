@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The cases of a campaign: the cross product layouts x missions x profiles x sweep values
 // x sensor seeds, in that order (seeds innermost), each one fsd-sim run.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The 64-bit FNV-1a hash that identifies a case's inputs. A stored result is reused only
 // when its hash equals the case's: the same simulator binary, track, profile and flags

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // What one case left in its folder: result.json (written by the runner: hash, exit code)
 // and fsd-sim's summary.json, read into the outcome the criteria judge and the flat list

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Pass criteria of a campaign and the verdict on one case. A case passes when its
 // fsd-sim run produced a summary and every set limit holds; an unset limit (nullopt) is

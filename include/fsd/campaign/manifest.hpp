@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // DIR/campaign.json: the campaign's cases (parameters and hashes) and criteria, written by
 // `run` and `slurm` before any case runs, so `report` knows every case, also those that

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A case ready to run: its fsd-sim arguments, the profile it runs with and its hash.
 #include <filesystem>

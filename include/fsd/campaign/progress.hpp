@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The campaign's progress line on stderr: a bar, counts and the ETA from the cases done so
 // far in this run (their elapsed time already reflects the parallel jobs).

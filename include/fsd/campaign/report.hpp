@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The campaign's results: the table of every case (results.csv), the wall-clock figures
 // (timings.csv), pass rates per layout / mission / profile / swept value, the failure

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Runs a campaign's cases, each as its own fsd-sim process, at most `jobs` at a time.
 // Resumable: a case whose folder holds a result with its hash is skipped. Atomic: fsd-sim

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A Slurm job array for a campaign: one array task per chunk of cases, each running
 // `fsd-campaign run --only I..J` into the shared output folder; `fsd-campaign report`

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // candump logs (linux-can/can-utils): reading with per-line errors, and writing.
 //

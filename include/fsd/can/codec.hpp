@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Frames <-> physical values for the signals of a DBC message.
 //

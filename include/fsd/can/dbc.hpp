@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The contents of a DBC file (Vector's CAN database format) and its parser.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // One CAN or CAN FD frame as it travels on the bus, independent of any transport.
 #include <array>

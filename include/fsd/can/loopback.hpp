@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // An in-process CAN bus for tests and simulations: every frame sent on one endpoint is
 // received by every other endpoint (and by the sender too with `echo`). Thread-safe.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Replaying a candump log: with the original timing (optionally sped up) or as fast as
 // possible. Record k is due at start + (t_k - t_0) / speed; records without a time stamp,

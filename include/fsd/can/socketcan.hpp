@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // SocketCAN (Linux raw CAN socket) transport, and the framing between fsd::can::Frame and
 // the kernel's struct can_frame (16 bytes) / struct canfd_frame (72 bytes). The framing is

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Where in a text file (DBC, candump log) a parser gave up, and why.
 #include <cstddef>

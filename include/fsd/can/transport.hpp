@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The one interface every CAN transport implements: SocketCAN, candump replay, loopback.
 #include <chrono>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The car's cameras in its loop: each camera's frame source, the cone detector (colour
 // segmentation or the CenterNet net), the ConeFitter and the deduplicator over the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The one place where the car's CAN bus (data/can/fsd.dbc) meets the stack: sensor
 // readings -> frames (what the sensors put on the bus: the simulator's recorder and the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The car's main loop without its I/O: received CAN frames and cone frames in,
 // AutonomousSystem stepped at the loop's ticks, command frames out. fsd-car (on the bus

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // fsd-car's configuration: everything the car needs besides the code — vehicle
 // parameters, where the sensors sit, the CAN bus, the cameras, the mission and the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // ConfigBuilder: builds a ConfigSchema (config_schema.hpp) — one add() per value type,
 // groups nest by a key-path prefix, every field bound to the C++ value it reads and writes.

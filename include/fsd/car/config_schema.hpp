@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The key tree of FsdCarConfig: every group (YAML mapping) and field (YAML value) with
 // its full key path, documentation and a reader/writer bound to one FsdCarConfig. The

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The car's camera perception on its own thread: PerceptionWorker owns a CarCameras and
 // runs its poll() (detect, fit, dedup: ~28 ms for two 960x600 frames) on a worker thread,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The AS start sequence a simulated run goes through before it starts at t = 0: ASMS on,
 // EBS armed and the mission selected (the AS enters Ready), Go once the rules' time in

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Camera perception in the simulator loop (`fsd-sim --perception camera`): instead of the
 // simulator's statistical cone detector, every detection frame is produced from rendered

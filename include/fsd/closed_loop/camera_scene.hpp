@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // What a simulated camera looks at: the true cones around the car's true pose at a
 // frame's capture time, in the vehicle frame, as vision::SyntheticCamera renders them.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Glue between the simulator and the vehicle EKF (fsd::sim and fsd::estimation never
 // include each other). Converts the

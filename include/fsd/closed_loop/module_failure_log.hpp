@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Module failures of fsd::mission::AutonomousSystem with the last reason, for run
 // summaries (fsd-sim's summary.json `modules`). The stack counts failures per module

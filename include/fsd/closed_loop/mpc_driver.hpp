@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Glue between the simulator and the MPC (fsd::control never includes fsd::sim). The MPC drives on the true state and the true centerline
 // (resampled every 2 m into the spline fsd::planning provides): the reference the full

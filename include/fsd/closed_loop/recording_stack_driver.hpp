@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // fsd-sim --record DIR: the full stack driven through the car's I/O. Each control step
 // the simulated sensor readings become CAN frames (fsd.dbc via CarCanIo: ground speed,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The car's cameras in the simulator (fsd-sim --driver stack --perception camera): the
 // recorded rig (car::recorded_camera_rig) renders the true cones where the car was when

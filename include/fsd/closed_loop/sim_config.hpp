@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The simulator's configuration file (fsd-sim --config FILE.yaml): the vehicle, the
 // simulated sensors, the cone detector and the stack's module options. Four sections:

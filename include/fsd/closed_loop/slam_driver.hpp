@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Glue between the simulator, the vehicle EKF and FastSLAM (fsd::slam never includes
 // fsd::sim). Wraps any driver

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Glue between the simulator and the full stack (fsd-sim --driver stack, closed-loop
 // tests): the simulated sensors become EKF samples and SLAM cone frames for

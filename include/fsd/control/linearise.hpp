@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Linearisation of the OCP around a trajectory for the SQP's QP: dynamics Jacobians with
 // ceres::Jet (8 derivatives: the 6 vehicle states and the 2 input states, the rest of the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The pure-pursuit target on a polyline: the point where the path leaves the circle of
 // radius `look` around the car, interpolated on that segment. The mapping lap's path is

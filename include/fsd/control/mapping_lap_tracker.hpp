@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // MappingLapTracker: the controller of the mapping lap, where the path ahead is only as
 // long as the mapped cones reach. Pure pursuit from the rear axle on control::swept_path

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Options of the MPC (paper, "Planning and Control"): horizon, weights of the
 // contouring cost, bounds and the solver settings shared by both backends.

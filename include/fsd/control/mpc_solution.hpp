@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // What both MPC backends take and return, so they can be swapped and compared.
 #include <limits>

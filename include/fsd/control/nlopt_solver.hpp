@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The reference backend: the same OCP solved by NLopt's SLSQP by single shooting over the
 // inputs, with exact gradients of the cost and of every constraint from ceres::Jet

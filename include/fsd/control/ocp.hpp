@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The MPC's optimal control problem (paper, "Planning and Control"), written once as
 // templates on the scalar so both backends use the same equations: the fast solver

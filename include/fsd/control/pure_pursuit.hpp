@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The pure-pursuit steering law of a kinematic bicycle: the front-wheel angle whose arc
 // from the rear axle passes through a target point.

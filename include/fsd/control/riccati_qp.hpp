@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Structure-exploiting QP solver for the MPC's linear-quadratic subproblem:
 //

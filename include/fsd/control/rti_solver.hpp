@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The fast backend: real-time-iteration SQP (Diehl et al.). Every control step the
 // previous solution is shifted by one stage, the OCP is linearised once around it (Jet

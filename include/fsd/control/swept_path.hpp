@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The path the rear axle must follow so that the car's swept band, not the rear axle,
 // is centred on a lane. In a corner of radius R (rear axle, kinematic steering) the car

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A state/input trajectory of the OCP, its cost and constraint violation, the initial
 // guess and the shift warm start; shared by both backends.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Angle helpers, generic over double, float and ceres::Jet.
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // FSD_ASSERT: for programmer errors (broken preconditions), never for bad input.
 // Bad input is reported through fsd::Status / fsd::Expected instead.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Boundary lists in driving order, whatever order a file lists them in.
 //

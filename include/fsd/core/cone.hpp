@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Cones: position, uncertainty, colour class and the accumulated colour belief.
 #include <Eigen/Core>

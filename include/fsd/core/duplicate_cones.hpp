@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Cones listed twice: two cones of one class closer than a distance (by default
 // GeometryLimits::duplicate_distance_m, 0.1 m: a small cone's base is 0.228 m,

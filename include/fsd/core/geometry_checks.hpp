@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Geometry plausibility: the limits every track must meet before anything is
 // computed from it, so that no file that parses can make a later step crash or

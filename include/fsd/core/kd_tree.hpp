@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A static 2-D k-d tree over a point set: nearest-neighbour and radius queries
 // in O(log n) per query on any distribution of points (a uniform grid degrades

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Curvature of the circle through three points (Menger curvature: 4 x the triangle's area
 // over the product of its sides). The stack's corner speed limits, the swept path and the

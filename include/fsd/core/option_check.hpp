@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // OptionCheck: the body of an Options::valid(why). Each check names its field, so an
 // invalid option is reported as "mapping.max_speed_mps must be finite and > 0"; the first

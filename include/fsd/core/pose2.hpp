@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Planar rigid transform (x, y, yaw). A Pose2 maps points from its local frame to
 // the parent frame: p_parent = R(yaw) p_local + t.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A start pose for a track file that gives none (EUFS without `car_start`, an
 // EPFL cones file without its centerline, fssim without a starting pose).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Runtime error reporting: a Status (code + message) and Expected<T>, a value or a Status.
 #include <string>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A track layout: cones per class, start pose, closed/open, timekeeping lines and
 // an optional ground-truth centerline. Plain data plus geometric summaries.

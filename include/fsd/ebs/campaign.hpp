@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Exhaustive fault-injection campaign: every set of 1..max_faults failure modes on
 // distinct components, each run as a manual and an autonomous start, in parallel.

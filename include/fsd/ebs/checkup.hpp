@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The EBS check-up sequence, run before every start:
 //  * manual mode: the EBS tanks must be pressure-free (valves unpowered, as when

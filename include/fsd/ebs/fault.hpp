@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The EBS components and their failure modes (paper, table "EBS failures for unit
 // testing"), fault names such as "rear.regulator:too_high", and fault sets of up to

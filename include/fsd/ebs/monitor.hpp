@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Continuous EBS supervision while driving autonomously. Any violated condition that
 // persists for debounce_s, an invalid signal, or a late sample triggers the safe

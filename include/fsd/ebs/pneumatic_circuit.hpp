@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Simulation of the EBS pneumatics and hydraulics as an equivalent electric circuit
 // (paper, section "Emergency Brake System"): pressure [bar] is the voltage, flow

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // One simulated start: the plant with a fault set, the check-up sequence, then (for
 // autonomous starts) the driving monitor, and the ground truth: can the car brake

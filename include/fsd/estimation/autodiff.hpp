@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Jacobians by forward-mode automatic differentiation with ceres::Jet.
 //

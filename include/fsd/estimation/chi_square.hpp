@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Chi-square distribution helpers for innovation gating and consistency bounds.
 // Computed once at set-up (never in the filter's hot path), so plain iterative

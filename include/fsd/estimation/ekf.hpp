@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A generic extended Kalman filter over a fixed-size state.
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The rigid-body process model discretised for the EKF predict, written out
 // for its structure. Mathematically it is Discretized<RigidBodyProcess>:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Per-sensor health as seen by the vehicle EKF, and the fallback modes it selects.
 #include <cstdint>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // What the vehicle EKF consumes: one plain struct per sensor, each with a
 // timestamp in seconds (any monotonic clock shared by all sensors) and its

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The paper's 8-state vehicle EKF with sensor health, fallback modes and an
 // out-of-sequence measurement buffer.

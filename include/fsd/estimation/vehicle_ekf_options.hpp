@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Options of the 8-state vehicle EKF. Every field has a documented default.
 #include <Eigen/Core>

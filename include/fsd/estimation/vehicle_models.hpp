@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Process and measurement models of the paper's 8-state vehicle EKF
 // (section "State Estimation"), state x = (X, Y, psi, vx, vy, r, ax, ay):

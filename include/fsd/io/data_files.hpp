@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Where the project's shipped data lives at run time: the car's DBC (can/fsd.dbc), the
 // cone detector's model (models/cone_centernet.onnx), the track files (tracks/...).

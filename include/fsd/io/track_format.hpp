@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The track file formats fsd reads, and content-based format detection.
 #include <optional>

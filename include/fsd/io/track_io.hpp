@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Reading and writing track files. Every error message starts with
 // "<file>:<line>: " (line omitted when the format has none) and says what was

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The Autonomous System (AS) state machine of the FS rules: Off, Ready, Driving,
 // Emergency, Finished, with the indicator (ASSI) each shows.

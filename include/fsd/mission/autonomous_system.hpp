@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // AutonomousSystem: the one class that wires the stack for a mission, under the AS state
 // machine. No I/O, deterministic; the caller hands in the sensor samples and cone frames

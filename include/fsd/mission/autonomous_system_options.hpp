@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // AutonomousSystemOptions: the full stack's configuration — the modules' options (their
 // stack tunings: stack_defaults.hpp) and one options struct per part of the stack.

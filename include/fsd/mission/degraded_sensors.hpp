@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // DegradedSensors: what the stack does when the GNSS pose or the ground-speed sensor stops
 // arriving. It slows down instead of stopping (a straight-line stop from racing speed

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Where the timekeeping line is. On a real track the car is staged at rest behind the
 // start/finish line, and the line is marked by big orange cones (two on each side, just

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A GNSS pose: the dual-antenna receiver reports its position and its heading as two
 // samples with the same time stamp. GnssPosePairer turns the sample stream into poses: a

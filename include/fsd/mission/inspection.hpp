@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Inspection: the car stands on jacks; the stack shows that it commands the actuators —
 // a sine sweep of the steering and a small constant drive force that spins the wheels —

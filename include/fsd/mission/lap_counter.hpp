@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // LapCounter: a lap is a crossing of the timekeeping line in the driving direction. The
 // line is given as a pose: it runs through the pose's point, perpendicular to its heading,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The missions (FS disciplines) and what each one means for the stack: where its path
 // comes from, how SLAM runs, when the run is over and how the car stops. MissionMonitor

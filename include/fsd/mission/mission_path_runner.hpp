@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // MissionPathRunner: the missions with a hard-coded path (acceleration, skidpad, EBS
 // test). At the start the path (planning::acceleration_path / skidpad_path) is placed in

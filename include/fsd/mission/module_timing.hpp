@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Per-module run-time figures of the stack (EKF, SLAM, planning, control): how long
 // each call took (median, p99, max) and how often the module failed. A fixed

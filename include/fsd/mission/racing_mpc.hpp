@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // RacingMpc: the MPC as the stack drives it — on the frozen map's centerline in the racing
 // laps, on the hard-coded path in the path missions. It solves at the MPC's own rate (the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // SlamTimeAligner: FastSLAM runs at the capture times of the cone frames, the controller
 // at its own rate. Perception is late (a frame arrives after it was captured), so the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The full stack's tunings of its modules, measured in closed loop (the evidence for each
 // is in docs/decisions/stack-defaults.md):

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // What goes into and comes out of the stack's step (fsd::mission::AutonomousSystem), and
 // the stack's phase and fault vocabulary shared by its parts.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // StartPoseAverage: the path missions (acceleration, skidpad, EBS test) place their
 // hard-coded path in the frame of the start pose, so one noisy heading sample would turn

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Supervisor: the stack's faults and its safe-stop rule. A fault (estimator invalid, SLAM
 // diverged, no path, map not closed, MPC failing, no progress) stops the car: steering

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Which mapped cones the planner plans with. Venues have cones lying around outside the
 // lane (layout files list them as class unknown); the stack maps them like any cone, but

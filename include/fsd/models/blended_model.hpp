@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Kinematic model at low speed, dynamic model at high speed, linear blend in
 // between (AMZ-style): the dynamic model is singular at standstill and the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Dynamic single-track model with Pacejka lateral tyre forces, aerodynamic
 // downforce on the normal loads, drag and rolling resistance. The longitudinal

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Fixed-step discretisation of continuous-time models xdot = f(x, u).
 // Works with any functor taking (state, input), or (state) for autonomous models.

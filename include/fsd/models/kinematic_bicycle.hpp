@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Kinematic bicycle in the shared 6-state layout. Valid at low speed where the
 // tyres do not slip: the rear axle moves along its own heading, so the lateral

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Quasi-steady-state (QSS) speed profile of a point-mass car along a sampled path: the
 // fastest speed at every sample such that the car can follow the path's curvature and

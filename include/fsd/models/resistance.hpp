@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Forces both bicycle models share: driving resistance and the earth-frame
 // kinematics of a planar rigid body.

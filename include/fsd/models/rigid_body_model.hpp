@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The estimator's process model (paper, "State estimation"): a planar rigid body
 // with constant acceleration and constant yaw rate,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Simplified Pacejka lateral tyre force.
 #include <cmath>

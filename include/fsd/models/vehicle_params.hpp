@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Physical parameters of the car. Defaults describe a typical electric Formula
 // Student car (around 230 kg with its autonomous kit, 1.53 m wheelbase); replace

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // State and input layout shared by the kinematic, dynamic and blended models.
 #include <Eigen/Core>

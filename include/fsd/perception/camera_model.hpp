@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Pinhole camera with OpenCV-compatible distortion (k1, k2, k3, p1, p2) and its
 // extrinsics in the vehicle frame (ISO 8855: x forward, y left, z up).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Decoding of CenterNet-style detector outputs (paper, "Perception": CenterNet gives
 // bounding boxes and keypoints of all cones in one shot) from plain float tensors, so

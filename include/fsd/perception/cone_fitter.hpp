@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // ConeFitter: the cone position (x, y, z) in the vehicle frame that minimises the
 // paper's three terms (paper, "Perception"):

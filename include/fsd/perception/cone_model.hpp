@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Cone keypoint model: where the easy-to-detect points of an FS cone (the tip, the
 // corners of the stripes, the base corners) are in a cone-local frame.

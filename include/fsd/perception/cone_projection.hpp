@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The ideal detection of a cone: its model keypoints and silhouette box projected into
 // a camera. Used as ground truth ("annotation") by tests, by the synthetic camera,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Multi-camera deduplication: the two near cameras overlap slightly (paper, "Camera and
 // LiDAR system"), so a cone in the overlap is fitted twice. Pairs from different

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Depth of a cone from the stereo depth image: the depths inside its bounding box are
 // clustered (1-D, split where sorted depths jump), and the estimate is the mean of the

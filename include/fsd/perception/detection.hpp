@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // What a cone detector reports per image: boxes, colour scores and keypoints, and
 // the detector interface the camera pipeline calls (implemented in fsd::vision by a

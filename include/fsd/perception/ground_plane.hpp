@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Ground plane from a (stereo) point cloud: RANSAC on 3-point hypotheses, scored on
 // a fixed random subset, then least-squares refinement on all inliers; and the

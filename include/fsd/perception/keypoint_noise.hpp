@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Per-keypoint pixel covariance of a keypoint detector, and its estimate from
 // annotated vs detected keypoints (paper: "the variance matrix is estimated from the

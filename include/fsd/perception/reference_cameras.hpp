@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The paper's near-camera set-up, shared by the tests, the simulator's camera perception
 // and the examples: a starting point for a team's own calibration file.

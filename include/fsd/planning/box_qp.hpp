@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Convex QP with box constraints and a sparse Hessian:
 //

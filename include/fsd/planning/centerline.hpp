@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Entry points for whole tracks and local views (what `fsd-track centerline` and
 // `fsd-track plan-local` call): start-pose inference, the full-map centerline, the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Arc-length parametrised cubic spline through centerline points (paper: "points that are
 // equally spaced 4 m apart which are interpolated using a cubic spline with spline

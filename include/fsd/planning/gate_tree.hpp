@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Gate-tree centerline search (paper, "Detection of Track Centerline").
 //

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Track gates (paper, "Detection of Track Centerline"): every pair of cones at a plausible
 // lane width is a gate; a cone may take part in several gates; the gate's position is the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The QSS lap time of a line given as points, evaluated on a dense cubic spline through
 // them: the spline's analytic curvature at samples `sample_spacing_m` apart, then the QSS

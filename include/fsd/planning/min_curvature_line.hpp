@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Minimum-curvature racing line (TUM's global race-trajectory optimisation, "mincurv"
 // with iterative re-linearisation): the offsets n inside the lane that minimise the sum of

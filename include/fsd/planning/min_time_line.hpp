@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Minimum-time racing line: the offsets inside the lane that minimise the QSS lap time
 // itself, not a proxy of it. The lap time T(n) of a line is the QSS profile of

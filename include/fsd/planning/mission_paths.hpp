@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Hard-coded centerlines for Acceleration and Skidpad (paper: "As the track layout for
 // Acceleration and Skidpad is well known ... the track centerline is hardcoded and is

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The fallback of the gate-tree search when the view holds one boundary only (beyond the
 // paper; FaSTTUBe's planner does the same with "virtual cones"). Gates need a cone on

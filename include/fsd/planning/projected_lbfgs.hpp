@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Minimises a smooth (or piecewise smooth) function over a box, lo <= x <= hi: projected
 // L-BFGS. Each iteration fixes the variables at a bound whose gradient points outwards,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The lane a racing line may use: a smooth reference line sampled at nearly equal
 // spacing, its unit left normals, and for every sample the range of lateral offsets

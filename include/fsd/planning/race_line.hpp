@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A racing line inside a RaceLane: one lateral offset per lane sample, the points it
 // makes, and the discrete geometry both optimisers work on — Menger curvature of every

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The reference lines of a closed track: the lane from its cones (race_lane.hpp), the
 // minimum-curvature line and the minimum-time line in it, with their QSS lap times for one

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A PNG canvas in world metres (x right, y up): the track and run figures of the apps
 // (fsd-sim's report, fsd-track plot) and the tests' failure figures.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Actuator dynamics between the driver's command and the tyres: a steering
 // column with rate limit, first-order lag and end stops, and a drivetrain with

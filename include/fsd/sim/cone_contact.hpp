@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Cone hits: the car's footprint (a rectangle from rear to front overhang and
 // the overall width) against each cone's base (a disc of the base half-width:

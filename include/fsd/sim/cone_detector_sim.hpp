@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // What the perception pipeline would report: cones seen by the near cameras
 // (125 deg combined FOV, shorter range) and the stereo camera (45 deg FOV, far

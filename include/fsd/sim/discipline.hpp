@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The dynamic disciplines the simulator scores.
 #include <optional>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // What the closed-loop runner hands a driver every control period, and the
 // Driver concept (oracle, MPC on truth, or the full autonomous system).

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Dual-antenna RTK GNSS receiver (paper eqs. GNSS_pos, GNSS_heading, GNSS_vel):
 // CG position in ENU, heading from the antenna baseline and earth-frame

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Optical ground-speed sensor (Kistler Correvit class, paper eq. GSS): the
 // velocity of its mounting point p_gss in the vehicle frame,

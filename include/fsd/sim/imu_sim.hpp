@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // IMU at the CG (paper eqs. IMU_a, IMU_r): planar acceleration in the vehicle
 // frame (gravity removed) and yaw rate, each = truth + constant bias + white

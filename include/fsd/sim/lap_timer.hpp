@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Timekeeping: crossings of a timekeeping line (a segment between two
 // photocells), in the driving direction, interpolated to the crossing instant.

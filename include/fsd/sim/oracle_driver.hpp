@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The oracle: pure pursuit on the true centerline, at the QSS speed profile
 // scaled down. It sees the truth, so it is the reference the real stack is

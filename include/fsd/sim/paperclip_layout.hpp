@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The "paperclip": two parallel straights joined by two hairpins of the same radius — the
 // layout where the racing MPC must brake from its top speed on a long straight into the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Quasi-steady-state speed profile along the simulator's reference path (the
 // computation is fsd/models/qss_speed.hpp, shared with the planner's racing lines).

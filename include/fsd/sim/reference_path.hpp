@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A centerline as an arc-length parameterised polyline, resampled uniformly,
 // with lane widths and curvature: the geometry the oracle driver, the QSS speed

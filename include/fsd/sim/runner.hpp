@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The closed-loop runner: the truth vehicle driven by any Driver through a
 // scenario, scored by the FS rules. Deterministic: same scenario, options and

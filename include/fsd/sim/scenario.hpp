@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A discipline on a track, prepared for the runner: the true centerline as a
 // ReferencePath, its QSS speed profile, and the timekeeping lines oriented in

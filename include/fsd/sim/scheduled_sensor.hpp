@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // What the GNSS, IMU and GSS simulators share: construction by create(), which
 // refuses invalid options naming the field, a sample schedule and a seeded random

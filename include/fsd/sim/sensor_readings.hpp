@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Outputs of the sensor simulators: what the car's drivers would deliver, with
 // the time the measurement refers to (t_s) and the time it becomes available to

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // When a simulated sensor fires: fixed rate with exact sample times
 // t_k = first_sample_s + k / rate_hz (computed from k, so there is no drift),

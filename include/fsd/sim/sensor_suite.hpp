@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // All sensor simulators of the car together: polled every physics step, their
 // readings queued until their arrival time and then handed to the driver.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Skidpad sequence: enter, two laps of the right circle (clockwise), two laps of
 // the left circle (counter-clockwise), exit. Each pass over the timekeeping line

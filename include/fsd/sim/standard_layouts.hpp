@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Acceleration and Skidpad layouts from the FS handbook geometry
 // (../shared/reference/fs-rules-facts.md), with their true driven centerline.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Big orange cones at the timekeeping lines. On a real track the start/finish line is
 // marked by big orange cones, two on each side of the lane just before and after it (the

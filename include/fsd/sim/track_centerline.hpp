@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // True centerline of a layout that ships without one (PacSim, EUFS): merge
 // cones listed twice and put both boundaries in driving order (whatever order

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Track families: layouts that each stress one class of what real competition tracks
 // have, from the same seeded generator (track_generator.hpp) plus a family's own

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Features real track files have that a generated layout does not, added to a layout
 // afterwards (track_families.hpp uses them):

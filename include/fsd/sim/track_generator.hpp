@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Random closed autocross/trackdrive layouts from a seed, obeying the FS track
 // rules (checked with check_track_rules before they are returned).

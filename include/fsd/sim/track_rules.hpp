@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Rules checker for autocross/trackdrive layouts (FS track rules, see
 // docs/sim-tracks.md): lane width, cone spacing, straights, constant turns,

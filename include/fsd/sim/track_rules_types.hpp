@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The track rules checker's vocabulary: the rules, a violation, the options
 // (limits and measurement parameters; defaults = FS rules) and the report.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // What the world knows about the car at one instant: the input to every sensor
 // simulator. Earth frame ENU (x east, y north), vehicle frame x forward, y left.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The simulated car: blended kinematic/dynamic bicycle (the dynamic model with
 // Pacejka tyres above 6 m/s; the kinematic one near standstill, where slip angles

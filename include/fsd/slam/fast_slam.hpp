@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // FastSLAM 1.0 on cones (paper, "Localization and Mapping"; Montemerlo et al.,
 // "FastSLAM", 2002). Every particle holds a 2D pose and a map of cones, each

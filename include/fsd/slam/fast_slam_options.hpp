@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Options of the FastSLAM filter (paper, "Localization and Mapping"), with the
 // weights w_no, w_or, w_nc, w_m, w_p of its total-weight equation.

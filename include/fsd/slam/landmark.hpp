@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The map element of FastSLAM (paper, "Localization and Mapping"): a cone as a
 // 2D EKF (mean, covariance) in the world frame, with the counts n_s (seen) and

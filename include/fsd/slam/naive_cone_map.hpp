@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The textbook baseline for the benchmark: every particle owns a std::vector
 // of its cones, copied whole when a particle is duplicated by resampling

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Prior track shapes for the disciplines the handbook defines (paper: "hard-
 // coded in FastSLAM with a particular cone variance"). Instead of a list of

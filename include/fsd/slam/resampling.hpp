@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Particle weights in log space: normalisation (with the degenerate-set reset),
 // the effective sample size n_eff = 1 / sum(w_i^2), and low-variance

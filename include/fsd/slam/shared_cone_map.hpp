@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A copy-on-write cone map shared between particles (after Montemerlo's
 // FastSLAM landmark tree, keyed spatially).

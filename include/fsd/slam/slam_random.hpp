@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Small deterministic random source for the particle filter: xoshiro256**
 // seeded by splitmix64, uniform doubles and Box-Muller normals. Inline state,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // CenterNet cone detector on cv::dnn: loads an ONNX model and decodes its heads with
 // perception::CenterNetDecoder. The model must have four outputs (heatmap, size,

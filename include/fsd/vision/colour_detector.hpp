@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Classical cone detector: HSV colour segmentation, connected components, and the
 // grouping of the body parts a stripe splits a cone into (one stripe: two parts, big

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Camera frames for the perception pipeline: one interface, FrameSource, with OpenCV
 // implementations for a live camera (V4L2 device or GStreamer pipeline), a video file

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A live camera for a loop that must not block: LiveFrameSource runs another source (a
 // DeviceFrameSource, whose next() blocks in cv::VideoCapture::grab() until the camera's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Non-owning fsd::perception views of OpenCV matrices (no copies).
 #include <opencv2/core.hpp>

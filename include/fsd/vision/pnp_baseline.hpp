@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The usual mono baseline: cv::solvePnP on the cone keypoints (the published keypoint
 // + PnP pipelines), for comparison with the ConeFitter in tests and benchmarks. The

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Synthetic camera for tests and the simulator: renders FS cones (body, stripes, base
 // plate) seen by a calibrated camera over a flat grey ground and a sky, plus the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # A team's package beside fsd in a colcon workspace: colcon builds fsd first (this
 # package's package.xml depends on it) and puts its install space on CMAKE_PREFIX_PATH.
 cmake_minimum_required(VERSION 3.22)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // Plans the centerline of the built-in FSG19 layout with the workspace's fsd and checks
 // it: a closed centerline lies between the boundaries, so its length lies between the
 // two boundary lengths. Exit 0 when it does.

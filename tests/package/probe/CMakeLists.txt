@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Configure-only probe: find_package(fsd COMPONENTS ${FSD_PROBE_COMPONENTS}). run.sh uses
 # it to check that asking for perception, vision or control does search for Ceres,
 # OpenCV or NLopt (so the trap prefix of the main package test would catch a search).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # find_package(fsd) without components loads every installed module and fsd::fsd.
 cmake_minimum_required(VERSION 3.22)
 project(fsd_umbrella_test LANGUAGES CXX)

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 // fsd::fsd links every installed module.
 #include "fsd/core.hpp"
 #include "fsd/io.hpp"

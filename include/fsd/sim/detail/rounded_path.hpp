@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // A closed path made of straights and circular arcs (a polygon with rounded
 // corners), its offset curves and cone placement along them. Used by the track

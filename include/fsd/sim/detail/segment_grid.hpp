@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Boundary segments bucketed in a uniform grid, so the rules checker finds the
 // segments near a point and the pairs of segments that may cross without

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // Small planar geometry kernels shared by the track rules checker, the track
 // generator and the standard layouts. Plain doubles (fast in Debug builds too).

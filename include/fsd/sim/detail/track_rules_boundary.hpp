@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // One boundary of a layout as the rules checker measures it (see
 // fsd/sim/track_rules.hpp): cumulative arc length, curvature at each cone over

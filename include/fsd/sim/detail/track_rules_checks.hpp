@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // One function per rule of the track rules checker (fsd/sim/track_rules.hpp,
 // which documents how each rule is formalised). Each reads the two prepared

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: MIT
 #pragma once
 // The curvature-based rules of the track rules checker (straights, hairpins,
 // constant turns) and the lap length; formalised in fsd/sim/track_rules.hpp.
