@@ -131,13 +131,20 @@ cv::Mat lap_plots(const sim::Scenario& sc, const sim::RunResult& r, const RaceRe
       "lateral acceleration [m/s^2]", [](const sim::LogRow& l) { return l.ay_mps2; },
       [](const planning::LineProfile& p, std::size_t i) { return p.lateral_mps2[i]; }, true);
   std::vector<cv::Mat> plots{speed, steer, lateral};
-  // With simulated sensors: the cones in the detector's latest frame (where perception sees few).
-  const bool detections = std::any_of(r.log.begin(), r.log.end(), [](const sim::LogRow& l) { return l.cones_seen > 0; });
-  if (detections)
+  // With simulated sensors: the detector's latest frame at each log row — how many cones
+  // it holds (where perception sees few), and of them the false and the wrong-colour ones
+  // (drawn when there are any).
+  const auto count_plot = [&](const char* title, int sim::LogRow::*count) {
+    const bool any = std::any_of(r.log.begin(), r.log.end(), [&](const sim::LogRow& l) { return l.*count > 0; });
+    if (!any) return;
     plots.push_back(distance_plot(
-        sc, r, nullptr, width, "cones per detector frame (the latest frame at each log row)", "cones [count]",
-        [](const sim::LogRow& l) { return static_cast<double>(l.cones_seen); },
+        sc, r, nullptr, width, title, "cones [count]", [&](const sim::LogRow& l) { return static_cast<double>(l.*count); },
         [](const planning::LineProfile&, std::size_t) { return 0.0; }, false));
+  };
+  count_plot("cones per detector frame (the latest frame at each log row)", &sim::LogRow::cones_seen);
+  count_plot("false cones per detector frame (not a real cone)", &sim::LogRow::false_cones_seen);
+  count_plot("wrong-colour cones per detector frame (a real cone reported as another colour)",
+             &sim::LogRow::wrong_colour_seen);
   cv::Mat out;
   cv::vconcat(plots, out);
   return out;

@@ -356,16 +356,16 @@ std::string timeseries_csv(const sim::RunResult& r) {
   std::string out =
       "t_s,x_m,y_m,yaw_rad,vx_mps,vy_mps,yaw_rate_radps,ax_mps2,ay_mps2,steer_cmd_rad,force_cmd_N,"
       "steer_rad,force_N,s_m,lateral_error_m,lap,gnss_fix,gnss_x_m,gnss_y_m,gss_vx_mps,"
-      "imu_yaw_rate_radps,gss_ok,cones_seen\n";
+      "imu_yaw_rate_radps,gss_ok,cones_seen,false_cones_seen,wrong_colour_seen\n";
   char buf[768];
   for (const auto& l : r.log) {
     std::snprintf(buf, sizeof buf,
                   "%.4f,%.4f,%.4f,%.5f,%.4f,%.4f,%.5f,%.4f,%.4f,%.5f,%.2f,%.5f,%.2f,%.3f,%.4f,%d,"
-                  "%d,%.4f,%.4f,%.4f,%.5f,%d,%d\n",
+                  "%d,%.4f,%.4f,%.4f,%.5f,%d,%d,%d,%d\n",
                   l.t_s, l.x_m, l.y_m, l.yaw_rad, l.vx_mps, l.vy_mps, l.yaw_rate_radps, l.ax_mps2,
                   l.ay_mps2, l.steer_cmd_rad, l.force_cmd_N, l.steer_rad, l.force_N, l.s_m,
                   l.lateral_error_m, l.lap, l.gnss_fix, l.gnss_x_m, l.gnss_y_m, l.gss_vx_mps,
-                  l.imu_yaw_rate_radps, l.gss_ok, l.cones_seen);
+                  l.imu_yaw_rate_radps, l.gss_ok, l.cones_seen, l.false_cones_seen, l.wrong_colour_seen);
     out += buf;
   }
   return out;

@@ -212,4 +212,43 @@ TEST(Runner, ImpossibleOptionsAreRefusedNamingTheField) {
   EXPECT_NE(fsd::sim::run(*sc, driver, opt).dnf_reason.find("mass_kg"), std::string::npos);
 }
 
+// The log's perception figures count the latest frame by the rule "false: not a real cone;
+// wrong colour: a real cone reported with another known colour". With every known colour
+// confused and none unknown, every real cone seen is a wrong colour; with no confusion none
+// is, and the false ones are exactly the frame's false positives.
+TEST(SensorHealth, CountsFalseAndWrongColourConesOfTheLatestFrame) {
+  auto sc = fsd::sim::make_scenario(fsd::io::builtin_track("FSG19").value(), Discipline::trackdrive, {});
+  ASSERT_TRUE(sc) << sc.error().message();
+  for (const bool confused : {true, false}) {
+    fsd::sim::SensorSuiteOptions o;
+    o.cones.color_unknown_probability = 0.0;
+    o.cones.color_confusion_probability = confused ? 1.0 : 0.0;
+    o.cones.false_positive_mean_per_frame = confused ? 0.0 : 3.0;
+    auto suite = fsd::sim::SensorSuite::create(o, fsd::sim::world_cones(sc->track), 7);
+    ASSERT_TRUE(suite) << suite.error().message();
+    fsd::sim::TruthSample truth;
+    truth.pose = sc->track.start;
+    fsd::sim::SensorFrame frame;
+    int frames = 0, false_seen = 0, wrong_seen = 0;
+    for (int k = 0; k <= 200; ++k) {
+      truth.t_s = 0.01 * k;
+      suite->poll(truth);
+      suite->deliver(truth.t_s, frame);
+      if (frame.cones.empty()) continue;
+      const auto& cones = frame.cones.back().cones;
+      int fp = 0;
+      for (const auto& c : cones) fp += c.false_positive ? 1 : 0;
+      const auto& h = suite->health();
+      ASSERT_EQ(h.cones_seen, static_cast<int>(cones.size()));
+      ASSERT_EQ(h.false_cones_seen, fp);
+      ASSERT_EQ(h.wrong_colour_seen, confused ? h.cones_seen - fp : 0);
+      ++frames;
+      false_seen += h.false_cones_seen;
+      wrong_seen += h.wrong_colour_seen;
+    }
+    EXPECT_GT(frames, 30);  // 20 Hz for 2 s
+    EXPECT_GT(confused ? wrong_seen : false_seen, 0);
+  }
+}
+
 }  // namespace

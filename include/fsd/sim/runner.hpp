@@ -78,7 +78,9 @@ struct LogRow {
   int gnss_fix;  ///< 0 RTK, 1 degraded, -1 no reading in the last 0.5 s
   double gnss_x_m, gnss_y_m, gss_vx_mps, imu_yaw_rate_radps;
   int gss_ok;    ///< a GSS reading in the last 0.1 s
-  int cones_seen;
+  int cones_seen;         ///< cones in the latest detector frame
+  int false_cones_seen;   ///< of them: not a real cone
+  int wrong_colour_seen;  ///< of them: a real cone reported with another known colour
 };
 
 struct RunResult {
@@ -258,7 +260,7 @@ RunResult run(const Scenario& sc, D& driver, const RunOptions& opt,
       LogRow row{now.t_s, now.pose.x, now.pose.y, now.pose.yaw, now.velocity_mps.x(),
                  now.velocity_mps.y(), now.yaw_rate_radps, now.accel_mps2.x(), now.accel_mps2.y(),
                  cmd.steer_rad, cmd.force_N, now.steer_rad, car.applied_force_N(), proj.s_m,
-                 proj.lateral_m, laps_done + 1, -1, nan, nan, nan, nan, 0, 0};
+                 proj.lateral_m, laps_done + 1, -1, nan, nan, nan, nan, 0, 0, 0, 0};
       if (sensors) {
         const SensorHealth& h = sensors->health();
         if (h.gnss_t_s >= 0.0 && now.t_s - h.gnss_t_s < 0.5) row.gnss_fix = h.gnss_fix == GnssFix::rtk ? 0 : 1;
@@ -270,6 +272,8 @@ RunResult run(const Scenario& sc, D& driver, const RunOptions& opt,
         if (h.imu_t_s >= 0.0) row.imu_yaw_rate_radps = h.imu_yaw_rate_radps;
         row.gss_ok = h.gss_t_s >= 0.0 && now.t_s - h.gss_t_s < 0.1;
         row.cones_seen = h.cones_seen;
+        row.false_cones_seen = h.false_cones_seen;
+        row.wrong_colour_seen = h.wrong_colour_seen;
       }
       res.log.push_back(row);
     }

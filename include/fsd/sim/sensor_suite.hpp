@@ -54,7 +54,9 @@ struct SensorHealth {
   Eigen::Vector2d gnss_position_m = Eigen::Vector2d::Zero();
   double gss_vx_mps = 0.0;
   double imu_yaw_rate_radps = 0.0;
-  int cones_seen = 0;
+  int cones_seen = 0;         ///< cones in the latest detector frame
+  int false_cones_seen = 0;   ///< of them: not a real cone
+  int wrong_colour_seen = 0;  ///< of them: a real cone reported with another known colour
 };
 
 class SensorSuite {
@@ -106,13 +108,31 @@ class SensorSuite {
     }
     if (!out.cones.empty()) {
       health_.cones_t_s = out.cones.back().t_s;
-      health_.cones_seen = static_cast<int>(out.cones.back().cones.size());
+      count_frame(out.cones.back());
     }
   }
 
   const SensorHealth& health() const noexcept { return health_; }
+  /// The cones the detector sees (DetectedCone::true_index points into it).
+  const std::vector<WorldCone>& world() const noexcept { return cones_.world(); }
 
  private:
+  /// The latest frame's figures for the log; "unknown" is no colour, not a wrong one.
+  void count_frame(const ConeDetection& frame) noexcept {
+    const std::vector<WorldCone>& world = cones_.world();
+    health_.cones_seen = static_cast<int>(frame.cones.size());
+    health_.false_cones_seen = 0;
+    health_.wrong_colour_seen = 0;
+    for (const DetectedCone& c : frame.cones) {
+      const bool real = !c.false_positive && c.true_index >= 0 && static_cast<std::size_t>(c.true_index) < world.size();
+      if (!real) {
+        ++health_.false_cones_seen;
+      } else if (c.color != ConeColor::unknown && c.color != world[static_cast<std::size_t>(c.true_index)].color) {
+        ++health_.wrong_colour_seen;
+      }
+    }
+  }
+
   SensorSuite(GnssSim gnss, ImuSim imu, GssSim gss, ConeDetectorSim cones)
       : gnss_(std::move(gnss)), imu_(std::move(imu)), gss_(std::move(gss)), cones_(std::move(cones)) {
     cones_.reserve(cone_scratch_);
