@@ -725,7 +725,9 @@ class Loader {
         return (p.starts_with(g.path + ".") || p.starts_with(g.path + "[")) &&
                find_word(why, last_component(p)) != std::string::npos;
       };
-      for (const auto& [p, m] : marks_) {
+      for (const auto& entry : marks_) {
+        const std::string& p = entry.first;  // a plain reference: lambdas below capture it
+        const YAML::Mark& m = entry.second;
         if (!named(p)) continue;
         const bool inner_named = std::any_of(marks_.begin(), marks_.end(), [&](const auto& q) {
           return (q.first.starts_with(p + ".") || q.first.starts_with(p + "[")) && named(q.first);
