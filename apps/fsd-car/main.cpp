@@ -146,7 +146,7 @@ int replay(const std::filesystem::path& dir, const std::filesystem::path& out) {
   if (!io) return fail(io.error().message());
   auto loop = fsd::car::CarLoop::create(*options, std::move(*io));
   if (!loop) return fail(loop.error().message());
-  // The output folder: created and checked after the inputs, before the drive.
+  // Bad input writes nothing: the output folder is made only once every input is good.
   if (const std::string why = fsd::app::prepare_output_dir(out); !why.empty()) return fail(why);
 
   std::string out_log, states(fsd::car::CarLoop::state_csv_header()), camera_cones(fsd::car::cone_csv_header());
@@ -361,10 +361,10 @@ int run(const std::string& config_file, const std::filesystem::path& out, double
     if (!s) return fail("can.interface: " + s.error().message());
     bus = std::move(*s);
   }
-  // The output folder: created and checked after the inputs, before the drive.
+  // Bad input writes nothing: the output folder is made only once every input is good.
   if (const std::string why = fsd::app::prepare_output_dir(out); !why.empty()) return fail(why);
-  // Live cameras: detect/fit/dedup (~28 ms for two 960x600 frames) on a worker's thread,
-  // not on the loop's (started at the bus's first frame, below); recorded cameras keep the
+  // Live cameras: detect/fit/dedup takes longer than a control period, so it runs on a
+  // worker's thread, not on the loop's (started at the bus's first frame, below); recorded cameras keep the
   // deterministic poll on the loop's clock.
   std::unique_ptr<fsd::car::PerceptionWorker> perception;
   const std::size_t camera_count = cameras ? cameras->size() : 0;

@@ -12,8 +12,8 @@
 
 namespace fsd::app {
 
-/// The plots stacked, `width` pixels wide; an empty image when the run timed no lap
-/// of a closed path (acceleration, skidpad, a DNF before the first lap).
+/// The plots stacked, `width` pixels wide. They run along the distance of a timed lap of
+/// a closed path, so a run without one gives an empty image.
 cv::Mat lap_plots(const sim::Scenario& sc, const sim::RunResult& r, const RaceReference& ref, int width);
 
 }  // namespace fsd::app

@@ -297,7 +297,7 @@ int main(int argc, char** argv) {
   const bool record = !record_dir.empty();
   if (record && !stack) return bad_input("--record DIR records the stack's inputs and commands: it needs --driver stack");
   const bool car_loop = record || (stack && camera);
-  // The output folders are created here, after the input checks, before the run.
+  // Bad input writes nothing: the output folders are made only once every input is good.
   for (const std::string* dir : {&out_dir, &record_dir})
     if (!dir->empty())
       if (const std::string why = fsd::app::prepare_output_dir(*dir); !why.empty()) return bad_input(why);

@@ -17,7 +17,7 @@ namespace fsd::campaign {
 enum class LayoutKind {
   file,       ///< a track file (--track FILE)
   builtin,    ///< a track compiled into fsd (--track builtin:NAME)
-  generator,  ///< a track the generator draws from a family and a track seed (--track generated:FAMILY:SEED)
+  generator,  ///< a generated track: a family and a layout seed
   handbook,   ///< the rules' acceleration/skidpad layout (--track handbook)
 };
 
