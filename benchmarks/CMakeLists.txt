@@ -7,6 +7,8 @@
 find_package(Ceres REQUIRED)
 set(FSD_BENCH_LIBS_models Ceres::ceres)
 set(FSD_BENCH_LIBS_sim fsd::io)
+# The planning benchmark reads FSG19 (built into fsd::io) and EUFS comp_2021 from data/.
+set(FSD_BENCH_LIBS_planning fsd::io)
 set(FSD_BENCH_LIBS_control Ceres::ceres)
 # The perception benchmark runs cv::solvePnP, the colour detector and the renderer of fsd::vision.
 set(FSD_BENCH_LIBS_perception fsd::vision)
@@ -22,10 +24,13 @@ foreach(m IN LISTS FSD_BUILT_MODULES)
     set_property(GLOBAL APPEND PROPERTY FSD_BENCHMARKS fsd_${m}_bench)
   endif()
 endforeach()
-if(TARGET fsd_perception_bench)
-  # The CenterNet benchmark loads the committed model from the source tree.
-  target_compile_definitions(fsd_perception_bench PRIVATE FSD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endif()
+# Benchmarks that read committed files (the CenterNet model, track files) find them from
+# the source tree's absolute path; __FILE__ is no help, ccache may make it relative.
+foreach(b IN ITEMS fsd_perception_bench fsd_planning_bench)
+  if(TARGET ${b})
+    target_compile_definitions(${b} PRIVATE FSD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
+endforeach()
 # Racing lines: the layouts come from the simulator (FSG19, a generated track) and the
 # minimum-curvature baseline is NLopt's L-BFGS with bounds.
 if(TARGET fsd_planning_bench AND TARGET fsd_sim AND TARGET fsd_io)

@@ -156,6 +156,9 @@ void paired(benchmark::State& state, FixedOp fixed, DynOp dynamic) {
   state.counters["dynamic_same_alg_ns"] = dyn_same_ns;
   state.counters["speedup"] = dyn_ns / fixed_ns;
   state.counters["speedup_same_alg"] = dyn_same_ns / fixed_ns;
+  // scripts/performance-table.py puts an in-benchmark baseline beside the benchmark.
+  state.counters["baseline_ns"] = dyn_ns;
+  state.SetLabel("baseline: the textbook MatrixXd EKF");
 }
 
 // ------------------------------------------------------------------ predict --

@@ -4,20 +4,21 @@
 // Each tree benchmark also times the exhaustive search on the same input and reports
 // `speedup` = exhaustive CPU time / tree CPU time (both measured on the same input).
 //
-// Inputs come from PacSim's FSG19 layout (data/tracks/pacsim/FSG19.yaml, read here with a
-// tiny parser: the library does no I/O): local views = the N cones nearest to the start
-// pose (vehicle frame); full map = every cone from the start pose.
-#include <benchmark/benchmark.h>
-
+// FSD_COMPARE pairs each tree benchmark with its exhaustive twin, so the speed-up is also
+// printed at the end of the run.
+//
+// Inputs come from FSG19 (the track compiled into fsd::io): local views = the N cones
+// nearest to the start pose (vehicle frame); full map = every cone from the start pose.
 #include <algorithm>
+#include <cstdio>
 #include <ctime>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
+#include "bench_ratio.hpp"
+#include "fsd/io/track_io.hpp"
 #include "fsd/planning.hpp"
 
 namespace {
@@ -27,38 +28,20 @@ using fsd::Pose2d;
 using fsd::planning::GateTreeCapacity;
 using fsd::planning::GateTreePlanner;
 
-std::filesystem::path data_dir() {
-  if (const char* d = std::getenv("FSD_DATA_DIR")) return d;
-  return std::filesystem::path(__FILE__).parent_path().parent_path() / "data";
+// A benchmark input that failed to load would time an empty search: stop instead.
+[[noreturn]] void no_input(const std::string& why) {
+  std::fprintf(stderr, "fsd_planning_bench: %s\n", why.c_str());
+  std::exit(1);
 }
 
-// PacSim YAML: "- position: [x, y, z]" followed by "class: blue|yellow|...".
+// FSG19's blue and yellow cones, from the track compiled into fsd::io.
 std::vector<Coned> read_fsg19() {
-  std::ifstream in(data_dir() / "tracks/pacsim/FSG19.yaml");
-  std::vector<Coned> cones;
-  std::string line;
-  Eigen::Vector2d pos = Eigen::Vector2d::Zero();
-  bool have = false, lists = false;
-  while (std::getline(in, line)) {
-    const auto f = line.find_first_not_of(' ');
-    if (f == std::string::npos) continue;
-    const std::string l = line.substr(f);
-    if (l == "left:" || l == "right:") lists = true;
-    if (l.rfind("- position: [", 0) == 0 && lists) {
-      std::stringstream ss(l.substr(13));
-      char c;
-      ss >> pos.x() >> c >> pos.y();
-      have = true;
-    } else if (l.rfind("class: ", 0) == 0 && have) {
-      Coned k;
-      k.position = pos;
-      const std::string cls = l.substr(7);
-      k.color = cls == "blue" ? fsd::ConeColor::blue : cls == "yellow" ? fsd::ConeColor::yellow
-                                                                       : fsd::ConeColor::unknown;
-      if (cls == "blue" || cls == "yellow") cones.push_back(k);
-      have = false;
-    }
-  }
+  const auto track = fsd::io::builtin_track("FSG19");
+  if (!track) no_input(track.error().message());
+  std::vector<Coned> cones = track->of(fsd::ConeColor::blue);
+  const auto& yellow = track->of(fsd::ConeColor::yellow);
+  cones.insert(cones.end(), yellow.begin(), yellow.end());
+  if (cones.empty()) no_input("FSG19 has no blue or yellow cones");
   return cones;
 }
 
@@ -161,7 +144,7 @@ void BM_FullMapExhaustiveFSG19(benchmark::State& state) {
 }
 BENCHMARK(BM_FullMapExhaustiveFSG19)->Unit(benchmark::kMillisecond);
 
-// EUFS comp_2021 (data/tracks/eufs_sim/comp_2021.csv: tag,x,y,...; a car_start row):
+// EUFS comp_2021 (data/tracks/eufs_sim/comp_2021.csv, read with fsd::io):
 // rows of cones 1.7 m apart, so the boundary-edge test (GateTreeOptions::boundary_edge_m)
 // has edges to check, unlike FSG19's 5 m spacing. The n cones nearest to car_start, in its
 // frame; Arg(1) = 0 runs with the boundary edges off (weight_boundary_crossing = 0), the
@@ -169,34 +152,20 @@ BENCHMARK(BM_FullMapExhaustiveFSG19)->Unit(benchmark::kMillisecond);
 // colour unknown (colour-blind: the search also builds the colour-blind row and tests the
 // path against it).
 std::vector<Coned> eufs_local_view(std::size_t n) {
-  std::ifstream in(data_dir() / "tracks/eufs_sim/comp_2021.csv");
+  const auto path = std::filesystem::path(FSD_SOURCE_DIR) / "data/tracks/eufs_sim/comp_2021.csv";
+  const auto track = fsd::io::read_track(path);
+  if (!track) no_input(track.error().message());
   std::vector<Coned> cones;
-  Pose2d start{};
-  std::string line;
-  std::getline(in, line);  // header
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    std::string tag, xs, ys, hs;
-    std::getline(ss, tag, ',');
-    std::getline(ss, xs, ',');
-    std::getline(ss, ys, ',');
-    std::getline(ss, hs, ',');
-    if (tag.empty() || xs.empty() || ys.empty()) continue;
-    if (tag == "car_start") {
-      start = {std::stod(xs), std::stod(ys), std::stod(hs)};
-      continue;
+  for (const auto& of_colour : track->cones)
+    for (Coned k : of_colour) {
+      k.position = track->start.inverse_transform(k.position);
+      cones.push_back(k);
     }
-    Coned k;
-    k.position = {std::stod(xs), std::stod(ys)};
-    k.color = tag == "blue" ? fsd::ConeColor::blue : tag == "yellow" ? fsd::ConeColor::yellow
-                                                                     : fsd::ConeColor::orange_big;
-    cones.push_back(k);
-  }
-  for (Coned& k : cones) k.position = start.inverse_transform(k.position);
+  if (cones.size() < n) no_input(path.string() + ": fewer cones than the benchmark asks for");
   std::sort(cones.begin(), cones.end(), [](const Coned& a, const Coned& b) {
     return a.position.squaredNorm() < b.position.squaredNorm();
   });
-  cones.resize(std::min(n, cones.size()));
+  cones.resize(n);
   return cones;
 }
 
@@ -246,4 +215,12 @@ BENCHMARK(BM_SplineEvaluate);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+FSD_COMPARE("BM_LocalTree/20", "BM_LocalExhaustive/20");
+FSD_COMPARE("BM_LocalTree/30", "BM_LocalExhaustive/30");
+FSD_COMPARE("BM_LocalTree/60", "BM_LocalExhaustive/60");
+FSD_COMPARE("BM_LocalTree/120", "BM_LocalExhaustive/120");
+FSD_COMPARE("BM_FullMapTreeFSG19", "BM_FullMapExhaustiveFSG19");
+FSD_COMPARE("BM_LocalTreeEufs/20/1", "BM_LocalTreeEufs/20/0");
+FSD_COMPARE("BM_LocalTreeEufs/60/1", "BM_LocalTreeEufs/60/0");
+
+FSD_BENCHMARK_MAIN();
