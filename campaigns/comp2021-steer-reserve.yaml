@@ -12,7 +12,7 @@ layouts:
   - file: ../data/tracks/eufs_sim/comp_2021.csv
 sensor_seeds: 1-40
 sweep:
-  config.control.planned_steer_fraction: [1.0, 0.97, 0.96, 0.95, 0.93, 0.9, 0.85, 0.8, 0.75]
+  config.stack.control.planned_steer_fraction: [1.0, 0.97, 0.96, 0.95, 0.93, 0.9, 0.85, 0.8, 0.75]
 criteria:
   finished: true
   max_doo: 0
