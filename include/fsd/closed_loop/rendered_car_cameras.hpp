@@ -32,6 +32,9 @@ struct RenderedCarCameraOptions {
   /// (the frame is rendered when the simulator delivers it); checked per frame.
   double latency_s = 0.051;
   std::uint32_t seed = 1;                  ///< image noise
+  /// The trained net (an ONNX file run through cv::dnn with vision::cone_net_options())
+  /// as the cone detector; empty: the colour detector.
+  std::string centernet_model;
 };
 
 class RenderedCarCameras {
@@ -66,7 +69,12 @@ class RenderedCarCameras {
       r.lenses_.push_back(std::move(lens));
       cams.push_back({rc.name, std::move(source), rc.camera});
     }
-    auto cc = car::CarCameras::create(std::move(cams), car::recorded_perception_options(o.latency_s));
+    car::CarPerceptionOptions perception = car::recorded_perception_options(o.latency_s);
+    if (!o.centernet_model.empty()) {
+      perception.centernet_model = o.centernet_model;
+      perception.centernet = vision::cone_net_options();
+    }
+    auto cc = car::CarCameras::create(std::move(cams), perception);
     if (!cc) return cc.error();
     r.cameras_.emplace(std::move(*cc));
     return r;
