@@ -78,6 +78,8 @@ class CarCameras {
   /// frames that arrived by then, in arrival order. Errors name the camera: a source
   /// failing, an image whose size differs from the camera's intrinsics, the detector.
   Status poll(std::int64_t t_ns, std::vector<ConeFrameRecord>& out);
+  /// The cone detector in use: "CenterNet" (the trained net) or "colour".
+  const char* detector_name() const noexcept { return net_ ? "CenterNet" : "colour"; }
   /// Every source ended and every cone frame was handed out.
   bool done() const noexcept;
   const CarCameraCounts& counts() const noexcept { return counts_; }

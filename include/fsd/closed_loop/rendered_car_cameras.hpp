@@ -100,6 +100,7 @@ class RenderedCarCameras {
   /// The cone frames that arrive by t_ns (car::CarCameras::poll).
   Status poll(std::int64_t t_ns, std::vector<car::ConeFrameRecord>& out) { return cameras_->poll(t_ns, out); }
   const car::CarCameraCounts& counts() const noexcept { return cameras_->counts(); }
+  const char* detector_name() const noexcept { return cameras_->detector_name(); }
   const RenderedCarCameraOptions& options() const noexcept { return o_; }
 
  private:
