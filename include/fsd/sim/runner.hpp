@@ -6,13 +6,14 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fsd/sim/cone_contact.hpp"
 #include "fsd/sim/driver.hpp"
 #include "fsd/sim/lap_timer.hpp"
-#include <optional>
 #include "fsd/sim/scenario.hpp"
 #include "fsd/sim/skidpad_scoring.hpp"
 #include "fsd/sim/truth_vehicle.hpp"
@@ -113,6 +114,242 @@ struct Progress {
   double speed_mps;
 };
 
+namespace detail {
+
+// The state of one run between physics steps: timekeeping, penalties, track limits and
+// the log, so that run() only couples the car, the sensors and the driver.
+class RunState {
+ public:
+  RunState(const Scenario& sc, const RunOptions& opt, RunResult& res)
+      : sc_(sc), opt_(opt), path_(*sc.path), res_(res), contact_(world_cones(sc.track), opt.vehicle) {
+    dt = 1.0 / opt.physics_rate_hz;
+    control_every = std::lround(opt.physics_rate_hz / opt.control_rate_hz);
+    log_every = std::max(1L, std::lround(opt.physics_rate_hz / opt.log_rate_hz));
+    lap_event_ = sc.discipline == Discipline::trackdrive || sc.discipline == Discipline::autocross;
+    laps_target_ = sc.discipline == Discipline::trackdrive ? opt.laps
+                   : sc.discipline == Discipline::autocross ? 1
+                   : sc.discipline == Discipline::skidpad ? 4 : 1;
+    const double bound_total = lap_event_ ? sc.profile.flying_lap_s * laps_target_
+                                          : detail::profile_time(sc.profile.speed_mps, path_.spacing_m(), false);
+    time_limit_ = opt.time_limit_s > 0.0 ? opt.time_limit_s : 3.0 * bound_total + 60.0;
+    for (const auto& t : sc.timing) lines_.emplace_back(t.line, t.forward, 1.0);
+    res.log.reserve(static_cast<std::size_t>(time_limit_ * opt.log_rate_hz) + 16);
+    s_hint_ = path_.project(sc.track.start.translation()).s_m;
+    s_start_ = s_hint_;
+  }
+
+  double dt = 0.0;         ///< physics step
+  long control_every = 1;  ///< physics steps per driver step
+  long log_every = 1;      ///< physics steps per log row
+
+  /// Timekeeping lines crossed by the step before -> now; true when the last lap has just
+  /// been completed (the driver must then be told to stop).
+  bool timekeeping(const TruthSample& before, const TruthSample& now) {
+    const Eigen::Vector2d p0 = before.pose.translation(), p1 = now.pose.translation();
+    bool stop = false;
+    for (std::size_t k = 0; k < lines_.size(); ++k) {
+      const auto tc = lines_[k].update(p0, before.t_s, p1, now.t_s);
+      if (!tc || racing_done_) continue;
+      const double s_line = sc_.timing[k].s_m;
+      if (sc_.discipline == Discipline::acceleration) {
+        if (k == 0 && run_start_t_ < 0.0) {
+          run_start_t_ = lap_start_t_ = *tc;
+        } else if (k == 1 && run_start_t_ >= 0.0) {
+          close_lap(*tc, s_line);
+          laps_done_ = 1;
+        }
+      } else {
+        if (sc_.discipline == Discipline::skidpad) skidpad_.crossing(*tc);
+        if (lap_start_t_ >= 0.0) {
+          close_lap(*tc, sc_.discipline == Discipline::skidpad ? s_hint_ : s_line);
+          ++laps_done_;
+        } else {
+          run_start_t_ = *tc;
+        }
+        lap_start_t_ = *tc;
+        lap_start_s_ = s_hint_;
+      }
+      if (laps_done_ >= laps_target_) {
+        racing_done_ = true;
+        stop = true;
+      }
+    }
+    if (sc_.discipline == Discipline::skidpad) skidpad_.add_heading_change(angle_diff(now.pose.yaw, before.pose.yaw));
+    return stop;
+  }
+
+  /// Cones hit and track limits after the step; returns the car's projection on the path.
+  PathProjection track_limits(const TruthSample& now) {
+    const int hits = contact_.update(now.pose);
+    if (hits > 0) {
+      res_.doo_total += hits;
+      doo_lap_ += hits;
+    }
+    const PathProjection proj = path_.project(now.pose.translation(), s_hint_);
+    s_hint_ = proj.s_m;
+    const double half = proj.lateral_m >= 0.0 ? path_.width_left_at(proj.s_m) : path_.width_right_at(proj.s_m);
+    const double err = std::abs(proj.lateral_m);
+    if (!racing_done_ || lap_event_) res_.max_lateral_error_m = std::max(res_.max_lateral_error_m, err);
+    // Off course: all four wheels outside the lane (nearest wheel beyond the boundary).
+    const bool out = std::isfinite(half) && err - 0.5 * opt_.vehicle.track_width_m > half;
+    if (out && !off_course_) {
+      ++res_.off_course_total;
+      ++oc_lap_;
+    }
+    off_course_ = out;
+    return proj;
+  }
+
+  /// One log row: the truth, the command and the latest sensor values.
+  void log(const TruthSample& now, const VehicleCommand& cmd, double applied_force_N,
+           const PathProjection& proj, const SensorSuite* sensors) {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    LogRow row{now.t_s, now.pose.x, now.pose.y, now.pose.yaw, now.velocity_mps.x(),
+               now.velocity_mps.y(), now.yaw_rate_radps, now.accel_mps2.x(), now.accel_mps2.y(),
+               cmd.steer_rad, cmd.force_N, now.steer_rad, applied_force_N, proj.s_m,
+               proj.lateral_m, laps_done_ + 1, -1, nan, nan, nan, nan, 0, 0, 0, 0};
+    if (sensors) {
+      const SensorHealth& h = sensors->health();
+      if (h.gnss_t_s >= 0.0 && now.t_s - h.gnss_t_s < 0.5) row.gnss_fix = h.gnss_fix == GnssFix::rtk ? 0 : 1;
+      if (h.gnss_t_s >= 0.0) {
+        row.gnss_x_m = h.gnss_position_m.x();
+        row.gnss_y_m = h.gnss_position_m.y();
+      }
+      if (h.gss_t_s >= 0.0) row.gss_vx_mps = h.gss_vx_mps;
+      if (h.imu_t_s >= 0.0) row.imu_yaw_rate_radps = h.imu_yaw_rate_radps;
+      row.gss_ok = h.gss_t_s >= 0.0 && now.t_s - h.gss_t_s < 0.1;
+      row.cones_seen = h.cones_seen;
+      row.false_cones_seen = h.false_cones_seen;
+      row.wrong_colour_seen = h.wrong_colour_seen;
+    }
+    res_.log.push_back(row);
+  }
+
+  /// Progress report once per simulated second.
+  void progress(const TruthSample& now, const std::function<void(const Progress&)>& on_progress) {
+    if (on_progress && now.t_s >= next_progress_) {
+      on_progress({now.t_s, laps_done_, laps_target_, now.velocity_mps.x()});
+      next_progress_ += 1.0;
+    }
+  }
+
+  /// Is the run over after this step: at rest after the last lap, or a DNF (lost, past
+  /// the end of the exit lane, stuck, out of time)?
+  bool over(const TruthSample& now, const PathProjection& proj) {
+    const double err = std::abs(proj.lateral_m);
+    const double v = now.velocity_mps.x();
+    if (racing_done_ && std::abs(v) < 0.05) {
+      res_.finished = true;
+      return true;
+    }
+    if (err > opt_.lost_distance_m)
+      return dnf("left the track (" + std::to_string(err) + " m from the centerline)");
+    if (!path_.closed() && proj.s_m >= path_.length_m() - 1e-6 && err > 0.5 && !res_.finished)
+      return dnf("ran past the end of the exit lane");
+    if (!racing_done_ && std::abs(v) < 0.2 && now.t_s > 5.0) {
+      if (now.t_s - slow_since_ > opt_.stuck_time_s)
+        return dnf("stopped on track for " + std::to_string(opt_.stuck_time_s) + " s");
+    } else {
+      slow_since_ = now.t_s;
+    }
+    if (now.t_s > time_limit_) return dnf("time limit of " + std::to_string(time_limit_) + " s exceeded");
+    return false;
+  }
+
+  /// The discipline's score once the run is over; `end` is the car's final truth.
+  void score(const TruthSample& end, double sim_time_s) {
+    res_.sim_time_s = sim_time_s;
+    for (std::size_t i = 0; i < contact_.cones().size(); ++i)
+      if (contact_.was_hit(i)) res_.hit_cones.push_back(i);
+    double penalties = res_.doo_total * opt_.doo_penalty_s + res_.off_course_total * opt_.off_course_penalty_s;
+    if (sc_.discipline == Discipline::skidpad) {
+      res_.skidpad = skidpad_.result();
+      res_.time_s = res_.skidpad.time_s;
+      if (!res_.skidpad.sequence_ok && !res_.dnf) {
+        res_.dnf = true;
+        res_.dnf_reason = "skidpad sequence: " + res_.skidpad.error;
+      }
+    } else {
+      for (const auto& l : res_.laps) res_.time_s += l.time_s;
+    }
+    if (lap_event_) {
+      const double d = path_.normalise(path_.project(end.pose.translation(), s_hint_).s_m - sc_.timing.front().s_m);
+      res_.stop_past_line_m = d > 0.5 * path_.length_m() ? d - path_.length_m() : d;
+    }
+    if (sc_.discipline == Discipline::acceleration || sc_.discipline == Discipline::skidpad) score_exit_lane(end);
+    if (res_.dnf) res_.finished = false;
+    res_.penalised_time_s = res_.time_s + penalties;
+  }
+
+ private:
+  bool dnf(std::string why) {
+    res_.dnf = true;
+    res_.dnf_reason = std::move(why);
+    return true;
+  }
+
+  // Acceleration and skidpad end in the exit lane: at rest, within the lane, before the
+  // path ends.
+  void score_exit_lane(const TruthSample& end) {
+    const PathProjection pe = path_.project(end.pose.translation(), s_hint_);
+    const double half = pe.lateral_m >= 0.0 ? path_.width_left_at(pe.s_m) : path_.width_right_at(pe.s_m);
+    res_.stopped_in_exit_lane = res_.finished && std::abs(pe.lateral_m) <= half &&
+                                pe.s_m < path_.length_m() - 1e-6 && pe.s_m > sc_.timing.back().s_m;
+    if (res_.finished && !res_.stopped_in_exit_lane && !res_.dnf) {
+      res_.dnf = true;
+      res_.dnf_reason = "did not stop inside the exit lane";
+    }
+  }
+
+  double lap_bound(double s0, double s1) const {
+    if (lap_event_) return sc_.profile.flying_lap_s;
+    // Open paths: QSS time over the lap's stretch of the path (from a standing
+    // start for acceleration).
+    double t = 0.0;
+    const auto& v = sc_.discipline == Discipline::acceleration ? sc_.profile.standing_speed_mps
+                                                               : sc_.profile.speed_mps;
+    for (std::size_t i = static_cast<std::size_t>(s0 / path_.spacing_m());
+         i + 1 < v.size() && path_.s_of(i) < s1; ++i)
+      t += 2.0 * path_.spacing_m() / std::max(v[i] + v[i + 1], 1e-3);
+    return t;
+  }
+
+  void close_lap(double t, double s) {
+    LapResult lap;
+    lap.time_s = t - lap_start_t_;
+    lap.bound_s = lap_bound(lap_start_s_, s);
+    lap.ratio = lap.bound_s > 0.0 ? lap.time_s / lap.bound_s : 0.0;
+    if (lap_event_ && res_.laps.empty()) {
+      lap.standing_bound_s = qss_time_from_rest(path_, sc_.profile, opt_.vehicle, s_start_, lap_start_s_, path_.length_m());
+      lap.standing_ratio = lap.standing_bound_s > 0.0 ? lap.time_s / lap.standing_bound_s : 0.0;
+    }
+    lap.doo = doo_lap_;
+    lap.off_course = oc_lap_;
+    res_.laps.push_back(lap);
+    doo_lap_ = oc_lap_ = 0;
+  }
+
+  const Scenario& sc_;
+  const RunOptions& opt_;
+  const ReferencePath& path_;
+  RunResult& res_;
+  ConeContact contact_;
+  std::vector<LineCrossingDetector> lines_;
+  SkidpadScorer skidpad_;
+  bool lap_event_ = false;
+  int laps_target_ = 1;
+  double time_limit_ = 0.0;
+  double s_hint_ = 0.0;
+  double s_start_ = 0.0;  // the car starts at rest here
+  double lap_start_t_ = -1.0, lap_start_s_ = 0.0, run_start_t_ = -1.0;
+  int doo_lap_ = 0, oc_lap_ = 0, laps_done_ = 0;
+  bool off_course_ = false, racing_done_ = false;
+  double slow_since_ = 0.0;
+  double next_progress_ = 0.0;
+};
+
+}  // namespace detail
+
 template <Driver D>
 RunResult run(const Scenario& sc, D& driver, const RunOptions& opt,
               const std::function<void(const Progress&)>& on_progress = {}) {
@@ -124,29 +361,10 @@ RunResult run(const Scenario& sc, D& driver, const RunOptions& opt,
     return res;
   };
   if (std::string why; !opt.valid(&why)) return refuse("invalid RunOptions: " + why);
-  const ReferencePath& path = *sc.path;
-  const double dt = 1.0 / opt.physics_rate_hz;
-  const long control_every = std::lround(opt.physics_rate_hz / opt.control_rate_hz);
-  const long log_every = std::max(1L, std::lround(opt.physics_rate_hz / opt.log_rate_hz));
-  const bool lap_event = sc.discipline == Discipline::trackdrive || sc.discipline == Discipline::autocross;
-  const int laps_target = sc.discipline == Discipline::trackdrive ? opt.laps
-                          : sc.discipline == Discipline::autocross ? 1
-                          : sc.discipline == Discipline::skidpad ? 4 : 1;
-
-  const double bound_total = lap_event ? sc.profile.flying_lap_s * laps_target
-                                       : detail::profile_time(sc.profile.speed_mps, path.spacing_m(), false);
-  const double time_limit = opt.time_limit_s > 0.0 ? opt.time_limit_s : 3.0 * bound_total + 60.0;
-
   auto created = TruthVehicle::create(opt.vehicle, sc.track.start);
   if (!created) return refuse(created.error().message());
   TruthVehicle& car = *created;
-  ConeContact contact(world_cones(sc.track), opt.vehicle);
-  std::vector<LineCrossingDetector> lines;
-  for (const auto& t : sc.timing) lines.emplace_back(t.line, t.forward, 1.0);
-  SkidpadScorer skidpad;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-
-  res.log.reserve(static_cast<std::size_t>(time_limit * opt.log_rate_hz) + 16);
+  detail::RunState state(sc, opt, res);
   std::optional<SensorSuite> sensors;
   if (opt.simulate_sensors) {
     auto suite = SensorSuite::create(opt.sensors, world_cones(sc.track), opt.seed);
@@ -155,45 +373,10 @@ RunResult run(const Scenario& sc, D& driver, const RunOptions& opt,
   }
   SensorFrame frame;
   VehicleCommand cmd;
-  double s_hint = path.project(sc.track.start.translation()).s_m;
-  const double s_start = s_hint;  // the car starts at rest here
-  double lap_start_t = -1.0, lap_start_s = 0.0, run_start_t = -1.0;
-  int doo_lap = 0, oc_lap = 0, laps_done = 0;
-  bool off_course = false, racing_done = false;
-  double slow_since = 0.0;
-  double next_progress = 0.0;
-
-  auto lap_bound = [&](double s0, double s1) {
-    if (lap_event) return sc.profile.flying_lap_s;
-    // Open paths: QSS time over the lap's stretch of the path (from a standing
-    // start for acceleration).
-    double t = 0.0;
-    const auto& v = sc.discipline == Discipline::acceleration ? sc.profile.standing_speed_mps
-                                                              : sc.profile.speed_mps;
-    for (std::size_t i = static_cast<std::size_t>(s0 / path.spacing_m());
-         i + 1 < v.size() && path.s_of(i) < s1; ++i)
-      t += 2.0 * path.spacing_m() / std::max(v[i] + v[i + 1], 1e-3);
-    return t;
-  };
-  auto close_lap = [&](double t, double s) {
-    LapResult lap;
-    lap.time_s = t - lap_start_t;
-    lap.bound_s = lap_bound(lap_start_s, s);
-    lap.ratio = lap.bound_s > 0.0 ? lap.time_s / lap.bound_s : 0.0;
-    if (lap_event && res.laps.empty()) {
-      lap.standing_bound_s = qss_time_from_rest(path, sc.profile, opt.vehicle, s_start, lap_start_s, path.length_m());
-      lap.standing_ratio = lap.standing_bound_s > 0.0 ? lap.time_s / lap.standing_bound_s : 0.0;
-    }
-    lap.doo = doo_lap;
-    lap.off_course = oc_lap;
-    res.laps.push_back(lap);
-    doo_lap = oc_lap = 0;
-  };
-
   for (long step = 0;; ++step) {
     const TruthSample before = car.truth();
     if (sensors) sensors->poll(before);
-    if (step % control_every == 0) {
+    if (step % state.control_every == 0) {
       DriverInput in;
       in.t_s = before.t_s;
       in.truth = before;
@@ -203,149 +386,16 @@ RunResult run(const Scenario& sc, D& driver, const RunOptions& opt,
       }
       cmd = driver.step(in);
     }
-    car.step(cmd, dt);
+    car.step(cmd, state.dt);
     const TruthSample now = car.truth();
-    const Eigen::Vector2d p0 = before.pose.translation(), p1 = now.pose.translation();
-
-    // Timekeeping.
-    for (std::size_t k = 0; k < lines.size(); ++k) {
-      const auto tc = lines[k].update(p0, before.t_s, p1, now.t_s);
-      if (!tc || racing_done) continue;
-      const double s_line = sc.timing[k].s_m;
-      if (sc.discipline == Discipline::acceleration) {
-        if (k == 0 && run_start_t < 0.0) {
-          run_start_t = lap_start_t = *tc;
-        } else if (k == 1 && run_start_t >= 0.0) {
-          close_lap(*tc, s_line);
-          laps_done = 1;
-        }
-      } else {
-        if (sc.discipline == Discipline::skidpad) skidpad.crossing(*tc);
-        if (lap_start_t >= 0.0) {
-          close_lap(*tc, sc.discipline == Discipline::skidpad ? s_hint : s_line);
-          ++laps_done;
-        } else {
-          run_start_t = *tc;
-        }
-        lap_start_t = *tc;
-        lap_start_s = s_hint;
-      }
-      if (laps_done >= laps_target) {
-        racing_done = true;
-        driver.request_stop();
-      }
-    }
-    if (sc.discipline == Discipline::skidpad) skidpad.add_heading_change(angle_diff(now.pose.yaw, before.pose.yaw));
-
-    // Cones and track limits.
-    const int hits = contact.update(now.pose);
-    if (hits > 0) {
-      res.doo_total += hits;
-      doo_lap += hits;
-    }
-    const PathProjection proj = path.project(p1, s_hint);
-    s_hint = proj.s_m;
-    const double half = proj.lateral_m >= 0.0 ? path.width_left_at(proj.s_m) : path.width_right_at(proj.s_m);
-    const double err = std::abs(proj.lateral_m);
-    if (!racing_done || lap_event) res.max_lateral_error_m = std::max(res.max_lateral_error_m, err);
-    // Off course: all four wheels outside the lane (nearest wheel beyond the boundary).
-    const bool out = std::isfinite(half) && err - 0.5 * opt.vehicle.track_width_m > half;
-    if (out && !off_course) {
-      ++res.off_course_total;
-      ++oc_lap;
-    }
-    off_course = out;
-
-    if (step % log_every == 0) {
-      LogRow row{now.t_s, now.pose.x, now.pose.y, now.pose.yaw, now.velocity_mps.x(),
-                 now.velocity_mps.y(), now.yaw_rate_radps, now.accel_mps2.x(), now.accel_mps2.y(),
-                 cmd.steer_rad, cmd.force_N, now.steer_rad, car.applied_force_N(), proj.s_m,
-                 proj.lateral_m, laps_done + 1, -1, nan, nan, nan, nan, 0, 0, 0, 0};
-      if (sensors) {
-        const SensorHealth& h = sensors->health();
-        if (h.gnss_t_s >= 0.0 && now.t_s - h.gnss_t_s < 0.5) row.gnss_fix = h.gnss_fix == GnssFix::rtk ? 0 : 1;
-        if (h.gnss_t_s >= 0.0) {
-          row.gnss_x_m = h.gnss_position_m.x();
-          row.gnss_y_m = h.gnss_position_m.y();
-        }
-        if (h.gss_t_s >= 0.0) row.gss_vx_mps = h.gss_vx_mps;
-        if (h.imu_t_s >= 0.0) row.imu_yaw_rate_radps = h.imu_yaw_rate_radps;
-        row.gss_ok = h.gss_t_s >= 0.0 && now.t_s - h.gss_t_s < 0.1;
-        row.cones_seen = h.cones_seen;
-        row.false_cones_seen = h.false_cones_seen;
-        row.wrong_colour_seen = h.wrong_colour_seen;
-      }
-      res.log.push_back(row);
-    }
-    if (on_progress && now.t_s >= next_progress) {
-      on_progress({now.t_s, laps_done, laps_target, now.velocity_mps.x()});
-      next_progress += 1.0;
-    }
-
-    // End of the run.
-    const double v = now.velocity_mps.x();
-    if (racing_done && std::abs(v) < 0.05) {
-      res.finished = true;
-      break;
-    }
-    if (err > opt.lost_distance_m) {
-      res.dnf = true;
-      res.dnf_reason = "left the track (" + std::to_string(err) + " m from the centerline)";
-      break;
-    }
-    if (!path.closed() && proj.s_m >= path.length_m() - 1e-6 && err > 0.5 && !res.finished) {
-      res.dnf = true;
-      res.dnf_reason = "ran past the end of the exit lane";
-      break;
-    }
-    if (!racing_done && std::abs(v) < 0.2 && now.t_s > 5.0) {
-      if (now.t_s - slow_since > opt.stuck_time_s) {
-        res.dnf = true;
-        res.dnf_reason = "stopped on track for " + std::to_string(opt.stuck_time_s) + " s";
-        break;
-      }
-    } else {
-      slow_since = now.t_s;
-    }
-    if (now.t_s > time_limit) {
-      res.dnf = true;
-      res.dnf_reason = "time limit of " + std::to_string(time_limit) + " s exceeded";
-      break;
-    }
+    if (state.timekeeping(before, now)) driver.request_stop();
+    const PathProjection proj = state.track_limits(now);
+    if (step % state.log_every == 0)
+      state.log(now, cmd, car.applied_force_N(), proj, sensors ? &*sensors : nullptr);
+    state.progress(now, on_progress);
+    if (state.over(now, proj)) break;
   }
-  res.sim_time_s = car.time_s();
-  for (std::size_t i = 0; i < contact.cones().size(); ++i)
-    if (contact.was_hit(i)) res.hit_cones.push_back(i);
-
-  double penalties = res.doo_total * opt.doo_penalty_s + res.off_course_total * opt.off_course_penalty_s;
-  if (sc.discipline == Discipline::skidpad) {
-    res.skidpad = skidpad.result();
-    res.time_s = res.skidpad.time_s;
-    if (!res.skidpad.sequence_ok && !res.dnf) {
-      res.dnf = true;
-      res.dnf_reason = "skidpad sequence: " + res.skidpad.error;
-    }
-  } else {
-    for (const auto& l : res.laps) res.time_s += l.time_s;
-  }
-  if (lap_event) {
-    const double d = path.normalise(path.project(car.truth().pose.translation(), s_hint).s_m - sc.timing.front().s_m);
-    res.stop_past_line_m = d > 0.5 * path.length_m() ? d - path.length_m() : d;
-  }
-  if (sc.discipline == Discipline::acceleration || sc.discipline == Discipline::skidpad) {
-    // Stopped inside the exit lane: at rest, within the lane, before the path ends.
-    const TruthSample end = car.truth();
-    const PathProjection pe = path.project(end.pose.translation(), s_hint);
-    const double half = pe.lateral_m >= 0.0 ? path.width_left_at(pe.s_m) : path.width_right_at(pe.s_m);
-    res.stopped_in_exit_lane = res.finished && std::abs(pe.lateral_m) <= half &&
-                               pe.s_m < path.length_m() - 1e-6 && pe.s_m > sc.timing.back().s_m;
-    if (res.finished && !res.stopped_in_exit_lane && !res.dnf) {
-      res.dnf = true;
-      res.dnf_reason = "did not stop inside the exit lane";
-    }
-  }
-  if (res.dnf) res.finished = false;
-  res.penalised_time_s = res.time_s + penalties;
+  state.score(car.truth(), car.time_s());
   return res;
 }
 
