@@ -5,6 +5,8 @@
 #include <limits>
 #include <string_view>
 
+#include "fsd/estimation/update_result.hpp"
+
 namespace fsd::estimation {
 
 /// Which sensors the filter currently relies on (paper, "State Estimation").
@@ -41,5 +43,26 @@ struct SensorHealth {
   std::uint32_t rejected_unhealthy = 0;
   std::uint32_t rejected_stale = 0;
 };
+
+/// Counts one sample's outcome at time t_s in its sensor's health: an accepted (or
+/// buffered) sample keeps the sensor available, any rejection does not.
+inline void record_update(SensorHealth& h, UpdateStatus status, double t_s) noexcept {
+  h.last_invalid = false;
+  switch (status) {
+    case UpdateStatus::accepted:
+    case UpdateStatus::buffered:
+      ++h.accepted;
+      h.last_accepted_t_s = t_s;
+      break;
+    case UpdateStatus::rejected_gate: ++h.rejected_gate; break;
+    case UpdateStatus::rejected_invalid:
+      ++h.rejected_invalid;
+      h.last_invalid = true;
+      break;
+    case UpdateStatus::rejected_unhealthy: ++h.rejected_unhealthy; break;
+    case UpdateStatus::rejected_stale: ++h.rejected_stale; break;
+    case UpdateStatus::rejected_uninitialized: break;
+  }
+}
 
 }  // namespace fsd::estimation

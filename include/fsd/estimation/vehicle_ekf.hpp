@@ -32,33 +32,15 @@
 #include "fsd/estimation/chi_square.hpp"
 #include "fsd/estimation/ekf.hpp"
 #include "fsd/estimation/rigid_body_step.hpp"
+#include "fsd/estimation/sample_validation.hpp"
 #include "fsd/estimation/sensor_health.hpp"
 #include "fsd/estimation/sensor_samples.hpp"
 #include "fsd/estimation/update_result.hpp"
+#include "fsd/estimation/vehicle_estimate.hpp"
 #include "fsd/estimation/vehicle_ekf_options.hpp"
 #include "fsd/estimation/vehicle_models.hpp"
 
 namespace fsd::estimation {
-
-/// The filter's output at one time.
-struct VehicleEstimate {
-  bool initialized = false;
-  double t_s = 0.0;
-  VehicleEkfState<double> x = VehicleEkfState<double>::Zero();
-  VehicleEkfCovariance<double> P = VehicleEkfCovariance<double>::Identity();
-  FallbackMode mode = FallbackMode::all_sensors;
-  bool kinematic_model = false;  ///< the kinematic fallback model is predicting
-
-  double X_m() const noexcept { return x[kRbX]; }
-  double Y_m() const noexcept { return x[kRbY]; }
-  double yaw_rad() const noexcept { return x[kRbYaw]; }
-  double vx_mps() const noexcept { return x[kRbVx]; }
-  double vy_mps() const noexcept { return x[kRbVy]; }
-  double yaw_rate_radps() const noexcept { return x[kRbYawRate]; }
-  double ax_mps2() const noexcept { return x[kRbAx]; }
-  double ay_mps2() const noexcept { return x[kRbAy]; }
-  Pose2<double> pose() const noexcept { return {x[kRbX], x[kRbY], x[kRbYaw]}; }
-};
 
 class VehicleEkf {
  public:
@@ -112,19 +94,19 @@ class VehicleEkf {
   UpdateResult<double> process(const SensorSample& s) noexcept {
     const SensorId id = sample_sensor(s);
     const double t = sample_time(s);
-    const char* why = validate(s);
+    const char* why = validate_sample(s);
     if (*why != '\0') {
       SensorHealth& h = core_.health[index(id)];
       h.last_invalid = true;
       ++h.rejected_invalid;
-      return rejected(UpdateStatus::rejected_invalid, why, dof_of(id));
+      return rejected(UpdateStatus::rejected_invalid, why, measurement_dof(id));
     }
     if (!core_.initialized) return apply(s);  // nothing to rewind before the first fix
     if (t >= core_.t_s) {
       if (t - core_.t_s > options_.max_time_gap_s) {
         ++core_.health[index(id)].rejected_invalid;
         return rejected(UpdateStatus::rejected_invalid,
-                        "timestamp is more than max_time_gap_s ahead of the filter", dof_of(id));
+                        "timestamp is more than max_time_gap_s ahead of the filter", measurement_dof(id));
       }
       history_push_back(s);
       const UpdateResult<double> r = apply(s);
@@ -261,14 +243,6 @@ class VehicleEkf {
   };
 
   static constexpr std::size_t index(SensorId id) noexcept { return static_cast<std::size_t>(id); }
-  static constexpr int dof_of(SensorId id) noexcept {
-    switch (id) {
-      case SensorId::gnss_heading:
-      case SensorId::imu_yaw_rate:
-      case SensorId::steering: return 1;
-      default: return 2;
-    }
-  }
   static UpdateResult<double> rejected(UpdateStatus s, const char* why, int dof) noexcept {
     UpdateResult<double> r;
     r.status = s;
@@ -278,52 +252,7 @@ class VehicleEkf {
   }
   UpdateResult<double> stale(SensorId id, const char* why) noexcept {
     ++core_.health[index(id)].rejected_stale;
-    return rejected(UpdateStatus::rejected_stale, why, dof_of(id));
-  }
-
-  static bool finite(double v) noexcept { return std::isfinite(v); }
-  static const char* check_cov(const Eigen::Matrix2d& c) noexcept {
-    if (!c.allFinite()) return "covariance is not finite";
-    if (!(c(0, 0) > 0.0 && c(1, 1) > 0.0 && c(0, 0) * c(1, 1) - c(0, 1) * c(1, 0) > 0.0) || std::abs(c(0, 1) - c(1, 0)) > 1e-12 * c.trace())
-      return "covariance is not symmetric positive definite";
-    return "";
-  }
-  /// "" when the sample is usable, otherwise what is wrong with it.
-  static const char* validate(const SensorSample& s) noexcept {
-    if (!finite(sample_time(s))) return "timestamp is not finite";
-    switch (sample_sensor(s)) {
-      case SensorId::gnss_position: {
-        const auto& v = std::get<GnssPositionSample>(s);
-        return v.position_m.allFinite() ? check_cov(v.cov_m2) : "GNSS position is not finite";
-      }
-      case SensorId::gnss_heading: {
-        const auto& v = std::get<GnssHeadingSample>(s);
-        if (!finite(v.yaw_rad)) return "GNSS heading is not finite";
-        return (finite(v.var_rad2) && v.var_rad2 > 0.0) ? "" : "heading variance must be finite and > 0";
-      }
-      case SensorId::gnss_velocity: {
-        const auto& v = std::get<GnssVelocitySample>(s);
-        return v.velocity_mps.allFinite() ? check_cov(v.cov_m2ps2) : "GNSS velocity is not finite";
-      }
-      case SensorId::imu_accel: {
-        const auto& v = std::get<ImuAccelSample>(s);
-        return v.accel_mps2.allFinite() ? check_cov(v.cov_m2ps4) : "IMU acceleration is not finite";
-      }
-      case SensorId::imu_yaw_rate: {
-        const auto& v = std::get<ImuYawRateSample>(s);
-        if (!finite(v.yaw_rate_radps)) return "IMU yaw rate is not finite";
-        return (finite(v.var_rad2ps2) && v.var_rad2ps2 > 0.0) ? "" : "yaw-rate variance must be finite and > 0";
-      }
-      case SensorId::gss: {
-        const auto& v = std::get<GssSample>(s);
-        return v.velocity_mps.allFinite() ? check_cov(v.cov_m2ps2) : "GSS velocity is not finite";
-      }
-      case SensorId::steering: {
-        const auto& v = std::get<SteeringSample>(s);
-        return (finite(v.steer_rad) && std::abs(v.steer_rad) < 1.5) ? "" : "steering angle must be finite, |d| < 1.5 rad";
-      }
-    }
-    return "unknown sensor id";
+    return rejected(UpdateStatus::rejected_stale, why, measurement_dof(id));
   }
 
   void start(const State& x, const Covariance& P, double t_s) noexcept {
@@ -443,7 +372,7 @@ class VehicleEkf {
         core_.steer_rad = std::get<SteeringSample>(s).steer_rad;
         r = rejected(UpdateStatus::buffered, "", 1);
       } else {
-        r = rejected(UpdateStatus::rejected_uninitialized, "waiting for a GNSS fix or initialize()", dof_of(id));
+        r = rejected(UpdateStatus::rejected_uninitialized, "waiting for a GNSS fix or initialize()", measurement_dof(id));
       }
       book(id, r, t);
       return r;
@@ -455,25 +384,7 @@ class VehicleEkf {
         r = fuse(GnssPositionModel{}, v.position_m, v.cov_m2, id, t);
         break;
       }
-      case SensorId::gnss_heading: {
-        const auto& v = std::get<GnssHeadingSample>(s);
-        bool jump = false;
-        if (core_.has_last_heading && t - core_.last_heading_t_s <= options_.timeout_s[index(id)]) {
-          const double expected = core_.ekf.x()[kRbYawRate] * (t - core_.last_heading_t_s);
-          jump = std::abs(angle_diff(v.yaw_rad, core_.last_heading_rad) - expected) > options_.heading_jump_rad;
-        }
-        core_.has_last_heading = true;
-        core_.last_heading_rad = v.yaw_rad;
-        core_.last_heading_t_s = t;
-        core_.health[index(id)].heading_jump = jump;
-        if (jump) {
-          r = rejected(UpdateStatus::rejected_unhealthy, "GNSS heading jumped against the yaw rate", 1);
-        } else {
-          r = fuse(GnssHeadingModel{}, Eigen::Matrix<double, 1, 1>(v.yaw_rad),
-                   Eigen::Matrix<double, 1, 1>(v.var_rad2), id, t);
-        }
-        break;
-      }
+      case SensorId::gnss_heading: r = apply_heading(std::get<GnssHeadingSample>(s), t); break;
       case SensorId::gnss_velocity: {
         const auto& v = std::get<GnssVelocitySample>(s);
         r = fuse(GnssVelocityModel{}, v.velocity_mps, v.cov_m2ps2, id, t);
@@ -494,24 +405,7 @@ class VehicleEkf {
                  Eigen::Matrix<double, 1, 1>(v.var_rad2ps2), id, t);
         break;
       }
-      case SensorId::gss: {
-        const auto& v = std::get<GssSample>(s);
-        SensorHealth& h = core_.health[index(id)];
-        if (!core_.has_gss_ref || std::abs(v.velocity_mps[0] - core_.gss_ref_vx_mps) > options_.gss_stuck_tolerance_mps) {
-          core_.has_gss_ref = true;
-          core_.gss_ref_vx_mps = v.velocity_mps[0];
-          core_.gss_ref_dv_mps = core_.imu_dv_mps;
-          h.stuck = false;
-        } else if (std::abs(core_.imu_dv_mps - core_.gss_ref_dv_mps) > options_.gss_stuck_delta_v_mps) {
-          h.stuck = true;
-        }
-        if (h.stuck) {
-          r = rejected(UpdateStatus::rejected_unhealthy, "GSS value stuck while the IMU measures a speed change", 2);
-        } else {
-          r = fuse(GssVelocityModel{options_.gss_x_m, options_.gss_y_m}, v.velocity_mps, v.cov_m2ps2, id, t);
-        }
-        break;
-      }
+      case SensorId::gss: r = apply_gss(std::get<GssSample>(s), t); break;
       case SensorId::steering: {
         core_.steer_rad = std::get<SteeringSample>(s).steer_rad;
         r = rejected(UpdateStatus::buffered, "", 1);
@@ -523,24 +417,43 @@ class VehicleEkf {
     return r;
   }
 
-  void book(SensorId id, const UpdateResult<double>& r, double t) noexcept {
-    SensorHealth& h = core_.health[index(id)];
-    h.last_invalid = false;
-    switch (r.status) {
-      case UpdateStatus::accepted:
-      case UpdateStatus::buffered:
-        ++h.accepted;
-        h.last_accepted_t_s = t;
-        break;
-      case UpdateStatus::rejected_gate: ++h.rejected_gate; break;
-      case UpdateStatus::rejected_invalid:
-        ++h.rejected_invalid;
-        h.last_invalid = true;
-        break;
-      case UpdateStatus::rejected_unhealthy: ++h.rejected_unhealthy; break;
-      case UpdateStatus::rejected_stale: ++h.rejected_stale; break;
-      case UpdateStatus::rejected_uninitialized: break;
+  // GNSS heading, unless it changed since the previous heading sample by more than the
+  // estimated yaw rate explains (heading_jump_rad): a jump the car's rotation cannot make.
+  UpdateResult<double> apply_heading(const GnssHeadingSample& v, double t) noexcept {
+    const SensorId id = SensorId::gnss_heading;
+    bool jump = false;
+    if (core_.has_last_heading && t - core_.last_heading_t_s <= options_.timeout_s[index(id)]) {
+      const double expected = core_.ekf.x()[kRbYawRate] * (t - core_.last_heading_t_s);
+      jump = std::abs(angle_diff(v.yaw_rad, core_.last_heading_rad) - expected) > options_.heading_jump_rad;
     }
+    core_.has_last_heading = true;
+    core_.last_heading_rad = v.yaw_rad;
+    core_.last_heading_t_s = t;
+    core_.health[index(id)].heading_jump = jump;
+    if (jump) return rejected(UpdateStatus::rejected_unhealthy, "GNSS heading jumped against the yaw rate", 1);
+    return fuse(GnssHeadingModel{}, Eigen::Matrix<double, 1, 1>(v.yaw_rad), Eigen::Matrix<double, 1, 1>(v.var_rad2),
+                id, t);
+  }
+
+  // GSS velocity, unless its value stays constant while the IMU integrates a speed change
+  // of more than gss_stuck_delta_v_mps: the car's speed changed, so the sensor is stuck.
+  UpdateResult<double> apply_gss(const GssSample& v, double t) noexcept {
+    const SensorId id = SensorId::gss;
+    SensorHealth& h = core_.health[index(id)];
+    if (!core_.has_gss_ref || std::abs(v.velocity_mps[0] - core_.gss_ref_vx_mps) > options_.gss_stuck_tolerance_mps) {
+      core_.has_gss_ref = true;
+      core_.gss_ref_vx_mps = v.velocity_mps[0];
+      core_.gss_ref_dv_mps = core_.imu_dv_mps;
+      h.stuck = false;
+    } else if (std::abs(core_.imu_dv_mps - core_.gss_ref_dv_mps) > options_.gss_stuck_delta_v_mps) {
+      h.stuck = true;
+    }
+    if (h.stuck) return rejected(UpdateStatus::rejected_unhealthy, "GSS value stuck while the IMU measures a speed change", 2);
+    return fuse(GssVelocityModel{options_.gss_x_m, options_.gss_y_m}, v.velocity_mps, v.cov_m2ps2, id, t);
+  }
+
+  void book(SensorId id, const UpdateResult<double>& r, double t) noexcept {
+    record_update(core_.health[index(id)], r.status, t);
   }
 
   // --- history ring buffer (storage allocated once in the constructor) ---
