@@ -47,6 +47,12 @@ inline bool probably(const GateColorProbabilities& p, GateColor c) noexcept {
   return p[static_cast<std::size_t>(c)] >= 0.5;
 }
 
+/// Both cones probably blue, or both probably yellow: the colours put them on one side.
+inline bool probably_same_side_colour(const GateColorProbabilities& a, const GateColorProbabilities& b) noexcept {
+  return (probably(a, GateColor::blue) && probably(b, GateColor::blue)) ||
+         (probably(a, GateColor::yellow) && probably(b, GateColor::yellow));
+}
+
 /// No cone is probably blue or yellow: the colours say nothing about which side a cone is
 /// on (a colour-blind view; orange cones stand on both sides).
 inline bool colour_blind(std::span<const GateColorProbabilities> cones) noexcept {
