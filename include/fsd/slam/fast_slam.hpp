@@ -45,54 +45,25 @@
 #include "fsd/core/cone.hpp"
 #include "fsd/core/pose2.hpp"
 #include "fsd/core/status.hpp"
+#include "fsd/slam/data_association.hpp"
 #include "fsd/slam/fast_slam_options.hpp"
+#include "fsd/slam/fast_slam_types.hpp"
 #include "fsd/slam/landmark.hpp"
 #include "fsd/slam/naive_cone_map.hpp"
 #include "fsd/slam/prior_maps.hpp"
 #include "fsd/slam/resampling.hpp"
+#include "fsd/slam/sensor_region.hpp"
 #include "fsd/slam/shared_cone_map.hpp"
+#include "fsd/slam/slam_observations.hpp"
 #include "fsd/slam/slam_random.hpp"
 
 namespace fsd::slam {
-
-enum class SlamMode : unsigned char { mapping, localisation, acceleration_prior, skidpad_prior };
-
-constexpr const char* to_string(SlamMode m) noexcept {
-  switch (m) {
-    case SlamMode::mapping: return "mapping";
-    case SlamMode::localisation: return "localisation";
-    case SlamMode::acceleration_prior: return "acceleration_prior";
-    case SlamMode::skidpad_prior: return "skidpad_prior";
-  }
-  return "invalid";
-}
-
-/// Outcome of one update (allocation-free: no message strings).
-struct SlamUpdateResult {
-  StatusCode status = StatusCode::ok;
-  std::size_t observations_used = 0;
-  std::size_t invalid_observations = 0;  ///< non-finite, too uncertain, too far, or beyond the buffer
-  std::size_t matched = 0;               ///< of the best particle
-  std::size_t new_cones = 0;             ///< of the best particle
-  double match_fraction = 1.0;           ///< matched / used, best particle
-  double n_eff = 0.0;                    ///< before resampling
-  bool resampled = false;
-  bool weights_reset = false;  ///< degenerate weights (all zero / NaN): reset to uniform
-  bool kidnap_alarm = false;
-  bool relocalised = false;
-};
-
-/// Weighted mean pose over the particles (circular mean of the yaw).
-struct PoseEstimate {
-  Pose2d pose{};
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  ///< (x, y, yaw)
-};
 
 template <typename Map>
 class BasicFastSlam {
  public:
   using Handle = typename Map::Handle;
-  static constexpr std::size_t kMaxObservations = 128;
+  static constexpr std::size_t kMaxObservations = kMaxSlamObservations;
   static constexpr std::uint32_t kNoAssociation = 0xFFFFFFFFu;
 
   struct Particle {
@@ -265,7 +236,7 @@ class BasicFastSlam {
   SlamUpdateResult update(std::span<const ConeObservation> observations) noexcept {
     SlamUpdateResult r;
     ++stamp_;
-    prepare_observations(observations, r);
+    prepare_observations(observations, o_, obs_, r);
     const std::size_t n = particles_.size();
     for (std::size_t i = 0; i < n; ++i) {
       double lw = 0.0;
@@ -361,26 +332,8 @@ class BasicFastSlam {
     log_w_no_ = std::log(o_.w_no);
   }
 
-  struct Obs {
-    Eigen::Vector2d z;  // vehicle frame
-    Eigen::Matrix2d R;  // vehicle frame, floored
-    ConeColor color;
-    double range;
-    std::size_t input;  // index in the caller's span
-  };
-  struct Candidate {
-    LandmarkId id;
-    double log_lik;
-    Eigen::Vector2d nu;
-    Eigen::Matrix2d S_inv;
-  };
-  static constexpr std::size_t kMaxCandidates = 16;
-
   static bool finite_pose(const Pose2d& p) noexcept {
     return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.yaw);
-  }
-  static double log_gauss1(double d, double sigma) noexcept {
-    return -0.5 * d * d / (sigma * sigma) - std::log(sigma) - 0.5 * std::log(2.0 * std::numbers::pi);
   }
 
   void clear_particles() noexcept {
@@ -402,271 +355,19 @@ class BasicFastSlam {
     }
   }
 
-  void prepare_observations(std::span<const ConeObservation> in, SlamUpdateResult& r) noexcept {
-    obs_.clear();
-    const double floor = o_.min_variance_m2;
-    const double max_var = o_.max_observation_sigma_m * o_.max_observation_sigma_m;
-    for (const auto& c : in) {
-      const bool finite = c.position_m.allFinite() && c.covariance_m2.allFinite();
-      const double range = finite ? c.position_m.norm() : 0.0;
-      const Eigen::Matrix2d R = finite ? Eigen::Matrix2d(0.5 * (c.covariance_m2 + c.covariance_m2.transpose())) : Eigen::Matrix2d::Zero();
-      const bool psd = finite && R(0, 0) >= 0.0 && R(1, 1) >= 0.0 && R.determinant() >= -1e-12;
-      if (!psd || R.trace() > 2.0 * max_var || range > o_.observation_max_range_m ||
-          static_cast<std::size_t>(&c - in.data()) >= kMaxObservations) {
-        ++r.invalid_observations;
-        continue;
-      }
-      obs_.push_back(Obs{c.position_m, R + Eigen::Matrix2d::Identity() * floor, c.color, range,
-                         static_cast<std::size_t>(&c - in.data())});
-    }
-    r.observations_used = obs_.size();
-  }
-
-  /// The sensor region (annular sector sensor_min/max_range_m x sensor_fov_rad)
-  /// of one particle pose: the trigonometry is done once per particle, the
-  /// test per cone is a rotation and two comparisons (|bearing| <= fov/2 as
-  /// cos(bearing) >= cos(fov/2), no atan2), and lo/hi bound the sector so the
-  /// map queries visit only the cells it can touch.
-  struct SensorRegion {
-    double x, y, c, s, min2, max2, cos_half;
-    bool all_bearings;
-    Eigen::Vector2d lo, hi;
-
-    bool contains(const Eigen::Vector2d& w) const noexcept {
-      const double dx = w.x() - x, dy = w.y() - y;
-      const double vx = c * dx + s * dy, vy = -s * dx + c * dy;
-      const double d2 = vx * vx + vy * vy;
-      if (!(d2 >= min2 && d2 <= max2)) return false;
-      return all_bearings || vx >= std::sqrt(d2) * cos_half;
-    }
-  };
-  SensorRegion sensor_region(const Pose2d& p) const noexcept {
-    SensorRegion r;
-    const double rmin = o_.sensor_min_range_m, rmax = o_.sensor_max_range_m, h = 0.5 * o_.sensor_fov_rad;
-    r.x = p.x;
-    r.y = p.y;
-    r.c = std::cos(p.yaw);
-    r.s = std::sin(p.yaw);
-    r.min2 = rmin * rmin;
-    r.max2 = rmax * rmax;
-    r.cos_half = std::cos(h);
-    r.all_bearings = h >= std::numbers::pi;
-    const Eigen::Vector2d car(p.x, p.y);
-    if (r.all_bearings || !std::isfinite(p.yaw)) {
-      r.lo = car - Eigen::Vector2d::Constant(rmax);
-      r.hi = car + Eigen::Vector2d::Constant(rmax);
-      return r;
-    }
-    // A linear function on the sector peaks at a corner or on the outer arc
-    // where the arc crosses an axis direction (bearing of the axis <= h).
-    const double ch = r.cos_half, sh = std::sin(h);
-    const Eigen::Vector2d right(r.c * ch + r.s * sh, r.s * ch - r.c * sh);  // yaw - h
-    const Eigen::Vector2d left(r.c * ch - r.s * sh, r.s * ch + r.c * sh);   // yaw + h
-    r.lo = r.hi = car + rmin * right;
-    auto add = [&](const Eigen::Vector2d& q) {
-      r.lo = r.lo.cwiseMin(q);
-      r.hi = r.hi.cwiseMax(q);
-    };
-    add(car + rmax * right);
-    add(car + rmin * left);
-    add(car + rmax * left);
-    if (r.c >= ch) add(car + Eigen::Vector2d(rmax, 0.0));
-    if (-r.c >= ch) add(car - Eigen::Vector2d(rmax, 0.0));
-    if (r.s >= ch) add(car + Eigen::Vector2d(0.0, rmax));
-    if (-r.s >= ch) add(car - Eigen::Vector2d(0.0, rmax));
-    // Margin for the rounding of contains() at the border.
-    const Eigen::Vector2d eps = Eigen::Vector2d::Constant(1e-6 * (1.0 + rmax));
-    r.lo -= eps;
-    r.hi += eps;
-    return r;
-  }
-
-  /// Gathers gated candidates for one world observation; returns their count.
-  std::size_t gather(const Particle& p, const Eigen::Vector2d& zw, const Eigen::Matrix2d& Rw,
-                     std::array<Candidate, kMaxCandidates>& cand) const noexcept {
-    std::size_t nc = 0;
-    const Eigen::Vector2d g = Eigen::Vector2d::Constant(o_.gate_distance_m);
-    const Eigen::Vector2d car(p.pose.x, p.pose.y);
-    const double r2 = o_.association_radius_m * o_.association_radius_m;
-    map_.for_each_in_box(p.map, zw - g, zw + g, [&](LandmarkId id, const Landmark& l) {
-      if ((l.mean - car).squaredNorm() > r2 || nc >= kMaxCandidates) return;
-      const Eigen::Vector2d nu = zw - l.mean;
-      const Eigen::Matrix2d S = l.covariance + Rw;
-      const double det = S.determinant();
-      if (!(det > 0.0) || !std::isfinite(det)) return;
-      const Eigen::Matrix2d S_inv = S.inverse();
-      const double d2 = nu.dot(S_inv * nu);
-      if (!(d2 <= o_.gate_chi2)) return;
-      // Paper eq. (mahalanobis-weight): w_m = exp(-d^2 / 2) / (2 pi sqrt(det Sigma)).
-      cand[nc++] = Candidate{id, -0.5 * d2 - std::log(2.0 * std::numbers::pi) - 0.5 * std::log(det), nu, S_inv};
-    });
-    return nc;
-  }
-
-  std::size_t choose(const std::array<Candidate, kMaxCandidates>& cand, std::size_t nc, bool ml) noexcept {
-    std::size_t best = 0;
-    for (std::size_t k = 1; k < nc; ++k)
-      if (cand[k].log_lik > cand[best].log_lik) best = k;
-    if (ml || nc == 1) return best;
-    // Random choice among the most likely, proportional to the likelihood.
-    const double cut = cand[best].log_lik - 0.5 * o_.ambiguity_chi2;
-    double total = 0.0;
-    for (std::size_t k = 0; k < nc; ++k)
-      if (cand[k].log_lik >= cut) total += std::exp(cand[k].log_lik - cand[best].log_lik);
-    double u = rng_.uniform() * total;
-    for (std::size_t k = 0; k < nc; ++k) {
-      if (cand[k].log_lik < cut) continue;
-      u -= std::exp(cand[k].log_lik - cand[best].log_lik);
-      if (u <= 0.0) return k;
-    }
-    return best;
-  }
-
-  // A particle's pose with its trigonometry done once, for the per-observation loops:
-  // Pose2d::transform for points and the rotation of a covariance into the world frame.
-  struct ParticleFrame {
-    double c, s, x, y;
-    explicit ParticleFrame(const Pose2d& pose) noexcept
-        : c(std::cos(pose.yaw)), s(std::sin(pose.yaw)), x(pose.x), y(pose.y) {}
-    Eigen::Vector2d to_world(const Eigen::Vector2d& z) const noexcept {
-      return {c * z.x() - s * z.y() + x, s * z.x() + c * z.y() + y};
-    }
-    Eigen::Matrix2d to_world(const Eigen::Matrix2d& R) const noexcept {
-      Eigen::Matrix2d rot;
-      rot << c, -s, s, c;
-      return rot * R * rot.transpose();
-    }
-  };
-
-  double update_mapping(Particle& p, std::size_t i) noexcept {
-    double lw = 0.0;
-    std::size_t matched = 0;
-    const ParticleFrame frame(p.pose);
-    const double floor2 = o_.landmark_min_sigma_m * o_.landmark_min_sigma_m;
-    const SensorRegion region = sensor_region(p.pose);
-    std::array<Candidate, kMaxCandidates> cand;
-    std::uint32_t* assoc = assoc_.data() + i * kMaxObservations;
-    std::fill(assoc, assoc + kMaxObservations, kNoAssociation);
-    for (const Obs& ob : obs_) {
-      const Eigen::Vector2d zw = frame.to_world(ob.z);
-      const Eigen::Matrix2d Rw = frame.to_world(ob.R);
-      const std::size_t nc = gather(p, zw, Rw, cand);
-      if (nc == 0) {
-        Landmark l;
-        l.mean = zw;
-        l.covariance = Rw;
-        l.n_seen = 1;
-        l.last_seen_update = stamp_;
-        l.tag = birth_tag(stamp_, ob.input);
-        assoc[ob.input] = l.tag;
-        if (ob.color != ConeColor::unknown) l.belief.add(ob.color);
-        (void)map_.insert(p.map, l);  // a full cell drops the cone (still weighted as new)
-        lw += log_w_nc_;
-        continue;
-      }
-      const Candidate& k = cand[choose(cand, nc, o_.association == AssociationMode::maximum_likelihood)];
-      lw += k.log_lik;
-      ++matched;
-      Landmark* l = map_.mutate(p.map, k.id);
-      if (!l) continue;
-      assoc[ob.input] = l->tag;
-      if (!region.contains(l->mean)) lw += log_w_or_;
-      // Landmark EKF with H = I in the world frame: K = P S^-1.
-      const Eigen::Matrix2d K = l->covariance * k.S_inv;
-      l->mean += K * k.nu;
-      Eigen::Matrix2d P = (Eigen::Matrix2d::Identity() - K) * l->covariance;
-      P = 0.5 * (P + P.transpose());
-      P(0, 0) = std::max(P(0, 0), floor2);
-      P(1, 1) = std::max(P(1, 1), floor2);
-      l->covariance = P;
-      if (l->n_seen < 0xFFFF) ++l->n_seen;
-      l->last_seen_update = stamp_;
-      if (ob.color != ConeColor::unknown) l->belief.add(ob.color);
-      const Eigen::Vector2d merged_at = l->mean;
-      const std::uint32_t keep_tag = l->tag;
-      (void)map_.rehome(p.map, k.id);
-      // Two landmarks both "most likely" for one observation and closer than
-      // merge_distance_m are one cone mapped twice (the random choice would
-      // keep feeding both): drop the other one. Found again by tag, as the
-      // update above may have moved slots.
-      for (std::size_t c = 0; c < nc; ++c) {
-        if (&cand[c] == &k || cand[c].log_lik < k.log_lik - 0.5 * o_.ambiguity_chi2 - o_.gate_chi2) continue;
-        erase_duplicate(p, merged_at, keep_tag);
-        break;
-      }
-    }
-    // Negative evidence: cones in sensor range this particle did not see.
-    const std::uint32_t stamp = stamp_;
-    const bool del = o_.delete_low_quality;
-    const double minq = o_.min_quality;
-    map_.edit_box(
-        p.map, region.lo, region.hi,
-        [&](const Landmark& l) { return l.last_seen_update != stamp && region.contains(l.mean); },
-        [&](Landmark& l) {
-          if (l.n_missed < 0xFFFF) ++l.n_missed;
-          lw += log_w_no_;
-          return !(del && l.quality() < minq);
-        });
-    matched_[i] = matched;
-    used_[i] = obs_.size();
-    return lw;
-  }
-
-  void erase_duplicate(Particle& p, const Eigen::Vector2d& at, std::uint32_t keep_tag) noexcept {
-    const Eigen::Vector2d r = Eigen::Vector2d::Constant(o_.merge_distance_m);
-    LandmarkId dup{};
-    bool found = false;
-    map_.for_each_in_box(p.map, at - r, at + r, [&](LandmarkId id, const Landmark& l) {
-      if (!found && l.tag != keep_tag && (l.mean - at).squaredNorm() < o_.merge_distance_m * o_.merge_distance_m) {
-        dup = id;
-        found = true;
-      }
-    });
-    if (found) map_.erase(p.map, dup);
-  }
-
-  double update_localisation(Particle& p, std::size_t i) noexcept {
-    double lw = 0.0;
-    std::size_t matched = 0;
-    const ParticleFrame frame(p.pose);
-    const SensorRegion region = sensor_region(p.pose);
-    std::array<Candidate, kMaxCandidates> cand;
-    std::uint32_t* assoc = assoc_.data() + i * kMaxObservations;
-    std::fill(assoc, assoc + kMaxObservations, kNoAssociation);
-    for (const Obs& ob : obs_) {
-      const Eigen::Vector2d zw = frame.to_world(ob.z);
-      const std::size_t nc = gather(p, zw, frame.to_world(ob.R), cand);
-      if (nc == 0) {
-        lw += log_w_nc_;  // unexplained by the frozen map: an outlier
-        continue;
-      }
-      const Candidate& k = cand[choose(cand, nc, true)];
-      lw += k.log_lik;
-      ++matched;
-      if (const Landmark* l = map_.find(p.map, k.id)) {
-        assoc[ob.input] = l->tag;
-        if (!region.contains(l->mean)) lw += log_w_or_;
-      }
-    }
-    // Cones in range the map predicts but nobody saw (read-only count; with
-    // few observations a miss is likely, so only judged when we saw something).
-    if (!obs_.empty()) {
-      std::size_t predicted = 0;
-      map_.for_each_in_box(p.map, region.lo, region.hi, [&](LandmarkId, const Landmark& l) {
-        if (region.contains(l.mean)) ++predicted;
-      });
-      if (predicted > matched) lw += log_w_no_ * static_cast<double>(predicted - matched);
-    }
-    matched_[i] = matched;
-    used_[i] = obs_.size();
-    return lw;
-  }
+  // Per-mode particle updates (the log weight of particle i for this update) and the
+  // global pose search after a kidnap alarm: defined in fast_slam_mapping.hpp and
+  // fast_slam_localisation.hpp.
+  double update_mapping(Particle& p, std::size_t i) noexcept;
+  void erase_duplicate(Particle& p, const Eigen::Vector2d& at, std::uint32_t keep_tag) noexcept;
+  double update_localisation(Particle& p, std::size_t i) noexcept;
+  bool relocalise() noexcept;
 
   double update_prior(Particle& p, std::size_t i) noexcept {
     double lw = 0.0;
     std::size_t matched = 0;
     const double s2p = o_.prior_cone_sigma_m * o_.prior_cone_sigma_m;
-    for (const Obs& ob : obs_) {
+    for (const SlamObservation& ob : obs_) {
       const Eigen::Vector2d zw = p.pose.transform(ob.z);
       double d;
       double var = 0.5 * ob.R.trace() + s2p;
@@ -766,91 +467,6 @@ class BasicFastSlam {
     std::fill(w_.begin(), w_.end(), 1.0 / static_cast<double>(n));
   }
 
-  /// Global pose search around the current estimate against the frozen map:
-  /// for yaw on a 2 deg grid, every (anchor observation, map cone) pair
-  /// proposes a translation; the hypothesis explaining most observations
-  /// (then the least squared distance) wins and the particles are re-seeded
-  /// around it. Runs only on a kidnap alarm.
-  bool relocalise() noexcept {
-    const Handle map = particles_[best_].map;
-    if (obs_.size() < 3 || map_.size(map) < 3) return false;
-    const PoseEstimate est = mean_pose();
-    const Eigen::Vector2d centre(est.pose.x, est.pose.y);
-    const double R = o_.relocalise_radius_m;
-    // Observations sorted by range (nearest are the most accurate): anchors and scorers.
-    std::array<std::size_t, 16> idx{};
-    const std::size_t m = std::min<std::size_t>(obs_.size(), idx.size());
-    std::array<std::size_t, kMaxObservations> all{};
-    for (std::size_t k = 0; k < obs_.size(); ++k) all[k] = k;
-    std::partial_sort(all.begin(), all.begin() + static_cast<long>(m), all.begin() + static_cast<long>(obs_.size()),
-                      [&](std::size_t a, std::size_t b) { return obs_[a].range < obs_[b].range; });
-    for (std::size_t k = 0; k < m; ++k) idx[k] = all[k];
-    double max_range = 0.0;
-    for (std::size_t k = 0; k < m; ++k) max_range = std::max(max_range, obs_[idx[k]].range);
-    reloc_cones_.clear();
-    const Eigen::Vector2d box = Eigen::Vector2d::Constant(R + max_range);
-    map_.for_each_in_box(map, centre - box, centre + box, [&](LandmarkId, const Landmark& l) {
-      if (reloc_cones_.size() < reloc_cones_.capacity()) reloc_cones_.push_back(l.mean);
-    });
-    const double inlier = 0.5;
-    const Eigen::Vector2d ib = Eigen::Vector2d::Constant(inlier);
-    int best_count = -1;
-    double best_sse = std::numeric_limits<double>::infinity();
-    Pose2d best_pose = est.pose;
-    const std::size_t anchors = std::min<std::size_t>(3, m);
-    constexpr int kYawSteps = 180;
-    std::array<Eigen::Vector2d, 16> q;
-    for (int yi = 0; yi < kYawSteps; ++yi) {
-      const double yaw = -std::numbers::pi + 2.0 * std::numbers::pi * yi / kYawSteps;
-      const double c = std::cos(yaw), s = std::sin(yaw);
-      for (std::size_t k = 0; k < m; ++k) {
-        const Eigen::Vector2d& z = obs_[idx[k]].z;
-        q[k] = Eigen::Vector2d(c * z.x() - s * z.y(), s * z.x() + c * z.y());
-      }
-      for (std::size_t a = 0; a < anchors; ++a) {
-        for (const Eigen::Vector2d& cone : reloc_cones_) {
-          const Eigen::Vector2d t = cone - q[a];
-          if ((t - centre).squaredNorm() > R * R) continue;
-          int count = 0;
-          double sse = 0.0;
-          for (std::size_t k = 0; k < m; ++k) {
-            if (count + static_cast<int>(m - k) < best_count) break;  // cannot win any more
-            const Eigen::Vector2d w = t + q[k];
-            double bd = inlier * inlier;
-            bool hit = false;
-            map_.for_each_in_box(map, w - ib, w + ib, [&](LandmarkId, const Landmark& l) {
-              const double d2 = (l.mean - w).squaredNorm();
-              if (d2 < bd) {
-                bd = d2;
-                hit = true;
-              }
-            });
-            if (hit) {
-              ++count;
-              sse += bd;
-            }
-          }
-          if (count > best_count || (count == best_count && sse < best_sse)) {
-            best_count = count;
-            best_sse = sse;
-            best_pose = Pose2d{t.x(), t.y(), yaw};
-          }
-        }
-      }
-    }
-    if (best_count < 3) return false;
-    for (std::size_t k = 0; k < particles_.size(); ++k) {
-      const bool centre_particle = k == 0;
-      particles_[k].pose = Pose2d{best_pose.x + (centre_particle ? 0.0 : rng_.normal(0.15)),
-                                  best_pose.y + (centre_particle ? 0.0 : rng_.normal(0.15)),
-                                  wrap_angle(best_pose.yaw + (centre_particle ? 0.0 : rng_.normal(0.02)))};
-    }
-    best_ = 0;
-    std::fill(log_w_.begin(), log_w_.end(), 0.0);
-    std::fill(w_.begin(), w_.end(), 1.0 / static_cast<double>(particles_.size()));
-    return true;
-  }
-
   FastSlamOptions o_;
   double log_w_nc_ = 0.0, log_w_or_ = 0.0, log_w_no_ = 0.0;  ///< log of o_.w_nc, w_or, w_no
   Map map_;
@@ -861,7 +477,7 @@ class BasicFastSlam {
   std::vector<Particle> particles_, next_;
   std::vector<double> log_w_, w_;
   std::vector<std::size_t> parents_, matched_, used_;
-  std::vector<Obs> obs_;
+  std::vector<SlamObservation> obs_;
   std::vector<std::uint32_t> assoc_;
   std::array<std::uint32_t, kMaxObservations> best_assoc_{};
   std::vector<Eigen::Vector2d> reloc_cones_;
@@ -877,3 +493,6 @@ using FastSlam = BasicFastSlam<SharedConeMap>;
 using NaiveFastSlam = BasicFastSlam<NaiveConeMap>;
 
 }  // namespace fsd::slam
+
+#include "fsd/slam/fast_slam_localisation.hpp"
+#include "fsd/slam/fast_slam_mapping.hpp"

@@ -6,6 +6,7 @@
 // the colour evidence summed over its associations. Also the observation type
 // the filter consumes (a cone in the vehicle frame).
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 
 #include "fsd/core/cone.hpp"
@@ -58,5 +59,20 @@ struct LandmarkId {
   std::uint32_t cell = 0;
   std::uint32_t slot = 0;
 };
+
+/// The landmark EKF update with H = I in the world frame: gain K = P S^-1, mean += K nu,
+/// P = (I - K) P, symmetrised, its diagonal floored at `floor_var_m2` (without a floor
+/// the covariance of a cone seen many times collapses and later observations no longer
+/// move it).
+inline void update_landmark(Landmark& l, const Eigen::Vector2d& nu, const Eigen::Matrix2d& S_inv,
+                            double floor_var_m2) noexcept {
+  const Eigen::Matrix2d K = l.covariance * S_inv;
+  l.mean += K * nu;
+  Eigen::Matrix2d P = (Eigen::Matrix2d::Identity() - K) * l.covariance;
+  P = 0.5 * (P + P.transpose());
+  P(0, 0) = std::max(P(0, 0), floor_var_m2);
+  P(1, 1) = std::max(P(1, 1), floor_var_m2);
+  l.covariance = P;
+}
 
 }  // namespace fsd::slam
