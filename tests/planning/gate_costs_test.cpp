@@ -100,8 +100,9 @@ TEST(GateCosts, ConesInsideTheLanePieceAreCountedWithoutItsCorners) {
 TEST(GateCosts, ConesNearTheStepAreThoseWithinTheClearance) {
   // Step (0,0) -> (10,0), clearance 0.7: cone 0 at 0.5 m counts, cone 1 at 0.8 m does not,
   // cone 2 at 0.5 m beyond the end is 0.5 m from the end point and counts, cone 3 at 0.1 m
-  // is the reached gate's own cone L and is skipped.
-  const std::vector<double> xy{5, 0.5, 5, -0.8, 10.5, 0, 3, 0.1};
+  // is the reached gate's own cone L and is skipped, cone 4 at (10.5, 0.5) is sqrt(0.5) =
+  // 0.707 m from the end point and does not count.
+  const std::vector<double> xy{5, 0.5, 5, -0.8, 10.5, 0, 3, 0.1, 10.5, 0.5};
   EXPECT_DOUBLE_EQ(pl::count_cones_near_step(xy, 0, 0, 10, 0, 0.7, -1, -1, 3, 3), 2.0);
   EXPECT_DOUBLE_EQ(pl::count_cones_near_step(xy, 0, 0, 10, 0, 0.4, -1, -1, 3, 3), 0.0);
 }
