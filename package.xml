@@ -24,6 +24,7 @@
   <depend>libceres-dev</depend>
   <depend>libnlopt-cxx-dev</depend>
   <depend>libopencv-dev</depend>
+  <depend>nlohmann-json-dev</depend>
 
   <!-- Only with -DFSD_BUILD_TESTS=ON / -DFSD_BUILD_BENCHMARKS=ON. -->
   <test_depend>gtest</test_depend>

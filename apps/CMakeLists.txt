@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # Thin command-line apps; each lives in apps/<name>/ with its own CMakeLists.txt.
-# The apps' shared JSON writer first, then every apps/<name>/.
+# The apps' shared headers first, then every apps/<name>/.
 add_subdirectory(common)
 file(GLOB _fsd_app_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 # An app is skipped when a module it is built on was not built (FSD_SKIP_MODULES).

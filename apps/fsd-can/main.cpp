@@ -13,7 +13,7 @@
 #include "fsd/can/candump.hpp"
 #include "fsd/can/codec.hpp"
 #include "fsd/can/dbc.hpp"
-#include "json_writer.hpp"
+#include "json.hpp"
 
 namespace {
 
@@ -60,14 +60,10 @@ int info(const std::string& path, bool json) {
   fsd::can::Database db;
   if (!load_dbc(path, &db)) return kExitBadInput;
   if (json) {
-    std::string list;
-    for (const auto& m : db.messages) {
-      fsd::app::JsonObject o;
-      o.add("id", static_cast<unsigned long>(m.id)).add("name", m.name)
-          .add("length", static_cast<int>(m.length)).add("signals", static_cast<unsigned long>(m.signals.size()));
-      list += (list.empty() ? "" : ", ") + o.str();
-    }
-    std::cout << fsd::app::JsonObject().raw("messages", "[" + list + "]").str() << "\n";
+    fsd::app::Json list = fsd::app::Json::array();
+    for (const auto& m : db.messages)
+      list.push_back({{"id", m.id}, {"name", m.name}, {"length", m.length}, {"signals", m.signals.size()}});
+    std::cout << fsd::app::json_text({{"messages", std::move(list)}}) << "\n";
     return kExitOk;
   }
   std::size_t signals = 0;

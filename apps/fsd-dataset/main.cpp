@@ -37,7 +37,7 @@
 #include "fsd/vision/centernet_detector.hpp"
 #include "fsd/vision/colour_detector.hpp"
 #include "fsd/vision/opencv_views.hpp"
-#include "json_writer.hpp"
+#include "json.hpp"
 
 namespace {
 
@@ -237,16 +237,16 @@ double recall(const Tally& t, std::size_t c) {
 }
 double colour_accuracy(const Tally& t) { return t.matched ? double(t.colour_ok) / double(t.matched) : NAN; }
 
-void print_tally(const char* name, const Tally& t, app::JsonObject& json) {
+void print_tally(const char* name, const Tally& t, app::Json& json) {
   std::printf("%s\n  class         precision  recall   (tp/fp/fn)\n", name);
-  app::JsonObject o;
+  app::Json o;
   for (int c = 0; c < 4; ++c) {
     const auto i = static_cast<std::size_t>(c);
     const double p = precision(t, i), r = recall(t, i);
     std::printf("  %-13s %8.3f  %7.3f   (%ld/%ld/%ld)\n", class_name(static_cast<ConeColor>(c)), p, r, t.tp[i], t.fp[i],
                 t.fn[i]);
-    o.add(std::string("precision_") + class_name(static_cast<ConeColor>(c)), p)
-        .add(std::string("recall_") + class_name(static_cast<ConeColor>(c)), r);
+    o[std::string("precision_") + class_name(static_cast<ConeColor>(c))] = p;
+    o[std::string("recall_") + class_name(static_cast<ConeColor>(c))] = r;
   }
   const double colour = colour_accuracy(t);
   std::printf("  colour accuracy of IoU-matched cones: %.2f %% (%ld)\n", 100.0 * colour, t.matched);
@@ -257,14 +257,14 @@ void print_tally(const char* name, const Tally& t, app::JsonObject& json) {
     const auto i = static_cast<std::size_t>(b);
     std::printf("    %4.0f-%-4.0f m: %.3f  (%ld/%ld)\n", kBins[i], std::floor(kBins[i + 1]), median(t.position_err_m[i]),
                 t.fitted[i], t.truths[i]);
-    o.add("position_error_m_median_" + std::to_string(static_cast<int>(kBins[i])) + "_" +
-              std::to_string(static_cast<int>(kBins[i + 1])) + "m",
-          median(t.position_err_m[i]));
+    o["position_error_m_median_" + std::to_string(static_cast<int>(kBins[i])) + "_" +
+      std::to_string(static_cast<int>(kBins[i + 1])) + "m"] = median(t.position_err_m[i]);
   }
   if (!t.ms.empty()) std::printf("  detect time per frame (incl. resize; loaded machine): median %.1f ms\n", median(t.ms));
-  o.add("colour_accuracy", colour).add("keypoint_error_px_median", median(t.keypoint_err_px))
-      .add("detect_ms_median", median(t.ms));
-  json.add(name, o);
+  o["colour_accuracy"] = colour;
+  o["keypoint_error_px_median"] = median(t.keypoint_err_px);
+  o["detect_ms_median"] = median(t.ms);
+  json[name] = std::move(o);
 }
 
 const char* split_name(std::uint32_t seed) { return seed == kTestSeed ? "held-back test" : "validation"; }
@@ -315,9 +315,8 @@ int evaluate(const std::string& model, int frames, double max_range_m, std::uint
       if (f.plain) score_frame(f, dets, max_range_m, cam, &clusterer, which == 0 ? tn_plain : tc_plain);
     }
   }
-  app::JsonObject json;
-  json.add("model", model).add("frames", static_cast<long>(frames)).add("max_range_m", max_range_m);
-  json.add("seed", static_cast<long>(seed)).add("score_threshold", static_cast<double>(options.decoder.score_threshold));
+  app::Json json = {{"model", model}, {"frames", frames}, {"max_range_m", max_range_m}, {"seed", seed},
+                    {"score_threshold", static_cast<double>(options.decoder.score_threshold)}};
   std::printf("%s split (seed %u): %d frames, score threshold %.2f, P/R at IoU 0.5 up to %.0f m\n",
               split_name(seed), seed, frames, options.decoder.score_threshold, max_range_m);
   print_tally("net", tn, json);
@@ -326,7 +325,7 @@ int evaluate(const std::string& model, int frames, double max_range_m, std::uint
   print_tally("net_plain", tn_plain, json);
   print_tally("classical_plain", tc_plain, json);
   if (json_path.empty()) return 0;
-  if (const std::string why = fsd::app::write_text_file(json_path, json.str() + "\n"); !why.empty()) return output_error(why);
+  if (const std::string why = fsd::app::write_text_file(json_path, app::json_text(json) + "\n"); !why.empty()) return output_error(why);
   return 0;
 }
 
@@ -367,26 +366,24 @@ int sweep(const std::string& model, int frames, double max_range_m, std::uint32_
   std::printf("threshold");
   for (int c = 0; c < 4; ++c) std::printf("  %-13s", class_name(static_cast<ConeColor>(c)));
   std::printf("  colour\n");
-  app::JsonObject json;
-  json.add("model", model).add("frames", static_cast<long>(frames)).add("max_range_m", max_range_m);
-  json.add("seed", static_cast<long>(seed));
+  app::Json json = {{"model", model}, {"frames", frames}, {"max_range_m", max_range_m}, {"seed", seed}};
   for (std::size_t k = 0; k < thresholds.size(); ++k) {
     const Tally& t = tallies[k];
     std::printf("%9.2f", thresholds[k]);
-    app::JsonObject o;
+    app::Json o;
     for (std::size_t c = 0; c < 4; ++c) {
       std::printf("  %.3f / %.3f ", precision(t, c), recall(t, c));
-      o.add(std::string("precision_") + class_name(static_cast<ConeColor>(c)), precision(t, c))
-          .add(std::string("recall_") + class_name(static_cast<ConeColor>(c)), recall(t, c));
+      o[std::string("precision_") + class_name(static_cast<ConeColor>(c))] = precision(t, c);
+      o[std::string("recall_") + class_name(static_cast<ConeColor>(c))] = recall(t, c);
     }
     std::printf("  %.4f\n", colour_accuracy(t));
-    o.add("colour_accuracy", colour_accuracy(t));
+    o["colour_accuracy"] = colour_accuracy(t);
     char key[32];
     std::snprintf(key, sizeof key, "threshold_%.2f", static_cast<double>(thresholds[k]));
-    json.add(key, o);
+    json[key] = std::move(o);
   }
   if (json_path.empty()) return 0;
-  if (const std::string why = fsd::app::write_text_file(json_path, json.str() + "\n"); !why.empty()) return output_error(why);
+  if (const std::string why = fsd::app::write_text_file(json_path, app::json_text(json) + "\n"); !why.empty()) return output_error(why);
   return 0;
 }
 

@@ -24,7 +24,7 @@
 
 #include "cli.hpp"
 #include "fsd/ebs.hpp"
-#include "json_writer.hpp"
+#include "json.hpp"
 
 namespace {
 using namespace fsd::ebs;
@@ -233,7 +233,7 @@ int run_campaign_cmd(const Args& a) {
   print_coverage(*r, a.max_faults, out);
   out << "\nUndetected and unsafe combinations:\n";
   std::size_t n_unsafe = 0;
-  std::string unsafe_json = "[";
+  fsd::app::Json unsafe_json = fsd::app::Json::array();
   for (const CombinationResult& x : r->results) {
     if (x.overall != Outcome::undetected_unsafe) continue;
     ++n_unsafe;
@@ -244,10 +244,8 @@ int run_campaign_cmd(const Args& a) {
     if (x.manual == Outcome::undetected_unsafe)
       out << ", EBS brakes " << x.manual_max_ebs_bar << " bar while driving manually";
     out << ")\n";
-    if (unsafe_json.size() > 1) unsafe_json += ", ";
-    unsafe_json += fsd::app::JsonObject::quote(to_string(x.faults));
+    unsafe_json.push_back(to_string(x.faults));
   }
-  unsafe_json += "]";
   if (n_unsafe == 0) out << "  none\n";
   if (!a.csv.empty()) {
     if (const std::string why = write_csv(*r, a.csv); !why.empty()) {
@@ -257,23 +255,23 @@ int run_campaign_cmd(const Args& a) {
     out << "\nwrote " << a.csv << "\n";
   }
   if (!a.json.empty()) {
-    fsd::app::JsonObject j;
+    fsd::app::Json j;
     for (std::size_t k = 1; k <= a.max_faults; ++k) {
       const Coverage& c = r->by_fault_count[k];
-      fsd::app::JsonObject s;
-      s.add("total", static_cast<unsigned long>(c.total))
-          .add("detected", static_cast<unsigned long>(c.detected()))
-          .add("detected_checkup", static_cast<unsigned long>(c.detected_checkup))
-          .add("detected_driving", static_cast<unsigned long>(c.detected_driving))
-          .add("safe", static_cast<unsigned long>(c.undetected_safe))
-          .add("unsafe", static_cast<unsigned long>(c.undetected_unsafe));
-      j.add(kCountName[k], s);
+      j[kCountName[k]] = {{"total", c.total},
+                          {"detected", c.detected()},
+                          {"detected_checkup", c.detected_checkup},
+                          {"detected_driving", c.detected_driving},
+                          {"safe", c.undetected_safe},
+                          {"unsafe", c.undetected_unsafe}};
     }
-    j.add("tank_sensor_fitted", !a.one_sensor).add("runtime_s", secs).raw("undetected_unsafe", unsafe_json);
+    j["tank_sensor_fitted"] = !a.one_sensor;
+    j["runtime_s"] = secs;
+    j["undetected_unsafe"] = std::move(unsafe_json);
     if (a.json == "-") {
-      std::cout << j.str() << "\n";
+      std::cout << fsd::app::json_text(j) << "\n";
     } else {
-      if (const std::string why = fsd::app::write_text_file(a.json, j.str() + "\n"); !why.empty()) {
+      if (const std::string why = fsd::app::write_text_file(a.json, fsd::app::json_text(j) + "\n"); !why.empty()) {
         std::cerr << "fsd-ebs: " << why << "\n";
         return fsd::app::kExitOutput;
       }

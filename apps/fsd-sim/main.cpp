@@ -25,7 +25,7 @@
 #include "fsd/io/data_files.hpp"
 #include "fsd/io/track_io.hpp"
 #include "fsd/sim.hpp"
-#include "json_writer.hpp"
+#include "json.hpp"
 #include "report.hpp"
 #include "stack_observer.hpp"
 #include "summary_blocks.hpp"
@@ -96,12 +96,10 @@ void print_stack_line(const char* label, const fsd::mission::StackOutput& last,
 }
 
 // The stack's end state for summary.json: what print_stack_line prints.
-std::string stack_end_json(const fsd::mission::StackOutput& last, const fsd::mission::AutonomousSystem& stack) {
-  fsd::app::JsonObject o;
-  o.add("phase", fsd::mission::to_string(last.phase)).add("fault", fsd::mission::to_string(last.fault));
-  o.add("reason", last.reason).add("laps_counted", last.laps);
-  o.add("mpc_failures", stack.mpc_failures()).add("mpc_restarts", stack.mpc_restarts());
-  return o.str();
+fsd::app::Json stack_end_json(const fsd::mission::StackOutput& last, const fsd::mission::AutonomousSystem& stack) {
+  return {{"phase", fsd::mission::to_string(last.phase)}, {"fault", fsd::mission::to_string(last.fault)},
+          {"reason", last.reason}, {"laps_counted", last.laps},
+          {"mpc_failures", stack.mpc_failures()}, {"mpc_restarts", stack.mpc_restarts()}};
 }
 
 }  // namespace
@@ -379,10 +377,8 @@ int main(int argc, char** argv) {
   info.seed = static_cast<unsigned long>(seed);
   info.realtime_factor = result.sim_time_s / std::max(wall, 1e-9);
   info.wall_s = wall;
-  fsd::app::JsonObject profile;
-  profile.add("path", config_file.empty() ? std::string("built-in") : config_file)
-      .add("hash", fsd::closed_loop::sim_config_hash(sim_config));
-  info.config = profile.str();
+  info.config = {{"path", config_file.empty() ? std::string("built-in") : config_file},
+                 {"hash", fsd::closed_loop::sim_config_hash(sim_config)}};
   info.reference = fsd::app::race_reference(*scenario, opt.vehicle);  // trackdrive/autocross: the minimum-time lap
   if (estimator) {
     const auto& est = slam ? slamming.estimator() : estimating;
@@ -466,11 +462,12 @@ int main(int argc, char** argv) {
   }
 
   const std::filesystem::path out(out_dir);
-  std::string summary = fsd::app::summary_json(*scenario, result, info);
-  if (const auto close = summary.rfind('}'); the_stack && close != std::string::npos)  // per-module timings, failures
-    summary.insert(close, ", \"modules\": " + fsd::app::stack_modules_json(*the_stack, failures) + ", \"stack\": " +
-                              stack_end_json(car_loop ? recorder->loop().last() : stack_driver->last(), *the_stack));
-  std::vector<std::pair<const char*, std::string>> files{{"summary.json", std::move(summary)},
+  fsd::app::Json summary = fsd::app::summary_json(*scenario, result, info);
+  if (the_stack) {  // per-module timings, failures
+    summary["modules"] = fsd::app::stack_modules_json(*the_stack, failures);
+    summary["stack"] = stack_end_json(car_loop ? recorder->loop().last() : stack_driver->last(), *the_stack);
+  }
+  std::vector<std::pair<const char*, std::string>> files{{"summary.json", fsd::app::json_text(summary) + "\n"},
                                                          {"timeseries.csv", fsd::app::timeseries_csv(result)}};
   if (the_stack) {
     files.emplace_back("stack_trace.csv", fsd::app::stack_trace_csv(*stack_view.trace));

@@ -9,7 +9,6 @@
 
 #include "fsd/plot/canvas.hpp"
 #include "fsd/core/angle.hpp"
-#include "json_writer.hpp"
 #include "lap_plots.hpp"
 #include "time_plot.hpp"
 
@@ -292,64 +291,61 @@ std::string true_cones_csv(const StackView& v) {
   return out;
 }
 
-std::string summary_json(const sim::Scenario& sc, const sim::RunResult& r, const RunInfo& info) {
-  JsonObject o;
-  o.add("mission", info.mission).add("track", info.track).add("driver", info.driver);
-  o.add("seed", info.seed).add("finished", r.finished).add("dnf", r.dnf);
-  if (!info.config.empty()) o.raw("config", info.config);
-  if (r.dnf) o.add("dnf_reason", r.dnf_reason);
-  std::string laps = "[";
-  for (std::size_t i = 0; i < r.laps.size(); ++i) {
-    const auto& l = r.laps[i];
-    JsonObject lap;
-    lap.add("time_s", l.time_s).add("bound_s", l.bound_s).add("ratio", l.ratio);
-    if (info.reference.applies) lap.add("min_time_ratio", l.time_s / min_time_lap_s(info.reference));
-    if (l.standing_bound_s > 0.0) lap.add("standing_bound_s", l.standing_bound_s).add("standing_ratio", l.standing_ratio);
-    lap.add("doo", l.doo).add("off_course", l.off_course);
-    laps += (i ? ", " : "") + lap.str();
+Json summary_json(const sim::Scenario& sc, const sim::RunResult& r, const RunInfo& info) {
+  Json o = {{"mission", info.mission}, {"track", info.track}, {"driver", info.driver},
+            {"seed", info.seed}, {"finished", r.finished}, {"dnf", r.dnf}};
+  if (!info.config.is_null()) o["config"] = info.config;
+  if (r.dnf) o["dnf_reason"] = r.dnf_reason;
+  Json laps = Json::array();
+  for (const auto& l : r.laps) {
+    Json lap = {{"time_s", l.time_s}, {"bound_s", l.bound_s}, {"ratio", l.ratio}};
+    if (info.reference.applies) lap["min_time_ratio"] = l.time_s / min_time_lap_s(info.reference);
+    if (l.standing_bound_s > 0.0) {
+      lap["standing_bound_s"] = l.standing_bound_s;
+      lap["standing_ratio"] = l.standing_ratio;
+    }
+    lap["doo"] = l.doo;
+    lap["off_course"] = l.off_course;
+    laps.push_back(std::move(lap));
   }
-  o.raw("laps", laps + "]");
-  o.add("doo_total", r.doo_total).add("off_course_total", r.off_course_total);
-  o.add("max_lateral_error_m", r.max_lateral_error_m);
-  o.add("time_s", r.time_s).add("penalised_time_s", r.penalised_time_s);
-  o.add("bound_flying_lap_s", sc.profile.flying_lap_s);
-  if (info.reference.applies)
-    o.add("min_time_lap_s", min_time_lap_s(info.reference)).add("min_curvature_lap_s", min_curvature_lap_s(info.reference));
-  o.add("sim_time_s", r.sim_time_s).add("realtime_factor", info.realtime_factor);
-  if (!info.estimation.empty()) o.raw("estimation", info.estimation);
-  if (!info.slam.empty()) o.raw("slam", info.slam);
-  if (!info.control.empty()) o.raw("control", info.control);
-  if (!info.perception.empty()) o.raw("perception", info.perception);
+  o["laps"] = std::move(laps);
+  o["doo_total"] = r.doo_total;
+  o["off_course_total"] = r.off_course_total;
+  o["max_lateral_error_m"] = r.max_lateral_error_m;
+  o["time_s"] = r.time_s;
+  o["penalised_time_s"] = r.penalised_time_s;
+  o["bound_flying_lap_s"] = sc.profile.flying_lap_s;
+  if (info.reference.applies) {
+    o["min_time_lap_s"] = min_time_lap_s(info.reference);
+    o["min_curvature_lap_s"] = min_curvature_lap_s(info.reference);
+  }
+  o["sim_time_s"] = r.sim_time_s;
+  o["realtime_factor"] = info.realtime_factor;
+  if (!info.estimation.is_null()) o["estimation"] = info.estimation;
+  if (!info.slam.is_null()) o["slam"] = info.slam;
+  if (!info.control.is_null()) o["control"] = info.control;
+  if (!info.perception.is_null()) o["perception"] = info.perception;
   if (const StackView* v = info.stack) {
     // The stack's pose vs the truth at every control step after Go (stack_trace.csv).
     const PathErrors pe = path_errors(*v->trace);
-    JsonObject p;
-    p.add("samples", static_cast<unsigned long>(pe.samples)).add("position_error_rmse_m", pe.position_rmse_m)
-        .add("position_error_p95_m", pe.position_p95_m).add("position_error_max_m", pe.position_max_m)
-        .add("heading_error_rmse_rad", pe.heading_rmse_rad);
-    o.add("estimated_path", p);
+    o["estimated_path"] = {{"samples", pe.samples}, {"position_error_rmse_m", pe.position_rmse_m},
+                           {"position_error_p95_m", pe.position_p95_m}, {"position_error_max_m", pe.position_max_m},
+                           {"heading_error_rmse_rad", pe.heading_rmse_rad}};
     // Its final map vs the true cones (slam_map.csv), the same figures as the oracle's block.
     const SlamMapErrors& m = v->map_errors;
-    JsonObject s;
-    s.add("map_rmse_m", m.rmse_m).add("mapped_cones", static_cast<unsigned long>(m.mapped))
-        .add("true_cones", static_cast<unsigned long>(v->truth.size()))
-        .add("duplicates", static_cast<unsigned long>(m.duplicates)).add("missed_cones", static_cast<unsigned long>(m.missed))
-        .add("false_cones", static_cast<unsigned long>(m.false_cones)).add("match_radius_m", v->match_radius_m)
-        .add("map", "final, best particle, cones seen at least twice");
-    o.add("slam", s);
+    o["slam"] = {{"map_rmse_m", m.rmse_m}, {"mapped_cones", m.mapped}, {"true_cones", v->truth.size()},
+                 {"duplicates", m.duplicates}, {"missed_cones", m.missed}, {"false_cones", m.false_cones},
+                 {"match_radius_m", v->match_radius_m}, {"map", "final, best particle, cones seen at least twice"}};
   }
-  if (sc.discipline == sim::Discipline::skidpad) {
-    JsonObject s;
-    s.add("sequence_ok", r.skidpad.sequence_ok).add("error", r.skidpad.error)
-        .add("right_timed_s", r.skidpad.right_timed_s).add("left_timed_s", r.skidpad.left_timed_s)
-        .add("time_s", r.skidpad.time_s);
-    o.add("skidpad", s);
-  }
+  if (sc.discipline == sim::Discipline::skidpad)
+    o["skidpad"] = {{"sequence_ok", r.skidpad.sequence_ok}, {"error", r.skidpad.error},
+                    {"right_timed_s", r.skidpad.right_timed_s}, {"left_timed_s", r.skidpad.left_timed_s},
+                    {"time_s", r.skidpad.time_s}};
   if (sc.discipline == sim::Discipline::acceleration || sc.discipline == sim::Discipline::skidpad)
-    o.add("stopped_in_exit_lane", r.stopped_in_exit_lane);
+    o["stopped_in_exit_lane"] = r.stopped_in_exit_lane;
   if (sc.discipline == sim::Discipline::trackdrive || sc.discipline == sim::Discipline::autocross)
-    o.add("stop_past_line_m", r.stop_past_line_m);
-  return o.str() + "\n";
+    o["stop_past_line_m"] = r.stop_past_line_m;
+  return o;
 }
 
 std::string timeseries_csv(const sim::RunResult& r) {

@@ -12,6 +12,7 @@
 #include "fsd/sim/runner.hpp"
 #include "fsd/sim/scenario.hpp"
 #include "fsd/closed_loop/slam_driver.hpp"
+#include "json.hpp"
 #include "race_reference.hpp"
 #include "stack_observer.hpp"
 
@@ -48,17 +49,19 @@ struct RunInfo {
   unsigned long seed = 0;
   double realtime_factor = 0.0;
   double wall_s = 0.0;
-  std::string estimation;  ///< JSON object with the EKF figures, empty without estimator
-  std::string slam;        ///< JSON object with the FastSLAM figures, empty without --slam
-  std::string control;     ///< JSON object with the MPC's solve times, empty unless --driver mpc
-  std::string perception;  ///< JSON object with the camera perception figures, empty unless --perception camera
-  std::string config;      ///< JSON object naming the configuration profile (--config: path and hash)
+  // summary.json's blocks; a null one is left out of the file.
+  Json estimation;  ///< the EKF figures, null without estimator
+  Json slam;        ///< the FastSLAM figures, null without --slam
+  Json control;     ///< the MPC's solve times, null unless --driver mpc
+  Json perception;  ///< the camera perception figures, null unless --perception camera
+  Json config;      ///< the configuration profile (--config: path and hash)
   std::vector<Eigen::Vector2d> slam_map;  ///< FastSLAM's final map (best particle), drawn over the true cones
   const StackView* stack = nullptr;       ///< --driver stack: the stack's path and map vs the truth
   RaceReference reference;                ///< trackdrive/autocross: the minimum-time and minimum-curvature lines
 };
 
-std::string summary_json(const sim::Scenario& sc, const sim::RunResult& r, const RunInfo& info);
+/// summary.json's document; fsd-sim adds the stack's `modules` and `stack` at the end.
+Json summary_json(const sim::Scenario& sc, const sim::RunResult& r, const RunInfo& info);
 std::string timeseries_csv(const sim::RunResult& r);
 std::string results_table(const sim::RunResult& r, const RunInfo& info);
 bool write_report_png(const sim::Scenario& sc, const sim::RunResult& r, const RunInfo& info,

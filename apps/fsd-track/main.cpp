@@ -19,7 +19,7 @@
 #include "fsd/sim/track_families.hpp"
 #include "fsd/sim/track_generator.hpp"
 #include "fsd/sim/track_rules.hpp"
-#include "json_writer.hpp"
+#include "json.hpp"
 
 namespace {
 
@@ -29,6 +29,16 @@ constexpr int kExitBadInput = 2;  // unreadable or malformed track file
 constexpr int kExitOutput = fsd::app::kExitOutput;  // an output that cannot be written
 constexpr int kExitRules = 3;     // track violates the rules / centerline not found
 constexpr int kExitUsage = fsd::app::kExitUsage;
+
+// Coordinates in the JSON keep the resolution the tools print them with (plan-local mm,
+// raceline 0.1 mm, centerline 1 um): a number per point, not 17 digits of noise.
+double rounded(double v, int decimals) {
+  const double scale = std::pow(10.0, decimals);
+  return std::round(v * scale) / scale;
+}
+fsd::app::Json rounded_point(const Eigen::Vector2d& p, int decimals) {
+  return fsd::app::Json::array({rounded(p.x(), decimals), rounded(p.y(), decimals)});
+}
 
 const char* kUsage =
     "usage: fsd-track info [FILE] [--json]\n"
@@ -167,18 +177,12 @@ int plan_local(const fsd::Track& t, const Args& a) {
     const auto t1 = std::chrono::steady_clock::now();
     const double us = std::chrono::duration<double, std::micro>(t1 - t0).count();
     ok += r.ok();
-    std::string pts = "[";
-    for (std::size_t k = 0; k < r.path.size(); ++k) {
-      const Eigen::Vector2d p = pose.transform(r.path[k].position);
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%s[%.3f, %.3f]", k ? ", " : "", p.x(), p.y());
-      pts += buf;
-    }
     if (a.json) {
-      fsd::app::JsonObject o;
-      o.add("i", i).add("status", std::string(fsd::planning::to_string(r.outcome)))
-          .add("cones", seen.size()).raw("points", pts + "]").add("time_us", us);
-      std::cout << o.str() << "\n";
+      fsd::app::Json pts = fsd::app::Json::array();
+      for (const auto& p : r.path) pts.push_back(rounded_point(pose.transform(p.position), 3));
+      const fsd::app::Json o = {{"i", i}, {"status", fsd::planning::to_string(r.outcome)},
+                                {"cones", seen.size()}, {"points", std::move(pts)}, {"time_us", us}};
+      std::cout << fsd::app::json_text(o) << "\n";
     } else {
       std::printf("pose %zu (line %d): %s, %zu cones in view, %zu gates, %.1f m, %.1f us\n", i,
                   poses[i].line, std::string(fsd::planning::to_string(r.outcome)).c_str(), seen.size(),
@@ -193,18 +197,18 @@ int info(const fsd::Track& t, bool json) {
   using fsd::ConeColor;
   const auto [wmin, wmax] = t.lane_width_range_m();
   if (json) {
-    fsd::app::JsonObject o;
-    o.add("name", t.name);
-    for (ConeColor c : fsd::kAllConeColors) o.add(fsd::to_string(c), t.count(c));
-    o.add("closed", t.closed)
-        .add("left_length_m", t.left_length_m())
-        .add("right_length_m", t.right_length_m())
-        .add("min_width_m", wmin)
-        .add("max_width_m", wmax)
-        .add("virtual_boundary_points", t.virtual_boundary.size())
-        .add("timekeeping_lines", t.timekeeping.size())
-        .add("has_centerline", t.centerline.has_value());
-    std::cout << o.str() << "\n";
+    fsd::app::Json o;
+    o["name"] = t.name;
+    for (ConeColor c : fsd::kAllConeColors) o[std::string(fsd::to_string(c))] = t.count(c);
+    o["closed"] = t.closed;
+    o["left_length_m"] = t.left_length_m();
+    o["right_length_m"] = t.right_length_m();
+    o["min_width_m"] = wmin;
+    o["max_width_m"] = wmax;
+    o["virtual_boundary_points"] = t.virtual_boundary.size();
+    o["timekeeping_lines"] = t.timekeeping.size();
+    o["has_centerline"] = t.centerline.has_value();
+    std::cout << fsd::app::json_text(o) << "\n";
     return kExitOk;
   }
   std::printf("track          %s (%s)\n", t.name.c_str(), t.closed ? "closed loop" : "open");
@@ -263,16 +267,11 @@ int centerline(const fsd::Track& t, bool json, const std::string& png) {
   double length = 0.0;
   for (std::size_t i = 1; i < cl->points.size(); ++i) length += (cl->points[i] - cl->points[i - 1]).norm();
   if (json) {
-    std::string pts = "[";
-    for (std::size_t i = 0; i < cl->points.size(); ++i) {
-      fsd::app::JsonObject p;
-      pts += (i ? ", " : "") + std::string("[") + std::to_string(cl->points[i].x()) + ", " +
-             std::to_string(cl->points[i].y()) + "]";
-    }
-    fsd::app::JsonObject o;
-    o.add("status", std::string(fsd::planning::to_string(cl->outcome))).add("closed", cl->closed)
-        .add("gates", cl->gates.size()).add("length_m", length).raw("points", pts + "]");
-    std::cout << o.str() << "\n";
+    fsd::app::Json pts = fsd::app::Json::array();
+    for (const Eigen::Vector2d& p : cl->points) pts.push_back(rounded_point(p, 6));
+    const fsd::app::Json o = {{"status", fsd::planning::to_string(cl->outcome)}, {"closed", cl->closed},
+                              {"gates", cl->gates.size()}, {"length_m", length}, {"points", std::move(pts)}};
+    std::cout << fsd::app::json_text(o) << "\n";
   } else {
     std::printf("%s: %s, %zu gates, %s, centerline %.1f m\n", t.name.c_str(),
                 std::string(fsd::planning::to_string(cl->outcome)).c_str(), cl->gates.size(),
@@ -296,19 +295,14 @@ int centerline(const fsd::Track& t, bool json, const std::string& png) {
   return cl->closed || !t.closed ? kExitOk : kExitRules;
 }
 
-/// `name`: {"x": [...], "y": [...]} of a line's points.
-std::string line_json(const std::vector<Eigen::Vector2d>& points) {
-  std::string x = "[", y = "[";
-  char buf[32];
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    std::snprintf(buf, sizeof buf, "%s%.4f", i ? ", " : "", points[i].x());
-    x += buf;
-    std::snprintf(buf, sizeof buf, "%s%.4f", i ? ", " : "", points[i].y());
-    y += buf;
+/// A line's points as {"x": [...], "y": [...]}, to 0.1 mm.
+fsd::app::Json line_json(const std::vector<Eigen::Vector2d>& points) {
+  fsd::app::Json x = fsd::app::Json::array(), y = fsd::app::Json::array();
+  for (const Eigen::Vector2d& p : points) {
+    x.push_back(rounded(p.x(), 4));
+    y.push_back(rounded(p.y(), 4));
   }
-  fsd::app::JsonObject o;
-  o.raw("x", x + "]").raw("y", y + "]");
-  return o.str();
+  return {{"x", std::move(x)}, {"y", std::move(y)}};
 }
 
 // The minimum-curvature and minimum-time lines of a closed track (fsd::planning::reference_lines)
@@ -328,11 +322,11 @@ int raceline(const fsd::Track& t, bool json) {
   }
   const double mc = lines->min_curvature.profile.lap_s, mt = lines->min_time.profile.lap_s;
   if (json) {
-    fsd::app::JsonObject o;
-    o.add("track", t.name).add("min_curvature_lap_s", mc).add("min_time_lap_s", mt)
-        .add("centerline_lap_s", sc->profile.flying_lap_s)
-        .raw("min_curvature", line_json(lines->min_curvature.points)).raw("min_time", line_json(lines->min_time.points));
-    std::cout << o.str() << "\n";
+    const fsd::app::Json o = {{"track", t.name}, {"min_curvature_lap_s", mc}, {"min_time_lap_s", mt},
+                              {"centerline_lap_s", sc->profile.flying_lap_s},
+                              {"min_curvature", line_json(lines->min_curvature.points)},
+                              {"min_time", line_json(lines->min_time.points)}};
+    std::cout << fsd::app::json_text(o) << "\n";
   } else {
     std::printf("%s: minimum curvature %.3f s, minimum time %.3f s (centerline %.3f s; QSS flying laps, default car)\n",
                 t.name.c_str(), mc, mt, sc->profile.flying_lap_s);

@@ -17,6 +17,17 @@ if(TARGET fsd-track)
            -DDATA=${PROJECT_SOURCE_DIR}/data -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_track
            -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_track_cli.cmake)
 endif()
+if(TARGET fsd-track)
+  # The apps' JSON escaping, read back with nlohmann-json.
+  find_package(nlohmann_json 3 CONFIG REQUIRED)
+  add_executable(fsd_app_json_test json_escaping_test.cpp)
+  target_link_libraries(fsd_app_json_test PRIVATE fsd_test_support nlohmann_json::nlohmann_json GTest::gtest
+                                                  GTest::gtest_main)
+  target_compile_definitions(fsd_app_json_test PRIVATE FSD_TRACK_EXE="$<TARGET_FILE:fsd-track>")
+  add_dependencies(fsd_app_json_test fsd-track)
+  fsd_warnings(fsd_app_json_test PRIVATE)
+  gtest_discover_tests(fsd_app_json_test DISCOVERY_MODE PRE_TEST WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
 if(TARGET fsd-sim AND TARGET fsd-ebs AND TARGET fsd-track)
   # Output paths checked before the work, no "wrote" for a file that was not written.
   set(_dataset "")

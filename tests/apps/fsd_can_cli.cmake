@@ -9,8 +9,8 @@ run(0 o e info ${DBC})
 expect_contains("${o}" "14 messages, 58 signals")
 expect_contains("${o}" "0x18FF0120  GNSS_Position")
 run(0 o e info ${DBC} --json)
-expect_contains("${o}" "{\"messages\": [{\"id\": 160, \"name\": \"AS_Status\", \"length\": 8, \"signals\": 5}, ")
-expect_contains("${o}" "{\"id\": 419365152, \"name\": \"GNSS_Position\", \"length\": 8, \"signals\": 2}")
+expect_contains("${o}" "{\"messages\":[{\"id\":160,\"name\":\"AS_Status\",\"length\":8,\"signals\":5},")
+expect_contains("${o}" "{\"id\":419365152,\"name\":\"GNSS_Position\",\"length\":8,\"signals\":2}")
 
 # encode -> candump line -> decode gives the values back (names from value tables too).
 run(0 o e encode ${DBC} GSS_Velocity GSS_Vx=12.34 GSS_Vy=-0.5 GSS_Status=3)

@@ -6,10 +6,10 @@ file(MAKE_DIRECTORY ${WORK})
 # Campaign up to double faults, JSON on stdout (the text report goes to stderr then):
 # every single and double fault is covered with two sensors per circuit.
 run(0 o e --max-faults 2 --json - --quiet --csv ${WORK}/coverage.csv)
-expect_contains("${o}" "\"single\": {\"total\": 68, \"detected\": 66,")
-expect_contains("${o}" "\"safe\": 2, \"unsafe\": 0}")
-expect_contains("${o}" "\"double\": {\"total\": 2186,")
-expect_contains("${o}" "\"undetected_unsafe\": []")
+expect_contains("${o}" "\"single\":{\"total\":68,\"detected\":66,")
+expect_contains("${o}" "\"safe\":2,\"unsafe\":0}")
+expect_contains("${o}" "\"double\":{\"total\":2186,")
+expect_contains("${o}" "\"undetected_unsafe\":[]")
 string(FIND "${o}" "Coverage by fault count" pos)
 if(NOT pos EQUAL -1)
   message(FATAL_ERROR "--json - must keep stdout pure JSON:\n${o}")
@@ -22,7 +22,7 @@ endif()
 # position + the line sensor stuck low: undetected in a manual start).
 run(0 o e --max-faults 2 --one-sensor --json - --quiet --csv ${WORK}/coverage1.csv)
 expect_contains("${o}" "\"front.manual_valve:wrong_position+front.line_sensor:constant_low\"")
-expect_contains("${o}" "\"tank_sensor_fitted\": false")
+expect_contains("${o}" "\"tank_sensor_fitted\":false")
 
 # One fault set: the check-up catches the closed manual valve; trace and plot are written.
 run(0 o e --fault front.manual_valve:wrong_position --png ${WORK}/ebs.png --trace-csv ${WORK}/trace.csv)

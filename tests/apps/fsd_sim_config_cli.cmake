@@ -15,8 +15,8 @@ endif()
 # The harsh profile: a short run, and summary.json names it.
 run(0 o e --config ${CONFIG}/harsh.yaml --laps 1 --out ${WORK}/harsh --quiet)
 file(READ ${WORK}/harsh/summary.json s)
-expect_contains("${s}" "\"config\": {\"path\": \"${CONFIG}/harsh.yaml\", \"hash\": \"")
-string(REGEX MATCH "\"hash\": \"([0-9a-f]+)\"" _ "${s}")
+expect_contains("${s}" "\"config\":{\"path\":\"${CONFIG}/harsh.yaml\",\"hash\":\"")
+string(REGEX MATCH "\"hash\":\"([0-9a-f]+)\"" _ "${s}")
 set(harsh_hash "${CMAKE_MATCH_1}")
 
 # Its effective configuration printed and read back: the same configuration (same hash).
@@ -29,12 +29,12 @@ if(NOT o STREQUAL harsh_yaml)
 endif()
 run(0 o e --config ${WORK}/printed.yaml --laps 1 --out ${WORK}/printed --quiet)
 file(READ ${WORK}/printed/summary.json s)
-expect_contains("${s}" "\"hash\": \"${harsh_hash}\"")
+expect_contains("${s}" "\"hash\":\"${harsh_hash}\"")
 
 # The built-in run records its profile too.
 run(0 o e --laps 1 --out ${WORK}/builtin --quiet)
 file(READ ${WORK}/builtin/summary.json s)
-expect_contains("${s}" "\"config\": {\"path\": \"built-in\", \"hash\": \"")
+expect_contains("${s}" "\"config\":{\"path\":\"built-in\",\"hash\":\"")
 
 # An unknown key: exit 2 naming the key and its line, nothing written.
 file(WRITE ${WORK}/unknown.yaml "detector:\n  near_camera:\n    miss_probabilty: 0.2\n")

@@ -11,7 +11,7 @@ file(MAKE_DIRECTORY ${WORK})
 # No --driver: the stack (autocross = its mapping lap on FSG19).
 run(0 o e --mission autocross --out ${WORK}/r --quiet)
 file(READ ${WORK}/r/summary.json s)
-expect_contains("${s}" "\"driver\": \"stack (EKF, FastSLAM, gate tree, MPC)\"")
+expect_contains("${s}" "\"driver\":\"stack (EKF, FastSLAM, gate tree, MPC)\"")
 expect_contains("${o}" "stack pose vs truth: RMSE ")
 foreach(f report.png stack_trace.csv slam_map.csv true_cones.csv timeseries.csv)
   if(NOT EXISTS ${WORK}/r/${f})
