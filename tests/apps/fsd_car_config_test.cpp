@@ -5,6 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -266,6 +267,27 @@ TEST(FsdCarConfig, EveryOptionRoundTrips) {
     ++checked;
   }
   EXPECT_GT(checked, 300u);
+}
+
+// A text value is written as a double-quoted YAML scalar with its quote, backslash,
+// newline and control character escaped, and reads back byte for byte.
+TEST(FsdCarConfig, TextWithQuoteBackslashNewlineAndControlCharacterRoundTrips) {
+  const std::string odd = "can \"0\" \\ bus\nsecond line\x01\t end";
+  FsdCarConfig c;
+  c.can.interface = odd;
+  const ConfigSchema s = config_schema(c);
+  const auto f = std::find_if(s.fields.begin(), s.fields.end(), [](const ConfigField& x) { return x.path == "can.interface"; });
+  ASSERT_NE(f, s.fields.end());
+  const std::string text = f->write();
+  EXPECT_EQ(text.find('\n'), std::string::npos) << text;  // one line: the key's line in the file
+  const YAML::Node node = YAML::Load("interface: " + text)["interface"];
+  EXPECT_EQ(node.as<std::string>(), odd);
+  FsdCarConfig back;
+  const ConfigSchema b = config_schema(back);
+  const auto g = std::find_if(b.fields.begin(), b.fields.end(), [](const ConfigField& x) { return x.path == "can.interface"; });
+  ASSERT_NE(g, b.fields.end());
+  EXPECT_EQ(g->read(node), "");
+  EXPECT_EQ(back.can.interface, odd);
 }
 
 TEST(FsdCarConfig, ValuesLandInTheirFields) {

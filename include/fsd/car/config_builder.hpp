@@ -71,13 +71,13 @@ std::string shortest(T v) {
   return s;
 }
 
+/// A double-quoted YAML scalar written by yaml-cpp's emitter: quotes and backslashes
+/// escaped, newlines and other control characters as escapes (a raw newline inside the
+/// quotes would read back as a space), so any string reads back unchanged.
 inline std::string yaml_quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
+  YAML::Emitter out;
+  out << YAML::DoubleQuoted << s;
+  return out.c_str();
 }
 
 inline std::string join_path(const std::string& prefix, const std::string& name) {
