@@ -10,6 +10,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <yaml-cpp/yaml.h>
+
 #include "fsd/core/cone.hpp"
 
 namespace fsd::car {
@@ -161,24 +163,41 @@ Expected<std::vector<ConeFrameRecord>> parse_cone_csv(std::string_view text, std
 // --- record.yaml ---
 
 std::string RecordMeta::to_yaml() const {
-  std::ostringstream o;
-  o.precision(17);
-  o << "# fsd-sim --record: what fsd-car --replay needs besides can.log and cones.csv (docs/car.md)\n"
-    << "format: fsd-record-1\n"
-    << "mission: " << mission << "\nlaps: " << laps << "\ntrack: " << track << "\nseed: " << seed
-    << "\ndbc: " << dbc << "\ncontrol_period_ns: " << control_period_ns << "\nfirst_tick_ns: " << first_tick_ns
-    << "\nticks: " << ticks << "\norigin_latitude_deg: " << can.origin.latitude_deg
-    << "\norigin_longitude_deg: " << can.origin.longitude_deg << "\norigin_height_m: " << can.origin.height_m
-    << "\ngnss_latency_s: " << can.gnss_latency_s << "\nimu_latency_s: " << can.imu_latency_s
-    << "\ngss_latency_s: " << can.gss_latency_s << "\nsteering_latency_s: " << can.steering_latency_s
-    << "\nimu_accel_sigma_mps2: " << can.imu_accel_sigma_mps2
-    << "\nimu_yaw_rate_sigma_radps: " << can.imu_yaw_rate_sigma_radps
-    << "\ngss_velocity_sigma_mps: " << can.gss_velocity_sigma_mps << "\nwheel_radius_m: " << can.wheel_radius_m
-    << "\n";
-  if (has_cameras())
-    o << "camera_image_scale: " << camera_image_scale << "\ncamera_yaw_rad: " << camera_yaw_rad
-      << "\ncamera_latency_s: " << camera_latency_s << "\n";
-  return o.str();
+  // yaml-cpp's emitter writes the file: a text value (the track's name, the DBC's path) is
+  // quoted and escaped when it needs it, so a colon or a newline in it reads back; numbers
+  // have 17 significant digits, which read back to the same double.
+  YAML::Emitter o;
+  o.SetDoublePrecision(17);
+  o << YAML::Comment("fsd-sim --record: what fsd-car --replay needs besides can.log and cones.csv (docs/car.md)");
+  o << YAML::BeginMap;
+  const auto put = [&o](const char* key, const auto& value) { o << YAML::Key << key << YAML::Value << value; };
+  put("format", "fsd-record-1");
+  put("mission", mission);
+  put("laps", laps);
+  put("track", track);
+  put("seed", seed);
+  put("dbc", dbc);
+  put("control_period_ns", control_period_ns);
+  put("first_tick_ns", first_tick_ns);
+  put("ticks", ticks);
+  put("origin_latitude_deg", can.origin.latitude_deg);
+  put("origin_longitude_deg", can.origin.longitude_deg);
+  put("origin_height_m", can.origin.height_m);
+  put("gnss_latency_s", can.gnss_latency_s);
+  put("imu_latency_s", can.imu_latency_s);
+  put("gss_latency_s", can.gss_latency_s);
+  put("steering_latency_s", can.steering_latency_s);
+  put("imu_accel_sigma_mps2", can.imu_accel_sigma_mps2);
+  put("imu_yaw_rate_sigma_radps", can.imu_yaw_rate_sigma_radps);
+  put("gss_velocity_sigma_mps", can.gss_velocity_sigma_mps);
+  put("wheel_radius_m", can.wheel_radius_m);
+  if (has_cameras()) {
+    put("camera_image_scale", camera_image_scale);
+    put("camera_yaw_rad", camera_yaw_rad);
+    put("camera_latency_s", camera_latency_s);
+  }
+  o << YAML::EndMap;
+  return std::string(o.c_str()) + "\n";
 }
 
 Expected<RecordMeta> parse_record_meta(std::string_view text, std::string_view name) {
@@ -200,9 +219,20 @@ Expected<RecordMeta> parse_record_meta(std::string_view text, std::string_view n
       have_format = true;
       return value == "fsd-record-1" ? true : fail("format: expected fsd-record-1, got '" + std::string(value) + "'");
     }
-    if (key == "mission") return m.mission = value, true;
-    if (key == "track") return m.track = value, true;
-    if (key == "dbc") return m.dbc = value, true;
+    // Text as to_yaml() writes it: a plain or quoted YAML scalar.
+    auto text = [&](std::string& out) {
+      try {
+        const YAML::Node n = YAML::Load(std::string(value));
+        if (!n.IsScalar() && !n.IsNull()) return fail(key + ": expected text, got '" + std::string(value) + "'");
+        out = n.IsScalar() ? n.Scalar() : std::string(value);
+        return true;
+      } catch (const YAML::Exception& e) {
+        return fail(key + ": malformed text '" + std::string(value) + "': " + e.msg);
+      }
+    };
+    if (key == "mission") return text(m.mission);
+    if (key == "track") return text(m.track);
+    if (key == "dbc") return text(m.dbc);
     if (key == "laps") return integer(m.laps);
     if (key == "seed") return integer(m.seed);
     if (key == "control_period_ns") return integer(m.control_period_ns);

@@ -392,6 +392,23 @@ TEST(ConeCsv, MalformedLinesAreNamed) {
   EXPECT_NE(err("0,1.0,0.9,2,2,3,0.01,0,0.01,blue\n").find("fewer cone lines"), std::string::npos);
 }
 
+// Text values are YAML scalars: a quote, a backslash, a colon, a newline and a control
+// character in the track's name or the DBC's path read back unchanged.
+TEST(RecordMeta, OddTextRoundTrips) {
+  RecordMeta m;
+  m.track = "odd \"name\" \\ a: b\nsecond line\x01 # not a comment";
+  m.dbc = "dir with: colon/fsd.dbc";
+  const std::string yaml = m.to_yaml();
+  auto back = parse_record_meta(yaml);
+  ASSERT_TRUE(back) << back.error().message() << "\n" << yaml;
+  EXPECT_EQ(back->track, m.track);
+  EXPECT_EQ(back->dbc, m.dbc);
+  m.track.clear();
+  auto empty = parse_record_meta(m.to_yaml());
+  ASSERT_TRUE(empty) << empty.error().message();
+  EXPECT_EQ(empty->track, "");
+}
+
 TEST(RecordMeta, RoundTripAndErrors) {
   RecordMeta m;
   m.mission = "autocross";
