@@ -24,7 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 namespace fc = fsd::campaign;
 
-constexpr int kExitOk = 0, kExitFailed = 1, kExitBadInput = 2, kExitUsage = fsd::app::kExitUsage,
+constexpr int kExitOk = 0, kExitFailed = 1, kExitBadInput = 2,
               kExitInterrupted = 130;
 
 std::atomic<bool> g_stop{false};
@@ -194,14 +194,13 @@ int slurm_command(const SlurmArgs& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"fsd-campaign: closed-loop fsd-sim campaigns on all local cores or on a Slurm cluster"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("fsd-campaign ") + fsd::version_string);
+  CLI::App app{"fsd-campaign: closed-loop fsd-sim campaigns on all local cores or on a Slurm cluster", "fsd-campaign"};
+  fsd::app::configure(app);
   RunArgs run;
   auto* r = app.add_subcommand("run", "run every case (resumable: cases with a result are skipped)");
   r->add_option("file", run.file, "campaign file (YAML)")->required();
   r->add_option("--out", run.out, "output folder")->required();
-  r->add_option("-j,--jobs", run.jobs, "parallel fsd-sim processes (default: all cores)")->check(CLI::Range(1, 4096));
+  r->add_option("-j,--jobs", run.jobs, "parallel fsd-sim processes (default: all cores)")->check(fsd::app::integer_in(1, 4096));
   r->add_option("--only", run.only, "only cases I..J (indices, as in DIR/campaign.json)");
   r->add_option("--fsd-sim", run.fsd_sim, "the fsd-sim executable (default: beside fsd-campaign, $FSD_SIM, PATH)");
   std::string report_dir;
@@ -212,20 +211,15 @@ int main(int argc, char** argv) {
   s->add_option("file", sl.file, "campaign file (YAML)")->required();
   s->add_option("--out", sl.out, "output folder, shared by every node")->required();
   s->add_option("--partition", sl.options.partition, "Slurm partition (default: the cluster's)");
-  s->add_option("--chunk", sl.options.chunk, "cases per array task (default 10)")->check(CLI::PositiveNumber);
-  s->add_option("--cpus", sl.options.cpus_per_task, "CPUs per array task, its -j (default 1)")->check(CLI::Range(1, 1024));
+  s->add_option("--chunk", sl.options.chunk, "cases per array task (default 10)")->check(fsd::app::integer_in(1, 1000000));
+  s->add_option("--cpus", sl.options.cpus_per_task, "CPUs per array task, its -j (default 1)")->check(fsd::app::integer_in(1, 1024));
   s->add_option("--time", sl.options.time_limit_min, "time limit per array task [min] (default: the partition's)");
   s->add_option("--job-name", sl.options.job_name, "Slurm job name");
   s->add_option("--fsd-sim", sl.fsd_sim, "the fsd-sim executable, as the nodes see it");
   s->add_option("--sbatch", sl.sbatch, "the sbatch program (default: sbatch on PATH)");
   s->add_flag("--wait", sl.wait, "wait until every array task has ended (sbatch --wait)");
   s->add_flag("--dry-run", sl.dry_run, "write the script, do not submit it");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    // --help, --version: printed on stdout, exit 0; a usage error: on stderr, exit 2.
-    return app.exit(e) == 0 ? kExitOk : kExitUsage;
-  }
+  if (const auto rc = fsd::app::parse(app, argc, argv)) return *rc;
   if (r->parsed()) return run_command(run);
   if (rep->parsed()) return report_command(report_dir);
   return slurm_command(sl);
