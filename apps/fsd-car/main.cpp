@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // fsd-car: runs the stack on the car (CAN in, AutonomousSystem, commands on CAN), replays
 // a recorded drive (fsd-sim --record) and compares the commands of two runs.
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <fstream>
 #include <initializer_list>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
@@ -30,20 +32,21 @@ namespace {
 
 constexpr int kExitOk = 0, kExitMismatch = 1, kExitBadInput = 2, kExitUsage = fsd::app::kExitUsage;
 
-constexpr const char* kUsage =
-    "usage: fsd-car --check-config FILE     load FILE (and its DBC), print a summary\n"
-    "       fsd-car --print-default-config  the defaults as a documented YAML file\n"
-    "       fsd-car --run FILE [--out DIR] [--duration S]\n"
-    "                                       the stack on the CAN bus (or the candump log) FILE names,\n"
-    "                                       with its cameras' cones; logs DIR/can.log (rx + tx),\n"
-    "                                       DIR/cones.csv and DIR/states.csv (device cameras: live bus only)\n"
-    "       fsd-car --replay DIR [--out OUTDIR]\n"
-    "                                       a recorded drive (fsd-sim --record DIR) as fast as possible,\n"
-    "                                       on the log's clock; writes OUTDIR/can.log, OUTDIR/states.csv\n"
-    "       fsd-car --compare-commands DBC A.log B.log [--tolerance LSB]\n"
-    "                                       the DCU's command frames of two logs, signal by signal;\n"
-    "                                       exit 1 on the first difference above LSB x the signal's factor\n"
-    "       fsd-car --help | --version\n"
+// The commands in full (printed after the option list): exactly one of them per call.
+constexpr const char* kNotes =
+    "Commands (exactly one):\n"
+    "  --check-config FILE     load FILE (and its DBC), print a summary\n"
+    "  --print-default-config  the defaults as a documented YAML file\n"
+    "  --run FILE [--out DIR] [--duration S]\n"
+    "                          the stack on the CAN bus (or the candump log) FILE names,\n"
+    "                          with its cameras' cones; logs DIR/can.log (rx + tx),\n"
+    "                          DIR/cones.csv and DIR/states.csv (device cameras: live bus only)\n"
+    "  --replay DIR [--out OUTDIR]\n"
+    "                          a recorded drive (fsd-sim --record DIR) as fast as possible,\n"
+    "                          on the log's clock; writes OUTDIR/can.log, OUTDIR/states.csv\n"
+    "  --compare-commands DBC A.log B.log [--tolerance LSB]\n"
+    "                          the DCU's command frames of two logs, signal by signal;\n"
+    "                          exit 1 on the first difference above LSB x the signal's factor\n"
     "Exit codes: 0 ok, 1 the commands differ, 2 usage error, bad input or an --out folder that\n"
     "cannot be written (checked before the run; the message names the path and why).\n";
 
@@ -109,7 +112,42 @@ void print_stack(const fsd::mission::StackOutput& last) {
               std::string(fsd::mission::to_string(last.fault)).c_str(), last.reason, last.laps);
 }
 
-int replay(const std::filesystem::path& dir, const std::filesystem::path& out) {
+// A recorded drive, read and checked: the log, the cone frames or the cameras that make
+// them again, and the car loop on the recording's DBC and mission.
+struct Recording {
+  fsd::car::RecordMeta meta;
+  fsd::can::CandumpLog log;
+  std::vector<fsd::car::ConeFrameRecord> cones;
+  std::unique_ptr<fsd::car::CarCameras> cameras;
+  std::unique_ptr<fsd::car::CarLoop> loop;
+};
+
+// The cone frames: recorded (cones.csv), or made again from the recorded camera frames by
+// the pipeline the simulator ran (then cones.csv is only the simulator's account of them).
+fsd::Status load_cone_input(const std::filesystem::path& dir, Recording& r) {
+  auto fail = [](std::string why) { return fsd::Status(fsd::StatusCode::invalid_argument, std::move(why)); };
+  if (r.meta.has_cameras()) {
+    std::vector<fsd::car::CarCamera> cams;
+    for (auto& rc : fsd::car::recorded_camera_rig(r.meta.camera_image_scale, r.meta.camera_yaw_rad)) {
+      auto src = fsd::vision::ImageDirectorySource::open(dir / "cameras" / rc.name);
+      if (!src) return fail("camera '" + rc.name + "': " + src.error().message());
+      cams.push_back({rc.name, std::move(*src), rc.camera});
+    }
+    auto c = fsd::car::CarCameras::create(std::move(cams), fsd::car::recorded_perception_options(r.meta.camera_latency_s));
+    if (!c) return fail(c.error().message());
+    r.cameras = std::make_unique<fsd::car::CarCameras>(std::move(*c));
+    return {};
+  }
+  auto cones_text = fsd::car::read_text_file(dir / "cones.csv");
+  if (!cones_text) return fail(cones_text.error().message());
+  auto cones = fsd::car::parse_cone_csv(*cones_text, (dir / "cones.csv").string());
+  if (!cones) return fail(cones.error().message());
+  r.cones = std::move(*cones);
+  return {};
+}
+
+fsd::Expected<Recording> load_recording(const std::filesystem::path& dir) {
+  auto fail = [](std::string why) { return fsd::Status(fsd::StatusCode::invalid_argument, std::move(why)); };
   if (!std::filesystem::is_directory(dir)) return fail("--replay: " + dir.string() + " is not a directory");
   auto meta_text = fsd::car::read_text_file(dir / "record.yaml");
   if (!meta_text) return fail(meta_text.error().message() + " (a directory fsd-sim --record wrote has it)");
@@ -120,32 +158,28 @@ int replay(const std::filesystem::path& dir, const std::filesystem::path& out) {
   if (!db) return fail((dir / meta->dbc).string() + ": " + db.error().message());
   auto log = read_log(dir / "can.log");
   if (!log) return fail(log.error().message());
-  // The cone frames: recorded (cones.csv), or made again from the recorded camera frames by
-  // the pipeline the simulator ran (then cones.csv is only the simulator's account of them).
-  fsd::Expected<std::vector<fsd::car::ConeFrameRecord>> cones = std::vector<fsd::car::ConeFrameRecord>{};
-  std::unique_ptr<fsd::car::CarCameras> cameras;
-  if (meta->has_cameras()) {
-    std::vector<fsd::car::CarCamera> cams;
-    for (auto& rc : fsd::car::recorded_camera_rig(meta->camera_image_scale, meta->camera_yaw_rad)) {
-      auto src = fsd::vision::ImageDirectorySource::open(dir / "cameras" / rc.name);
-      if (!src) return fail("camera '" + rc.name + "': " + src.error().message());
-      cams.push_back({rc.name, std::move(*src), rc.camera});
-    }
-    auto c = fsd::car::CarCameras::create(std::move(cams), fsd::car::recorded_perception_options(meta->camera_latency_s));
-    if (!c) return fail(c.error().message());
-    cameras = std::make_unique<fsd::car::CarCameras>(std::move(*c));
-  } else {
-    auto cones_text = fsd::car::read_text_file(dir / "cones.csv");
-    if (!cones_text) return fail(cones_text.error().message());
-    cones = fsd::car::parse_cone_csv(*cones_text, (dir / "cones.csv").string());
-    if (!cones) return fail(cones.error().message());
-  }
-  auto options = fsd::car::stack_options_for(meta->mission, meta->laps);
+  Recording r;
+  r.meta = std::move(*meta);
+  r.log = std::move(*log);
+  if (auto st = load_cone_input(dir, r); !st.ok()) return st;
+  auto options = fsd::car::stack_options_for(r.meta.mission, r.meta.laps);
   if (!options) return fail("record.yaml: " + options.error().message());
-  auto io = fsd::car::CarCanIo::create(std::make_shared<const fsd::can::Database>(std::move(*db)), meta->can);
+  auto io = fsd::car::CarCanIo::create(std::make_shared<const fsd::can::Database>(std::move(*db)), r.meta.can);
   if (!io) return fail(io.error().message());
   auto loop = fsd::car::CarLoop::create(*options, std::move(*io));
   if (!loop) return fail(loop.error().message());
+  r.loop = std::make_unique<fsd::car::CarLoop>(std::move(*loop));
+  return r;
+}
+
+int replay(const std::filesystem::path& dir, const std::filesystem::path& out) {
+  auto rec = load_recording(dir);
+  if (!rec) return fail(rec.error().message());
+  const auto& meta = rec->meta;
+  auto& loop = rec->loop;
+  auto* cones = &rec->cones;
+  auto& cameras = rec->cameras;
+  const auto* log = &rec->log;
   // Bad input writes nothing: the output folder is made only once every input is good.
   if (const std::string why = fsd::app::prepare_output_dir(out); !why.empty()) return fail(why);
 
@@ -157,8 +191,8 @@ int replay(const std::filesystem::path& dir, const std::filesystem::path& out) {
   const auto t0 = std::chrono::steady_clock::now();
   // The loop's ticks come from the recording (not the wall clock): each tick gets the
   // frames and cone frames stamped up to it, as on the car.
-  for (std::int64_t k = 0; k < meta->ticks; ++k) {
-    const std::int64_t t = meta->first_tick_ns + k * meta->control_period_ns;
+  for (std::int64_t k = 0; k < meta.ticks; ++k) {
+    const std::int64_t t = meta.first_tick_ns + k * meta.control_period_ns;
     for (; ri < records.size() && (!records[ri].has_timestamp || records[ri].time_ns <= t); ++ri) {
       const auto& r = records[ri];
       const std::int64_t stamp = r.has_timestamp ? r.time_ns : t;
@@ -186,8 +220,8 @@ int replay(const std::filesystem::path& dir, const std::filesystem::path& out) {
     return fail(why);
   const auto& last = loop->last();
   std::printf("replay: %lld ticks (%.1f s of driving) in %.2f s wall, %zu command frames\n",
-              static_cast<long long>(meta->ticks),
-              static_cast<double>(meta->ticks * meta->control_period_ns) * 1e-9, wall, tx_frames);
+              static_cast<long long>(meta.ticks),
+              static_cast<double>(meta.ticks * meta.control_period_ns) * 1e-9, wall, tx_frames);
   if (cameras) {
     const auto& n = cameras->counts();
     std::printf("rx frames: %s; cameras: %ld images, %zu cone frames (%ld cones) from the recorded frames\n",
@@ -315,14 +349,32 @@ fsd::Expected<fsd::car::CarCameras> open_cameras(const fsd::car::FsdCarConfig& c
   return fsd::car::CarCameras::create(std::move(cams), o);
 }
 
-/// On the bus: frames from the configured transport, the loop ticking on their stamps
-/// (SocketCAN: the host's steady clock at receive; a candump replay: the log's time);
-/// before each tick the cameras' frames captured up to it are processed and the cone
-/// frames that have arrived handed to the loop (on this thread, car_camera.hpp; a device
-/// camera's grab() runs on its capture thread). With a device camera the processing runs
-/// on a PerceptionWorker's thread instead (perception_worker.hpp) and each tick takes the
-/// cone frames it has finished, so a new frame does not make the tick late.
-int run(const std::string& config_file, const std::filesystem::path& out, double duration_s) {
+// The car, set up from its configuration: the loop, the cameras and the bus.
+struct Car {
+  std::unique_ptr<fsd::car::CarLoop> loop;
+  std::unique_ptr<fsd::car::CarCameras> cameras;
+  std::vector<LiveCamera> live_cameras;
+  std::unique_ptr<fsd::can::Transport> bus;
+};
+
+fsd::Status open_bus(const fsd::car::FsdCarConfig& config, Car& car) {
+  auto fail = [](std::string why) { return fsd::Status(fsd::StatusCode::invalid_argument, std::move(why)); };
+  if (!config.can.log.empty()) {
+    auto log = read_log(config.can.log);
+    if (!log) return fail(log.error().message());
+    auto replay = fsd::can::CandumpReplayTransport::create(std::move(log->records), config.can.replay);
+    if (!replay) return fail("can.replay: " + replay.error().message());
+    car.bus = std::move(*replay);
+  } else {
+    auto s = fsd::can::SocketCanTransport::open(config.can.interface, config.can.socketcan);
+    if (!s) return fail("can.interface: " + s.error().message());
+    car.bus = std::move(*s);
+  }
+  return {};
+}
+
+fsd::Expected<Car> set_up_car(const std::string& config_file) {
+  auto fail = [](std::string why) { return fsd::Status(fsd::StatusCode::invalid_argument, std::move(why)); };
   auto config = fsd::car::load_config(config_file);
   if (!config) return fail(config.error().message());
   fsd::can::TextError where;
@@ -340,27 +392,61 @@ int run(const std::string& config_file, const std::filesystem::path& out, double
   if (!io) return fail(io.error().message());
   auto loop = fsd::car::CarLoop::create(o, std::move(*io));
   if (!loop) return fail(loop.error().message());
+  Car car;
+  car.loop = std::make_unique<fsd::car::CarLoop>(std::move(*loop));
   // Cameras before the bus: a camera that cannot run (a device beside a replayed bus, a
   // missing device or file) is reported whichever bus is configured.
-  std::unique_ptr<fsd::car::CarCameras> cameras;
-  std::vector<LiveCamera> live_cameras;
   if (!config->cameras.empty()) {
-    auto c = open_cameras(*config, !config->can.log.empty(), live_cameras);
+    auto c = open_cameras(*config, !config->can.log.empty(), car.live_cameras);
     if (!c) return fail(config_file + ": " + c.error().message());
-    cameras = std::make_unique<fsd::car::CarCameras>(std::move(*c));
+    car.cameras = std::make_unique<fsd::car::CarCameras>(std::move(*c));
   }
-  std::unique_ptr<fsd::can::Transport> bus;
-  if (!config->can.log.empty()) {
-    auto log = read_log(config->can.log);
-    if (!log) return fail(log.error().message());
-    auto replay = fsd::can::CandumpReplayTransport::create(std::move(log->records), config->can.replay);
-    if (!replay) return fail("can.replay: " + replay.error().message());
-    bus = std::move(*replay);
-  } else {
-    auto s = fsd::can::SocketCanTransport::open(config->can.interface, config->can.socketcan);
-    if (!s) return fail("can.interface: " + s.error().message());
-    bus = std::move(*s);
+  if (auto st = open_bus(*config, car); !st.ok()) return st;
+  return car;
+}
+
+/// What the run saw: the frames, the cameras' and the perception thread's counts.
+void print_run_counts(const Car& car, const fsd::car::PerceptionWorker* perception, std::size_t camera_count,
+                      std::size_t cone_frames_in) {
+  std::printf("rx frames: %s\n", car.loop->counts().summary().c_str());
+  if (!car.cameras && !perception) return;
+  const fsd::car::CarCameraCounts n = perception ? perception->counts().cameras : car.cameras->counts();
+  std::printf("cameras: %zu, %ld images, %ld cone frames (%zu handed to the stack), %ld detections, %ld failed fits, "
+              "%ld cones; max %.1f ms per cone frame\n",
+              camera_count, n.frames, n.cone_frames, cone_frames_in, n.detections, n.failed_fits, n.cones,
+              n.max_processing_ms);
+  if (perception) {
+    const auto w = perception->counts();
+    std::printf("perception thread: %ld polls, %ld cone frames made, at most %zu waiting for a tick, %ld dropped "
+                "(the loop left %zu waiting); max %.1f ms per poll\n",
+                w.polls, w.cone_frames, w.max_queue, w.dropped, fsd::car::PerceptionWorkerOptions{}.queue_capacity,
+                w.max_poll_ms);
   }
+  for (const auto& l : car.live_cameras) {
+    const auto k = l.source->counts();
+    std::printf("camera '%s' (live): %llu frames captured, %llu taken by the loop, %llu dropped (a newer frame came "
+                "first)\n",
+                l.name.c_str(), static_cast<unsigned long long>(k.captured),
+                static_cast<unsigned long long>(k.handed_out), static_cast<unsigned long long>(k.dropped));
+  }
+  if (car.cameras && !car.cameras->done() && car.live_cameras.empty())
+    std::printf("note: camera frames after the last tick were not used\n");
+}
+
+/// On the bus: frames from the configured transport, the loop ticking on their stamps
+/// (SocketCAN: the host's steady clock at receive; a candump replay: the log's time);
+/// before each tick the cameras' frames captured up to it are processed and the cone
+/// frames that have arrived handed to the loop (on this thread, car_camera.hpp; a device
+/// camera's grab() runs on its capture thread). With a device camera the processing runs
+/// on a PerceptionWorker's thread instead (perception_worker.hpp) and each tick takes the
+/// cone frames it has finished, so a new frame does not make the tick late.
+int run(const std::string& config_file, const std::filesystem::path& out, double duration_s) {
+  auto car = set_up_car(config_file);
+  if (!car) return fail(car.error().message());
+  auto& loop = car->loop;
+  auto& cameras = car->cameras;
+  auto& live_cameras = car->live_cameras;
+  auto& bus = car->bus;
   // Bad input writes nothing: the output folder is made only once every input is good.
   if (const std::string why = fsd::app::prepare_output_dir(out); !why.empty()) return fail(why);
   // Live cameras: detect/fit/dedup takes longer than a control period, so it runs on a
@@ -420,78 +506,72 @@ int run(const std::string& config_file, const std::filesystem::path& out, double
   if (const std::string why = write_files(out, {{"can.log", &log}, {"states.csv", &states}, {"cones.csv", &cones_csv}});
       !why.empty())
     return fail(why);
-  std::printf("rx frames: %s\n", loop->counts().summary().c_str());
-  if (cameras || perception) {
-    const fsd::car::CarCameraCounts n = perception ? perception->counts().cameras : cameras->counts();
-    std::printf("cameras: %zu, %ld images, %ld cone frames (%zu handed to the stack), %ld detections, %ld failed fits, "
-                "%ld cones; max %.1f ms per cone frame\n",
-                camera_count, n.frames, n.cone_frames, cone_frames_in, n.detections, n.failed_fits, n.cones,
-                n.max_processing_ms);
-    if (perception) {
-      const auto w = perception->counts();
-      std::printf("perception thread: %ld polls, %ld cone frames made, at most %zu waiting for a tick, %ld dropped "
-                  "(the loop left %zu waiting); max %.1f ms per poll\n",
-                  w.polls, w.cone_frames, w.max_queue, w.dropped, fsd::car::PerceptionWorkerOptions{}.queue_capacity,
-                  w.max_poll_ms);
-    }
-    for (const auto& l : live_cameras) {
-      const auto k = l.source->counts();
-      std::printf("camera '%s' (live): %llu frames captured, %llu taken by the loop, %llu dropped (a newer frame came "
-                  "first)\n",
-                  l.name.c_str(), static_cast<unsigned long long>(k.captured),
-                  static_cast<unsigned long long>(k.handed_out), static_cast<unsigned long long>(k.dropped));
-    }
-    if (cameras && !cameras->done() && live_cameras.empty())
-      std::printf("note: camera frames after the last tick were not used\n");
-  }
+  print_run_counts(*car, perception.get(), camera_count, cone_frames_in);
   print_stack(loop->last());
   return kExitOk;
 }
 
 }  // namespace
 
+namespace {
+
+// The command line: one command (the flags that name one) and its options.
+struct CarArgs {
+  std::string check_config, run, replay;
+  std::vector<std::string> compare;  // DBC A.log B.log
+  bool print_default_config = false;
+  std::string out = "out";
+  double duration_s = 0.0, tolerance_lsb = 1.0;
+};
+
+// --out and --duration/--tolerance belong to their commands (`needs`); the commands
+// exclude each other.
+std::vector<CLI::Option*> add_options(CLI::App& app, CarArgs& a) {
+  std::vector<CLI::Option*> cmds{
+      app.add_option("--check-config", a.check_config, "load FILE (and its DBC), print a summary"),
+      app.add_flag("--print-default-config", a.print_default_config, "the defaults as a documented YAML file"),
+      app.add_option("--run", a.run, "the stack on the bus the configuration FILE names"),
+      app.add_option("--replay", a.replay, "a recorded drive (fsd-sim --record DIR)"),
+      app.add_option("--compare-commands", a.compare, "DBC A.log B.log: the command frames of two logs")
+          ->expected(3)
+          ->multi_option_policy(CLI::MultiOptionPolicy::Throw)};
+  for (std::size_t i = 0; i < cmds.size(); ++i)
+    for (std::size_t j = i + 1; j < cmds.size(); ++j) cmds[i]->excludes(cmds[j]);
+  app.add_option("--out", a.out, "output folder of --run and --replay (default out)");
+  app.add_option("--duration", a.duration_s, "--run: stop after S seconds of bus time")
+      ->check(fsd::app::number_in(std::numeric_limits<double>::min(), std::numeric_limits<double>::max(),
+                                  "a positive number of seconds"))
+      ->needs(cmds[2]);
+  app.add_option("--tolerance", a.tolerance_lsb, "--compare-commands: allowed difference [LSB] (default 1)")
+      ->check(fsd::app::number_in(0.0, std::numeric_limits<double>::max(), "a number >= 0"))
+      ->needs(cmds[4]);
+  return cmds;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  if (const auto rc = fsd::app::help_or_version(argc, argv, "fsd-car", kUsage)) return *rc;
-  const std::string cmd = argc > 1 ? argv[1] : "";
-  if (cmd == "--check-config" && argc == 3) return check_config(argv[2]);
-  if (cmd == "--print-default-config" && argc == 2) {
+  CLI::App app{"fsd-car: the stack on the car, a recorded drive replayed, two runs' commands compared", "fsd-car"};
+  fsd::app::configure(app, kNotes);
+  CarArgs a;
+  const auto cmds = add_options(app, a);
+  if (const auto rc = fsd::app::parse(app, argc, argv)) return *rc;
+  if (std::none_of(cmds.begin(), cmds.end(), [](const CLI::Option* o) { return o->count() > 0; })) {
+    std::cerr << "fsd-car: missing command (--check-config, --print-default-config, --run, --replay or "
+                 "--compare-commands)\n";
+    return kExitUsage;
+  }
+  // --out names the output of the commands that write one.
+  if (app.count("--out") > 0 && a.run.empty() && a.replay.empty()) {
+    std::cerr << "fsd-car: --out applies to --run and --replay\n";
+    return kExitUsage;
+  }
+  if (!a.check_config.empty()) return check_config(a.check_config);
+  if (a.print_default_config) {
     std::cout << fsd::car::default_config_yaml();
-    return 0;
+    return kExitOk;
   }
-  if ((cmd == "--replay" || cmd == "--run") && argc >= 3) {
-    std::filesystem::path out = "out";
-    double duration = 0.0;
-    for (int i = 3; i < argc; ++i) {
-      const std::string a = argv[i];
-      if ((a == "--out" || (a == "--duration" && cmd == "--run")) && i + 1 >= argc) {
-        std::cerr << "fsd-car: " << a << " needs a value\n" << kUsage;
-        return kExitUsage;
-      }
-      if (a == "--out") out = argv[++i];
-      else if (a == "--duration" && cmd == "--run") {
-        char* end = nullptr;
-        duration = std::strtod(argv[++i], &end);
-        if (*end != '\0' || !(duration > 0.0)) return fail("--duration must be a positive number of seconds");
-      } else {
-        std::cerr << "fsd-car: unknown argument '" << a << "'\n" << kUsage;
-        return kExitUsage;
-      }
-    }
-    return cmd == "--replay" ? replay(argv[2], out) : run(argv[2], out, duration);
-  }
-  if (cmd == "--compare-commands" && (argc == 5 || argc == 7)) {
-    double tol = 1.0;
-    if (argc == 7) {
-      char* end = nullptr;
-      tol = std::strtod(argv[6], &end);
-      if (std::string(argv[5]) != "--tolerance" || *end != '\0' || !(tol >= 0.0)) {
-        std::cerr << "fsd-car: expected --tolerance LSB (a number >= 0) after the two logs\n" << kUsage;
-        return kExitUsage;
-      }
-    }
-    return compare_commands(argv[2], argv[3], argv[4], tol);
-  }
-  std::cerr << "fsd-car: " << (cmd.empty() ? std::string("missing command") : "unknown or incomplete command '" + cmd + "'")
-            << "\n" << kUsage;
-  return kExitUsage;
+  if (!a.replay.empty()) return replay(a.replay, a.out);
+  if (!a.run.empty()) return run(a.run, a.out, a.duration_s);
+  return compare_commands(a.compare[0], a.compare[1], a.compare[2], a.tolerance_lsb);
 }
