@@ -108,31 +108,7 @@ class ConeSceneGenerator {
       out.image = frame_.image.clone();
     }
 
-    // Labels, with visibility against nearer cones' boxes and the image border.
-    out.labels.clear();
-    const Eigen::Vector3d eye = pc.t_vehicle_camera;
-    for (std::size_t i = 0; i < frame_.truth.size(); ++i) {
-      SceneLabel l;
-      l.truth = frame_.truth[i];
-      const SceneCone_& c = cones_[frame_.truth_cone[i]];
-      l.colour = c.colour;
-      l.base = c.base;
-      l.range_m = (c.base - eye).head<2>().norm();
-      const auto& b = l.truth.box;
-      const double full = b.width() * b.height();
-      const cv::Rect2d inside = cv::Rect2d(b.x0, b.y0, b.width(), b.height()) & cv::Rect2d(0, 0, W, H);
-      l.truth.box = {inside.x, inside.y, inside.x + inside.width, inside.y + inside.height};
-      double hidden = 0.0;
-      for (std::size_t j = 0; j < frame_.truth.size(); ++j) {
-        const SceneCone_& o = cones_[frame_.truth_cone[j]];
-        if (j == i || (o.base - eye).head<2>().norm() >= l.range_m) continue;
-        const auto& ob = frame_.truth[j].box;
-        const cv::Rect2d ov = inside & cv::Rect2d(ob.x0, ob.y0, ob.width(), ob.height());
-        hidden = std::max(hidden, ov.area());
-      }
-      l.ignore = !(full > 0.0) || inside.area() < 0.5 * full || hidden > 0.5 * inside.area() || inside.area() < 4.0;
-      out.labels.push_back(l);
-    }
+    label_cones(pc.t_vehicle_camera, W, H, out);
 
     // Occluders in front of some cones: a grey/dark/random block over 15–40 % of the box
     // from one side (labels stay positive: a partly hidden cone is still a cone).
@@ -156,6 +132,35 @@ class ConeSceneGenerator {
 
  private:
   using SceneCone_ = vision::SceneCone;
+
+  /// The rendered cones' labels, boxes clipped to the image. A label is ignored (a detector
+  /// cannot be asked to find it) when less than half of its box is in the image, more than
+  /// half of it is hidden behind a nearer cone's box, or under 4 px² remain.
+  void label_cones(const Eigen::Vector3d& eye, int W, int H, SceneFrame& out) const {
+    out.labels.clear();
+    for (std::size_t i = 0; i < frame_.truth.size(); ++i) {
+      SceneLabel l;
+      l.truth = frame_.truth[i];
+      const SceneCone_& c = cones_[frame_.truth_cone[i]];
+      l.colour = c.colour;
+      l.base = c.base;
+      l.range_m = (c.base - eye).head<2>().norm();
+      const auto& b = l.truth.box;
+      const double full = b.width() * b.height();
+      const cv::Rect2d inside = cv::Rect2d(b.x0, b.y0, b.width(), b.height()) & cv::Rect2d(0, 0, W, H);
+      l.truth.box = {inside.x, inside.y, inside.x + inside.width, inside.y + inside.height};
+      double hidden = 0.0;
+      for (std::size_t j = 0; j < frame_.truth.size(); ++j) {
+        const SceneCone_& o = cones_[frame_.truth_cone[j]];
+        if (j == i || (o.base - eye).head<2>().norm() >= l.range_m) continue;
+        const auto& ob = frame_.truth[j].box;
+        const cv::Rect2d ov = inside & cv::Rect2d(ob.x0, ob.y0, ob.width(), ob.height());
+        hidden = std::max(hidden, ov.area());
+      }
+      l.ignore = !(full > 0.0) || inside.area() < 0.5 * full || hidden > 0.5 * inside.area() || inside.area() < 4.0;
+      out.labels.push_back(l);
+    }
+  }
 
   static cv::Scalar random_colour(std::mt19937& rng, int lo, int hi) {
     std::uniform_int_distribution<int> d(lo, hi);

@@ -17,6 +17,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -25,6 +26,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <numeric>
 #include <string>
@@ -47,20 +49,12 @@ using namespace fsd;
 // is tuned on the test split).
 constexpr std::uint32_t kTrainSeed = 1, kTestSeed = 1000, kValidationSeed = 2000;
 
-constexpr const char* kUsage =
-    "usage: fsd-dataset render --out DIR [--split train|test] [--frames N] [--input WxH]\n"
-    "       fsd-dataset evaluate --model FILE.onnx [--split test|validation] [--frames N] [--max-range M]\n"
-    "                            [--score-threshold T | --sweep T1,T2,...] [--json FILE]\n"
-    "       fsd-dataset --help | --version\n"
+// What the commands write (printed after the option list).
+constexpr const char* kNotes =
     "render writes DIR/images.u8, labels.csv, meta.txt and previews; evaluate prints precision /\n"
     "recall of the net and the colour detector (--json FILE: also as JSON).\n"
     "Exit codes: 0 ok, 1 rendering or the model failed, 2 usage error or an output that cannot\n"
     "be written (checked before the work; the message names the path and why).\n";
-
-int usage(const std::string& why) {
-  std::fprintf(stderr, "fsd-dataset: error: %s\n%s", why.c_str(), kUsage);
-  return fsd::app::kExitUsage;
-}
 
 /// An output that could not be written: the message names it and why, exit 2.
 int output_error(const std::string& why) {
@@ -390,96 +384,77 @@ int sweep(const std::string& model, int frames, double max_range_m, std::uint32_
   return 0;
 }
 
-/// The whole of `text` as a finite number (no trailing characters).
-bool parse_number(const std::string& text, double& v) {
-  char* stop = nullptr;
-  v = std::strtod(text.c_str(), &stop);
-  return !text.empty() && *stop == '\0' && std::isfinite(v);
+/// --input WxH: two positive integers.
+CLI::Validator image_size() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        int w = 0, h = 0;
+        char rest = 0;
+        if (std::sscanf(v.c_str(), "%dx%d%c", &w, &h, &rest) != 2 || w <= 0 || h <= 0)
+          return "must be WxH, e.g. 512x320, got '" + v + "'";
+        return {};
+      },
+      "WxH");
 }
 
-/// "0.3,0.4,0.5" -> thresholds, each in (0, 1); empty on a malformed list.
-std::vector<float> parse_thresholds(const std::string& list) {
-  std::vector<float> out;
-  std::size_t pos = 0;
-  while (pos <= list.size()) {
-    const std::size_t end = std::min(list.find(',', pos), list.size());
-    double v = 0;
-    if (!parse_number(list.substr(pos, end - pos), v) || !(v > 0.0 && v < 1.0)) return {};
-    out.push_back(static_cast<float>(v));
-    pos = end + 1;
-  }
-  return out;
+// A score threshold: strictly between 0 and 1 (the net's scores are probabilities).
+CLI::Validator threshold() {
+  return fsd::app::number_in(std::nextafter(0.0, 1.0), std::nextafter(1.0, 0.0), "a number in (0, 1)");
+}
+
+struct RenderArgs {
+  std::string out, split = "train", input = "512x320";
+  int frames = 3000;
+};
+
+struct EvaluateArgs {
+  std::string model, split = "test", json;
+  int frames = 600;
+  double max_range = 15.0;
+  float score_threshold = -1.0f;  // < 0: cone_net_options()'s
+  std::vector<float> sweep;
+};
+
+int evaluate_command(const EvaluateArgs& a) {
+  const std::uint32_t seed = a.split == "validation" ? kValidationSeed : kTestSeed;
+  if (!a.json.empty())
+    if (const std::string why = fsd::app::check_output_file(a.json); !why.empty()) return output_error(why);
+  if (!a.sweep.empty()) return sweep(a.model, a.frames, a.max_range, seed, a.sweep, a.json);
+  return evaluate(a.model, a.frames, a.max_range, seed, a.score_threshold, a.json);
 }
 
 }  // namespace
 
-/// The options that take a value.
-bool takes_value(const std::string& a) {
-  for (const char* o : {"--out", "--split", "--frames", "--model", "--json", "--max-range", "--score-threshold",
-                        "--sweep", "--input"})
-    if (a == o) return true;
-  return false;
-}
-
 int main(int argc, char** argv) {
-  if (const auto rc = fsd::app::help_or_version(argc, argv, "fsd-dataset", kUsage)) return *rc;
-  if (argc < 2) return usage("missing command (render or evaluate)");
-  const std::string cmd = argv[1];
-  std::string out, split, model, json;  // split: train (render) / test (evaluate) by default
-  int frames = cmd == "render" ? 3000 : 600, in_w = 512, in_h = 320;
-  double max_range = 15.0;
-  float score_threshold = -1.0f;  // < 0: cone_net_options()'s
-  std::vector<float> sweep_thresholds;
-  for (int i = 2; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (takes_value(a) && i + 1 >= argc) return usage(a + " needs a value");
-    const auto value = [&]() -> std::string { return argv[++i]; };
-    if (a == "--out") out = value();
-    else if (a == "--split") split = value();
-    else if (a == "--frames") {
-      double v = 0;
-      if (!parse_number(value(), v) || v < 1 || v > 1e7 || v != std::floor(v)) return usage("--frames must be an integer >= 1");
-      frames = static_cast<int>(v);
-    }
-    else if (a == "--model") model = value();
-    else if (a == "--json") json = value();
-    else if (a == "--max-range") {
-      if (!parse_number(value(), max_range) || !(max_range > 0.0)) return usage("--max-range must be a number > 0 [m]");
-    }
-    else if (a == "--score-threshold") {
-      double v = 0;
-      if (!parse_number(value(), v) || !(v > 0.0 && v < 1.0)) return usage("--score-threshold must be in (0, 1)");
-      score_threshold = static_cast<float>(v);
-    }
-    else if (a == "--sweep") {
-      sweep_thresholds = parse_thresholds(value());
-      if (sweep_thresholds.empty()) return usage("--sweep must be a comma-separated list of thresholds in (0, 1)");
-    }
-    else if (a == "--input") {
-      const std::string v = value();
-      if (std::sscanf(v.c_str(), "%dx%d", &in_w, &in_h) != 2 || in_w <= 0 || in_h <= 0)
-        return usage("--input must be WxH, e.g. 512x320");
-    } else
-      return usage("unknown option " + a);
+  CLI::App app{"fsd-dataset: rendered training data for the CenterNet cone detector, and its evaluation",
+               "fsd-dataset"};
+  fsd::app::configure(app, kNotes);
+  RenderArgs r;
+  auto* render_cmd = app.add_subcommand("render", "render a training or test split");
+  render_cmd->add_option("--out", r.out, "output folder")->required();
+  render_cmd->add_option("--split", r.split, "train|test (default train)")->check(fsd::app::one_of({"train", "test"}));
+  render_cmd->add_option("--frames", r.frames, "frames (default 3000)")->check(fsd::app::integer_in(1, 10000000));
+  render_cmd->add_option("--input", r.input, "network input size (default 512x320)")->check(image_size());
+  EvaluateArgs e;
+  auto* eval_cmd = app.add_subcommand("evaluate", "precision / recall of the net and the colour detector");
+  eval_cmd->add_option("--model", e.model, "the ONNX model")->required();
+  eval_cmd->add_option("--split", e.split, "test|validation (default test)")->check(fsd::app::one_of({"test", "validation"}));
+  eval_cmd->add_option("--frames", e.frames, "frames (default 600)")->check(fsd::app::integer_in(1, 10000000));
+  eval_cmd->add_option("--max-range", e.max_range, "cones up to M metres count (default 15)")
+      ->check(fsd::app::number_in(std::numeric_limits<double>::min(), std::numeric_limits<double>::max(),
+                                  "a number > 0 [m]"));
+  auto* score = eval_cmd->add_option("--score-threshold", e.score_threshold, "the net's score threshold")->check(threshold());
+  eval_cmd->add_option("--sweep", e.sweep, "T1,T2,...: precision / recall per threshold, in one pass")
+      ->delimiter(',')
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll)
+      ->check(threshold())
+      ->excludes(score);
+  eval_cmd->add_option("--json", e.json, "also write the figures as JSON");
+  if (const auto rc = fsd::app::parse(app, argc, argv)) return *rc;
+  if (render_cmd->parsed()) {
+    int w = 0, h = 0;
+    std::sscanf(r.input.c_str(), "%dx%d", &w, &h);  // checked by image_size()
+    return render(r.out, r.split, r.frames, w, h);
   }
-  if (cmd == "render") {
-    if (out.empty()) return usage("render needs --out DIR");
-    if (split.empty()) split = "train";
-    if (split != "train" && split != "test") return usage("--split must be train or test");
-    return render(out, split, frames, in_w, in_h);
-  }
-  if (cmd == "evaluate") {
-    if (model.empty()) return usage("evaluate needs --model FILE.onnx");
-    if (split.empty()) split = "test";
-    if (split != "test" && split != "validation") return usage("--split must be test or validation for evaluate");
-    const std::uint32_t seed = split == "validation" ? kValidationSeed : kTestSeed;
-    if (!json.empty())
-      if (const std::string why = fsd::app::check_output_file(json); !why.empty()) return output_error(why);
-    if (!sweep_thresholds.empty()) {
-      if (score_threshold >= 0.0f) return usage("--sweep and --score-threshold exclude each other");
-      return sweep(model, frames, max_range, seed, sweep_thresholds, json);
-    }
-    return evaluate(model, frames, max_range, seed, score_threshold, json);
-  }
-  return usage("unknown command " + cmd);
+  return evaluate_command(e);
 }
