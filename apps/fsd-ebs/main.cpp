@@ -11,6 +11,7 @@
 //       Runs one scenario; --png plots its pressure traces, --trace-csv writes them.
 // Files are written only where a flag names them, each checked before the run
 // (apps/common/cli.hpp).
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -42,86 +43,39 @@ struct Args {
   std::string trace_csv;
 };
 
-constexpr const char* kUsage =
-    "usage: fsd-ebs [--max-faults N] [--threads N] [--one-sensor] [--csv FILE]\n"
-    "               [--json FILE|-] [--quiet]\n"
-    "       fsd-ebs --fault circuit.part:mode[+...] [--mode autonomous|manual]\n"
-    "               [--png FILE] [--trace-csv FILE] [--one-sensor]\n"
-    "       fsd-ebs --help | --version\n"
-    "The campaign runs every set of 1..N faults (default 3); --csv FILE writes one row per\n"
+// The two ways to run it (printed after the option list).
+constexpr const char* kNotes =
+    "The campaign (no --fault) runs every set of 1..N faults (default 3); --csv FILE writes one row per\n"
     "combination, --json FILE (or - for stdout) the coverage. --fault runs one scenario;\n"
     "--png FILE plots its pressure traces, --trace-csv FILE writes them. Nothing is written\n"
     "unless a flag names the file; every output is checked before the run.\n"
     "Exit codes: 0 ok, 1 the simulation failed, 2 usage error, bad input or an output\n"
     "that cannot be written.\n";
 
-/// The whole of `s` as an unsigned integer in [lo, hi].
-bool parse_count(const std::string& s, unsigned long lo, unsigned long hi, unsigned long* out) {
-  char* end = nullptr;
-  errno = 0;
-  const unsigned long v = std::strtoul(s.c_str(), &end, 10);
-  if (s.empty() || s[0] == '-' || errno != 0 || *end != '\0' || v < lo || v > hi) return false;
-  *out = v;
-  return true;
+// An empty fault set would silently run the whole campaign instead.
+CLI::Validator fault_set() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        return v.empty() ? "needs a fault set such as front.regulator:too_high, got ''" : std::string();
+      },
+      "circuit.part:mode[+...]");
 }
 
-bool parse_args(int argc, char** argv, Args* a) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string s = argv[i];
-    auto value = [&](std::string* out) {
-      if (i + 1 >= argc) {
-        std::cerr << "fsd-ebs: " << s << " needs a value\n";
-        return false;
-      }
-      *out = argv[++i];
-      return true;
-    };
-    std::string v;
-    unsigned long n = 0;
-    if (s == "--max-faults") {
-      if (!value(&v)) return false;
-      if (!parse_count(v, 1, kMaxFaults, &n)) {
-        std::cerr << "fsd-ebs: --max-faults must be 1.." << kMaxFaults << ", got '" << v << "'\n";
-        return false;
-      }
-      a->max_faults = n;
-    } else if (s == "--threads") {
-      if (!value(&v)) return false;
-      if (!parse_count(v, 0, 4096, &n)) {
-        std::cerr << "fsd-ebs: --threads must be an integer in [0, 4096] (0: all cores), got '" << v << "'\n";
-        return false;
-      }
-      a->threads = static_cast<unsigned>(n);
-    } else if (s == "--one-sensor") {
-      a->one_sensor = true;
-    } else if (s == "--quiet") {
-      a->quiet = true;
-    } else if (s == "--csv") {
-      if (!value(&a->csv)) return false;
-    } else if (s == "--json") {
-      if (!value(&a->json)) return false;
-    } else if (s == "--fault") {
-      if (!value(&a->fault)) return false;
-      if (a->fault.empty()) {  // an empty set would silently run the whole campaign instead
-        std::cerr << "fsd-ebs: --fault needs a fault set such as front.regulator:too_high, got ''\n";
-        return false;
-      }
-    } else if (s == "--mode") {
-      if (!value(&a->mode)) return false;
-      if (a->mode != "autonomous" && a->mode != "manual") {
-        std::cerr << "fsd-ebs: --mode must be autonomous or manual\n";
-        return false;
-      }
-    } else if (s == "--png") {
-      if (!value(&a->png)) return false;
-    } else if (s == "--trace-csv") {
-      if (!value(&a->trace_csv)) return false;
-    } else {
-      std::cerr << "fsd-ebs: unknown argument '" << s << "'\n" << kUsage;
-      return false;
-    }
-  }
-  return true;
+void add_options(CLI::App& app, Args& a) {
+  app.add_option("--max-faults", a.max_faults, "campaign: every set of 1..N faults (default 3)")
+      ->check(fsd::app::integer_in(1, static_cast<long long>(kMaxFaults)));
+  app.add_option("--threads", a.threads, "campaign threads (default 0: all cores)")
+      ->check(fsd::app::integer_in(0, 4096, "[0, 4096] (0: all cores)"));
+  app.add_flag("--one-sensor", a.one_sensor, "no tank pressure sensor fitted");
+  app.add_flag("--quiet", a.quiet, "campaign: no progress");
+  app.add_option("--csv", a.csv, "campaign: one row per fault combination");
+  app.add_option("--json", a.json, "campaign: the coverage as JSON (- for stdout)");
+  auto* fault = app.add_option("--fault", a.fault, "one scenario with this fault set (circuit.part:mode[+...])")
+                    ->check(fault_set());
+  app.add_option("--mode", a.mode, "--fault: the start mode (default autonomous)")
+      ->check(fsd::app::one_of({"autonomous", "manual"}));
+  app.add_option("--png", a.png, "--fault: plot the pressure traces")->needs(fault);
+  app.add_option("--trace-csv", a.trace_csv, "--fault: write the pressure traces")->needs(fault);
 }
 
 std::string str(std::string_view s) { return std::string(s); }
@@ -315,15 +269,8 @@ void draw_axes(cv::Mat& img, const Panel& p, const std::string& ylabel, double y
               cv::LINE_AA);
 }
 
-bool plot(const ScenarioResult& r, const std::string& title, const std::string& path) {
-  if (r.trace.empty()) return false;
-  const int W = 1400, H = 900;
-  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
-  const double t1 = std::ceil(r.trace.back().t_s);
-  Panel pn{{70, 80, W - 100, 330}, 0.0, t1, 0.0, 12.0};
-  Panel br{{70, 480, W - 100, 330}, 0.0, t1, 0.0, 100.0};
-  const double tstep = t1 > 20 ? 5.0 : t1 > 8 ? 1.0 : 0.5;
-  // Background bands per check-up step.
+// Background bands per check-up step, named in the pneumatic panel where they are wide enough.
+void draw_step_bands(cv::Mat& img, const ScenarioResult& r, const Panel& pn, const Panel& br) {
   const cv::Scalar band[] = {{250, 240, 230}, {235, 250, 235}, {235, 245, 255}, {245, 235, 250},
                              {230, 245, 250}, {240, 240, 250}, {248, 248, 248}, {225, 225, 255}};
   for (const Panel* p : {&pn, &br}) {
@@ -343,6 +290,17 @@ bool plot(const ScenarioResult& r, const std::string& title, const std::string& 
       i = j + 1;
     }
   }
+}
+
+bool plot(const ScenarioResult& r, const std::string& title, const std::string& path) {
+  if (r.trace.empty()) return false;
+  const int W = 1400, H = 900;
+  cv::Mat img(H, W, CV_8UC3, cv::Scalar(255, 255, 255));
+  const double t1 = std::ceil(r.trace.back().t_s);
+  Panel pn{{70, 80, W - 100, 330}, 0.0, t1, 0.0, 12.0};
+  Panel br{{70, 480, W - 100, 330}, 0.0, t1, 0.0, 100.0};
+  const double tstep = t1 > 20 ? 5.0 : t1 > 8 ? 1.0 : 0.5;
+  draw_step_bands(img, r, pn, br);
   draw_axes(img, pn, "pneumatic pressure [bar] (truth; dots = sensors)", 2.0, tstep);
   draw_axes(img, br, "brake pressure [bar]", 20.0, tstep);
   struct Series {
@@ -486,9 +444,11 @@ int run_fault_cmd(const Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (const auto rc = fsd::app::help_or_version(argc, argv, "fsd-ebs", kUsage)) return *rc;
+  CLI::App app{"fsd-ebs: the emergency brake system's fault campaign and single fault scenarios", "fsd-ebs"};
+  fsd::app::configure(app, kNotes);
   Args a;
-  if (!parse_args(argc, argv, &a)) return fsd::app::kExitUsage;
+  add_options(app, a);
+  if (const auto rc = fsd::app::parse(app, argc, argv)) return *rc;
   if (const std::string why = check_outputs(a); !why.empty()) {
     std::cerr << "fsd-ebs: " << why << "\n";
     return fsd::app::kExitOutput;
