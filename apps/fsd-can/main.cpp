@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 // fsd-can: inspect DBC files, decode candump logs and encode frames (what cantools users expect).
+#include <CLI/CLI.hpp>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -21,20 +22,12 @@ constexpr int kExitOk = 0;
 constexpr int kExitBadInput = 2;  // unreadable or malformed DBC/log, bad signal values
 constexpr int kExitUsage = fsd::app::kExitUsage;
 
-const char* kUsage =
-    "usage: fsd-can info FILE.dbc [--json]          messages: id, name, length, signal count\n"
-    "       fsd-can decode FILE.dbc LOG             each frame of a candump log as physical values\n"
-    "       fsd-can encode FILE.dbc MESSAGE NAME=VALUE ... [--interface IF]\n"
-    "                                               one candump line (VALUE: number or value name)\n"
-    "       fsd-can --help | --version\n"
-    "--lenient: load a DBC as cantools' non-strict mode does (overlaps, signals past the end,\n"
-    "           odd lengths, standard ids above 0x7FF), each problem a warning.\n"
+// What --lenient relaxes and how errors read (printed after the command list).
+const char* kNotes =
+    "--lenient (every command): load a DBC as cantools' non-strict mode does (overlaps, signals\n"
+    "past the end, odd lengths, standard ids above 0x7FF), each problem a warning.\n"
+    "encode's VALUE: a number or a value name.\n"
     "Errors name file:line:column on stderr. Exit codes: 0 ok, 2 bad input or usage error.\n";
-
-int usage(const std::string& why) {
-  std::cerr << "fsd-can: " << why << "\n" << kUsage;
-  return kExitUsage;
-}
 
 fsd::can::DbcOptions dbc_options;  // --lenient
 
@@ -209,7 +202,10 @@ int encode(const std::string& dbc_path, const std::string& message, const std::v
   }
   fsd::can::LogRecord rec;
   rec.frame = *f;
-  if (!rec.set_interface(interface)) return usage("interface name longer than 16 characters");
+  if (!rec.set_interface(interface)) {
+    std::cerr << "fsd-can: --interface: the name is longer than 16 characters\n";
+    return kExitUsage;
+  }
   std::cout << fsd::can::format_candump_line(rec) << "\n";
   return kExitOk;
 }
@@ -217,37 +213,30 @@ int encode(const std::string& dbc_path, const std::string& message, const std::v
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (const auto rc = fsd::app::help_or_version(argc, argv, "fsd-can", kUsage)) return *rc;
-  std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.empty()) return usage("missing command");
-  const std::string cmd = args[0];
-  std::vector<std::string> pos;
+  CLI::App app{"fsd-can: DBC files and candump logs: list, decode, encode", "fsd-can"};
+  fsd::app::configure(app, kNotes);
+  std::string dbc, log, message, interface = "can0";
+  std::vector<std::string> assignments;
   bool json = false;
-  std::string interface = "can0";
-  for (std::size_t i = 1; i < args.size(); ++i) {
-    if (args[i] == "--json") json = true;
-    else if (args[i] == "--lenient") dbc_options.lenient = true;
-    else if (args[i] == "--interface") {
-      if (i + 1 >= args.size()) return usage("--interface needs a value");
-      interface = args[++i];
-    } else if (args[i].rfind("-", 0) == 0 && args[i].size() > 1) return usage("unknown option '" + args[i] + "'");
-    else pos.push_back(args[i]);
-  }
-  if (cmd == "info") {
-    if (pos.size() != 1) return usage("info needs FILE.dbc");
-    return info(pos[0], json);
-  }
-  if (cmd == "decode") {
-    if (pos.size() != 2) return usage("decode needs FILE.dbc and LOG");
-    return decode(pos[0], pos[1]);
-  }
-  if (cmd == "encode") {
-    if (pos.size() < 2) return usage("encode needs FILE.dbc and MESSAGE");
-    return encode(pos[0], pos[1], std::vector<std::string>(pos.begin() + 2, pos.end()), interface);
-  }
-  if (cmd == "help") {
-    std::cout << kUsage;
+  auto* info_cmd = app.add_subcommand("info", "messages: id, name, length, signal count");
+  info_cmd->add_option("FILE.dbc", dbc, "the DBC")->required();
+  info_cmd->add_flag("--json", json, "as JSON");
+  auto* decode_cmd = app.add_subcommand("decode", "each frame of a candump log as physical values");
+  decode_cmd->add_option("FILE.dbc", dbc, "the DBC")->required();
+  decode_cmd->add_option("LOG", log, "the candump log")->required();
+  auto* encode_cmd = app.add_subcommand("encode", "one candump line");
+  encode_cmd->add_option("FILE.dbc", dbc, "the DBC")->required();
+  encode_cmd->add_option("MESSAGE", message, "the message's name")->required();
+  encode_cmd->add_option("NAME=VALUE", assignments, "signal values")->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  encode_cmd->add_option("--interface", interface, "the interface of the line (default can0)");
+  for (CLI::App* cmd : {info_cmd, decode_cmd, encode_cmd}) cmd->add_flag("--lenient", dbc_options.lenient, "non-strict DBC");
+  auto* help_cmd = app.add_subcommand("help", "this text");
+  if (const auto rc = fsd::app::parse(app, argc, argv)) return *rc;
+  if (help_cmd->parsed()) {
+    std::cout << app.help();
     return kExitOk;
   }
-  return usage("unknown command '" + cmd + "'");
+  if (info_cmd->parsed()) return info(dbc, json);
+  if (decode_cmd->parsed()) return decode(dbc, log);
+  return encode(dbc, message, assignments, interface);
 }
