@@ -160,23 +160,6 @@ inline CLI::Validator one_of(std::vector<std::string> choices) {
       "{" + set + "}");
 }
 
-/// With --help or -h among the arguments: `usage` on stdout, exit code 0; with --version:
-/// "<app> <fsd version>", exit code 0; otherwise nothing.
-inline std::optional<int> help_or_version(int argc, char** argv, std::string_view app, std::string_view usage) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << usage;
-      return 0;
-    }
-    if (a == "--version") {
-      std::cout << app << ' ' << fsd::version_string << '\n';
-      return 0;
-    }
-  }
-  return std::nullopt;
-}
-
 /// "<what>: <strerror(errno)>".
 inline std::string with_errno(const std::string& what) { return what + ": " + std::strerror(errno); }
 

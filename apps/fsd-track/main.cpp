@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: MIT
 // fsd-track: inspect, convert and plot track files.
+#include <CLI/CLI.hpp>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -28,32 +31,15 @@ constexpr int kExitFailure = 1;   // the generator or the planner failed
 constexpr int kExitBadInput = 2;  // unreadable or malformed track file
 constexpr int kExitOutput = fsd::app::kExitOutput;  // an output that cannot be written
 constexpr int kExitRules = 3;     // track violates the rules / centerline not found
-constexpr int kExitUsage = fsd::app::kExitUsage;
 
-const char* kUsage =
-    "usage: fsd-track info [FILE] [--json]\n"
-    "       fsd-track convert IN OUT        (OUT is written in fsd's canonical format)\n"
-    "       fsd-track plot [FILE] -o OUT.png\n"
-    "       fsd-track check [FILE]            FS track rules (exit 3 when violated)\n"
-    "       fsd-track generate SEED OUT       random rules-compliant closed track\n"
-    "       fsd-track generate generated:FAMILY:SEED OUT   one layout of a track family (docs/sim-tracks.md)\n"
-    "       fsd-track centerline [FILE] [--json] [-o OUT.png]   gate-tree centerline search\n"
-    "       fsd-track plan-local [FILE] --poses POSES.csv [--range-m 20] [--fov-deg 125]\n"
-    "                 [--colour-blind] [--json]   plan on the cones seen from each pose\n"
-    "                 (POSES.csv: header with columns x,y,heading [rad]; others ignored)\n"
-    "       fsd-track raceline [FILE] [--json]   minimum-curvature and minimum-time lap times of a\n"
-    "                 closed track for the default car (--json: both lines as x, y arrays too)\n"
-    "       fsd-track --help | --version\n"
+// What FILE may be and what the exit codes mean (printed after the command list).
+const char* kNotes =
     "FILE is a PacSim/fssim YAML, EUFS/EPFL CSV or fsd_csv track, or builtin:NAME\n"
     "(builtin: FSG19, acceleration, skidpad). Without FILE: builtin:FSG19.\n"
+    "plan-local's POSES.csv: a header with columns x,y,heading [rad]; others ignored.\n"
     "Exit codes: 0 ok, 1 the generator or planner failed, 2 usage error, bad track file or\n"
     "an output that cannot be written (checked before the work), 3 rules violated, no\n"
     "centerline found or (raceline) an open track.\n";
-
-int usage(const std::string& why) {
-  std::cerr << "fsd-track: " << why << "\n" << kUsage;
-  return kExitUsage;
-}
 
 fsd::Expected<fsd::Track> load(const std::string& arg) {
   if (arg.empty()) return fsd::io::builtin_track("FSG19");
@@ -66,7 +52,9 @@ fsd::Expected<fsd::Track> load(const std::string& arg) {
 
 struct Args {
   std::string command;
-  std::vector<std::string> positional;
+  std::string file;            // the track; empty: builtin:FSG19
+  std::string out;             // convert, generate: OUT
+  std::string seed;            // generate: SEED or generated:FAMILY:SEED
   bool json = false;
   std::string output;
   std::string poses;           // plan-local
@@ -150,7 +138,10 @@ int plan_local(const fsd::Track& t, const Args& a) {
   view.range_m = a.range_m;
   view.fov_rad = fsd::deg_to_rad(a.fov_deg);
   view.colour_blind = a.colour_blind;
-  if (!view.valid(&why)) return usage("plan-local: " + why);
+  if (!view.valid(&why)) {
+    std::cerr << "fsd-track: plan-local: " << why << "\n";
+    return fsd::app::kExitUsage;
+  }
   auto planner = fsd::planning::GateTreePlanner::create();
   if (!planner) {
     std::cerr << "fsd-track: " << planner.error().message() << "\n";
@@ -342,83 +333,103 @@ int raceline(const fsd::Track& t, bool json) {
 
 }  // namespace
 
+namespace {
+
 /// The file the command writes (OUT or -o), empty for none.
 std::string output_of(const Args& a) {
-  if (a.command == "convert" || a.command == "generate") return a.positional.size() == 2 ? a.positional[1] : "";
+  if (a.command == "convert" || a.command == "generate") return a.out;
   return a.command == "plot" || a.command == "centerline" ? a.output : "";
 }
 
-int main(int argc, char** argv) {
-  if (const auto rc = fsd::app::help_or_version(argc, argv, "fsd-track", kUsage)) return *rc;
-  Args a;
-  if (argc < 2) return usage("missing command");
-  a.command = argv[1];
-  for (int i = 2; i < argc; ++i) {
-    const std::string s = argv[i];
-    auto number = [&](double* v) {  // the next argument as a finite number
-      if (++i >= argc) return false;
-      char* end = nullptr;
-      *v = std::strtod(argv[i], &end);
-      return *argv[i] != '\0' && *end == '\0' && std::isfinite(*v);
-    };
-    if (s == "--json") a.json = true;
-    else if (s == "--colour-blind" || s == "--color-blind") a.colour_blind = true;
-    else if (s == "--poses") {
-      if (++i >= argc) return usage("--poses needs a file name");
-      a.poses = argv[i];
-    } else if (s == "--range-m") {
-      if (!number(&a.range_m)) return usage("--range-m needs a finite number");
-    } else if (s == "--fov-deg") {
-      if (!number(&a.fov_deg)) return usage("--fov-deg needs a finite number");
-    } else if (s == "-o" || s == "--output") {
-      if (++i >= argc) return usage("-o needs a file name");
-      a.output = argv[i];
-    } else if (s == "-h" || s == "--help") {
-      std::cout << kUsage;
-      return kExitOk;
-    } else if (s.rfind("-", 0) == 0) return usage("unknown option '" + s + "'");
-    else a.positional.push_back(s);
+int generate(const Args& a) {
+  const bool family = a.seed.rfind("generated:", 0) == 0;
+  auto t = family ? fsd::sim::generated_track(a.seed) : fsd::sim::generate_track(std::stoull(a.seed));
+  if (!t) {
+    std::cerr << "fsd-track: " << t.error().message() << "\n";
+    return kExitFailure;
   }
-  if (a.command == "-h" || a.command == "--help" || a.command == "help") {
-    std::cout << kUsage;
+  if (!family) t->name = "generated-" + a.seed;
+  const fsd::Status s = fsd::io::write_track(*t, a.out);
+  if (!s.ok()) {
+    std::cerr << "fsd-track: " << s.message() << "\n";
+    return kExitOutput;
+  }
+  return kExitOk;
+}
+
+// generate's SEED: a non-negative integer, or one layout of a track family.
+CLI::Validator seed_or_family() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        if (v.rfind("generated:", 0) == 0) return {};
+        char* end = nullptr;
+        errno = 0;
+        (void)std::strtoull(v.c_str(), &end, 10);
+        if (v.empty() || v[0] == '-' || errno != 0 || *end != '\0')
+          return "must be a non-negative integer or generated:FAMILY:SEED, got '" + v + "'";
+        return {};
+      },
+      "SEED");
+}
+
+// One subcommand per command; each takes the options it uses.
+void add_commands(CLI::App& app, Args& a) {
+  const char* file_help = "the track (default builtin:FSG19)";
+  auto* info = app.add_subcommand("info", "cones, length and width of a track");
+  info->add_option("FILE", a.file, file_help);
+  info->add_flag("--json", a.json, "as JSON");
+  auto* convert = app.add_subcommand("convert", "write IN in fsd's canonical format to OUT");
+  convert->add_option("IN", a.file, "the track")->required();
+  convert->add_option("OUT", a.out, "the file to write")->required();
+  auto* plot = app.add_subcommand("plot", "cones in their colours, start pose, centerline, scale bar");
+  plot->add_option("FILE", a.file, file_help);
+  plot->add_option("-o,--output", a.output, "OUT.png")->required();
+  auto* check = app.add_subcommand("check", "FS track rules (exit 3 when violated)");
+  check->add_option("FILE", a.file, file_help);
+  auto* gen = app.add_subcommand("generate", "a random rules-compliant closed track, or one layout of a track family");
+  gen->add_option("SEED", a.seed, "SEED or generated:FAMILY:SEED (docs/sim-tracks.md)")->required()->check(seed_or_family());
+  gen->add_option("OUT", a.out, "the file to write")->required();
+  auto* cl = app.add_subcommand("centerline", "gate-tree centerline search");
+  cl->add_option("FILE", a.file, file_help);
+  cl->add_flag("--json", a.json, "as JSON");
+  cl->add_option("-o,--output", a.output, "OUT.png: plot it");
+  auto* local = app.add_subcommand("plan-local", "plan on the cones seen from each pose");
+  local->add_option("FILE", a.file, file_help);
+  local->add_option("--poses", a.poses, "POSES.csv")->required();
+  local->add_option("--range-m", a.range_m, "sensor range [m] (default 20)")
+      ->check(fsd::app::number_in(-std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+                                  "a finite number"));
+  local->add_option("--fov-deg", a.fov_deg, "field of view [deg] (default 125)")
+      ->check(fsd::app::number_in(-std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+                                  "a finite number"));
+  local->add_flag("--colour-blind,--color-blind", a.colour_blind, "cones without their colour");
+  local->add_flag("--json", a.json, "as JSON");
+  auto* race = app.add_subcommand("raceline", "minimum-curvature and minimum-time lap times for the default car");
+  race->add_option("FILE", a.file, file_help);
+  race->add_flag("--json", a.json, "both lines as x, y arrays too");
+  app.add_subcommand("help", "this text");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"fsd-track: read, check, convert, plot and generate tracks; centerline and raceline", "fsd-track"};
+  fsd::app::configure(app, kNotes);
+  Args a;
+  add_commands(app, a);
+  if (const auto rc = fsd::app::parse(app, argc, argv)) return *rc;
+  a.command = app.get_subcommands().front()->get_name();
+  if (a.command == "help") {
+    std::cout << app.help();
     return kExitOk;
   }
-  const bool known = a.command == "info" || a.command == "plot" || a.command == "convert" ||
-                     a.command == "check" || a.command == "generate" || a.command == "centerline" ||
-                     a.command == "plan-local" || a.command == "raceline";
-  if (!known) return usage("unknown command '" + a.command + "'");
-  const std::size_t max_pos = a.command == "convert" || a.command == "generate" ? 2 : 1;
-  if (a.positional.size() > max_pos) return usage("too many arguments");
-  if (a.command == "convert" && a.positional.size() != 2) return usage("convert needs IN and OUT");
   if (const std::string out = output_of(a); !out.empty())
     if (const std::string why = fsd::app::check_output_file(out); !why.empty()) {
       std::cerr << "fsd-track: " << why << "\n";
       return kExitOutput;
     }
-  if (a.command == "generate") {
-    if (a.positional.size() != 2) return usage("generate needs SEED (or generated:FAMILY:SEED) and OUT");
-    const bool family = a.positional[0].rfind("generated:", 0) == 0;
-    char* end = nullptr;
-    const unsigned long long seed = family ? 0 : std::strtoull(a.positional[0].c_str(), &end, 10);
-    if (!family && (a.positional[0].empty() || *end != '\0'))
-      return usage("SEED must be a non-negative integer or generated:FAMILY:SEED");
-    auto t = family ? fsd::sim::generated_track(a.positional[0]) : fsd::sim::generate_track(seed);
-    if (!t) {
-      std::cerr << "fsd-track: " << t.error().message() << "\n";
-      return kExitFailure;
-    }
-    if (!family) t->name = "generated-" + a.positional[0];
-    const fsd::Status s = fsd::io::write_track(*t, a.positional[1]);
-    if (!s.ok()) {
-      std::cerr << "fsd-track: " << s.message() << "\n";
-      return kExitOutput;
-    }
-    return kExitOk;
-  }
-  if (a.command == "plot" && a.output.empty()) return usage("plot needs -o OUT.png");
-  if (a.command == "plan-local" && a.poses.empty()) return usage("plan-local needs --poses POSES.csv");
-
-  const auto track = load(a.positional.empty() ? "" : a.positional[0]);
+  if (a.command == "generate") return generate(a);
+  const auto track = load(a.file);
   if (!track) {
     std::cerr << "fsd-track: " << track.error().message() << "\n";
     return kExitBadInput;
@@ -429,7 +440,7 @@ int main(int argc, char** argv) {
   if (a.command == "centerline") return centerline(*track, a.json, a.output);
   if (a.command == "plan-local") return plan_local(*track, a);
   if (a.command == "raceline") return raceline(*track, a.json);
-  const fsd::Status s = fsd::io::write_track(*track, a.positional[1]);
+  const fsd::Status s = fsd::io::write_track(*track, a.out);
   if (!s.ok()) {
     std::cerr << "fsd-track: " << s.message() << "\n";
     return kExitOutput;

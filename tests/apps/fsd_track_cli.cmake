@@ -32,9 +32,9 @@ run(2 o e info builtin:Monza)
 run(2 o e frobnicate)
 expect_contains("${e}" "fsd-track: unknown command 'frobnicate'")
 run(2 o e plot)
-expect_contains("${e}" "fsd-track: plot needs -o OUT.png")
+expect_contains("${e}" "fsd-track: plot needs --output")
 run(2 o e plot -o)
-expect_contains("${e}" "fsd-track: -o needs a file name")
+expect_contains("${e}" "fsd-track: --output needs a value")
 
 # Rules check: real layouts pass; a generated track passes; a hand-broken one fails (exit 3).
 run(0 o e check)
