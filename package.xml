@@ -24,6 +24,8 @@
   <depend>libceres-dev</depend>
   <depend>libnlopt-cxx-dev</depend>
   <depend>libopencv-dev</depend>
+  <!-- The apps' command lines (header only). -->
+  <build_depend>libcli11-dev</build_depend>
 
   <!-- Only with -DFSD_BUILD_TESTS=ON / -DFSD_BUILD_BENCHMARKS=ON. -->
   <test_depend>gtest</test_depend>
