@@ -25,6 +25,8 @@
   <depend>libnlopt-cxx-dev</depend>
   <depend>libopencv-dev</depend>
   <depend>nlohmann-json-dev</depend>
+  <!-- The apps' command lines (header only). -->
+  <build_depend>libcli11-dev</build_depend>
 
   <!-- Only with -DFSD_BUILD_TESTS=ON / -DFSD_BUILD_BENCHMARKS=ON. -->
   <test_depend>gtest</test_depend>
