@@ -198,70 +198,9 @@ CheckupOutput CheckupSequence::step(double t, const SensorVoltages& v) noexcept 
     }
   }
   switch (out_.step) {
-    case CheckupStep::vent_check: {
-      bool free = true;
-      for (std::size_t c = 0; c < kNumCircuits && free; ++c) {
-        if (p[c].line_bar >= o_.pressure_free_bar ||
-            (o_.tank_sensor_fitted && p[c].tank_bar >= o_.pressure_free_bar)) {
-          free = false;
-          last_circuit_ = static_cast<CircuitId>(c);
-        }
-      }
-      if (free) {
-        if (ok_since_ < 0.0) ok_since_ = t;
-        if (t - ok_since_ >= o_.vent_hold_s) {
-          enter(CheckupStep::passed, t);
-          return out_;
-        }
-      } else {
-        ok_since_ = -1.0;
-      }
-      if (t - t_step_ >= o_.vent_timeout_s) fail(FailureReason::not_pressure_free, last_circuit_);
-      return out_;
-    }
-    case CheckupStep::pressurise: {
-      FailureReason r = FailureReason::none;
-      CircuitId c = CircuitId::front;
-      if (steady_conditions(t, p, true, &r, &c)) {
-        if (ok_since_ < 0.0) ok_since_ = t;
-        if (t - ok_since_ >= o_.pressurise_hold_s) {
-          enter(CheckupStep::leak_test, t);
-          return out_;
-        }
-      } else {
-        ok_since_ = -1.0;
-        last_reason_ = r;
-        last_circuit_ = c;
-      }
-      if (t - t_step_ >= o_.pressurise_timeout_s) fail(last_reason_, last_circuit_);
-      return out_;
-    }
-    case CheckupStep::leak_test: {
-      FailureReason r = FailureReason::none;
-      CircuitId c = CircuitId::front;
-      const bool ok = steady_conditions(t, p, true, &r, &c);
-      if (persistent(!ok, t, kSlotSteady)) {
-        fail(r, c);
-        return out_;
-      }
-      const double tr = t - t_step_;
-      for (std::size_t k = 0; k < kNumCircuits; ++k) {
-        if (o_.tank_sensor_fitted) slope_[k][0].add(tr, p[k].tank_bar);
-        slope_[k][1].add(tr, p[k].line_bar);
-      }
-      if (tr >= o_.leak_test_s) {
-        for (std::size_t k = 0; k < kNumCircuits; ++k) {
-          const bool tank_leak =
-              o_.tank_sensor_fitted && slope_[k][0].slope() < -o_.max_drop_rate_barps;
-          if (tank_leak || slope_[k][1].slope() < -o_.max_drop_rate_barps) {
-            fail(FailureReason::leak_detected, static_cast<CircuitId>(k));
-            return out_;
-          }
-        }
-        enter(CheckupStep::front_only, t);
-      }
-      return out_;
-    }
+    case CheckupStep::vent_check: step_vent_check(t, p); return out_;
+    case CheckupStep::pressurise: step_pressurise(t, p); return out_;
+    case CheckupStep::leak_test: step_leak_test(t, p); return out_;
     case CheckupStep::front_only:
     case CheckupStep::rear_only:
     case CheckupStep::both: step_brake_test(t, p); return out_;
@@ -271,47 +210,118 @@ CheckupOutput CheckupSequence::step(double t, const SensorVoltages& v) noexcept 
   return out_;
 }
 
-void CheckupSequence::step_brake_test(double t,
-                                      const std::array<CircuitPressures, kNumCircuits>& p) noexcept {
+void CheckupSequence::step_vent_check(double t, const Pressures& p) noexcept {
+  bool free = true;
+  for (std::size_t c = 0; c < kNumCircuits && free; ++c) {
+    if (p[c].line_bar >= o_.pressure_free_bar ||
+        (o_.tank_sensor_fitted && p[c].tank_bar >= o_.pressure_free_bar)) {
+      free = false;
+      last_circuit_ = static_cast<CircuitId>(c);
+    }
+  }
+  if (free) {
+    if (ok_since_ < 0.0) ok_since_ = t;
+    if (t - ok_since_ >= o_.vent_hold_s) {
+      enter(CheckupStep::passed, t);
+      return;
+    }
+  } else {
+    ok_since_ = -1.0;
+  }
+  if (t - t_step_ >= o_.vent_timeout_s) fail(FailureReason::not_pressure_free, last_circuit_);
+}
+
+void CheckupSequence::step_pressurise(double t, const Pressures& p) noexcept {
+  FailureReason r = FailureReason::none;
+  CircuitId c = CircuitId::front;
+  if (steady_conditions(t, p, true, &r, &c)) {
+    if (ok_since_ < 0.0) ok_since_ = t;
+    if (t - ok_since_ >= o_.pressurise_hold_s) {
+      enter(CheckupStep::leak_test, t);
+      return;
+    }
+  } else {
+    ok_since_ = -1.0;
+    last_reason_ = r;
+    last_circuit_ = c;
+  }
+  if (t - t_step_ >= o_.pressurise_timeout_s) fail(last_reason_, last_circuit_);
+}
+
+void CheckupSequence::step_leak_test(double t, const Pressures& p) noexcept {
+  FailureReason r = FailureReason::none;
+  CircuitId c = CircuitId::front;
+  const bool ok = steady_conditions(t, p, true, &r, &c);
+  if (persistent(!ok, t, kSlotSteady)) {
+    fail(r, c);
+    return;
+  }
+  const double tr = t - t_step_;
+  for (std::size_t k = 0; k < kNumCircuits; ++k) {
+    if (o_.tank_sensor_fitted) slope_[k][0].add(tr, p[k].tank_bar);
+    slope_[k][1].add(tr, p[k].line_bar);
+  }
+  if (tr < o_.leak_test_s) return;
+  for (std::size_t k = 0; k < kNumCircuits; ++k) {
+    const bool tank_leak = o_.tank_sensor_fitted && slope_[k][0].slope() < -o_.max_drop_rate_barps;
+    if (tank_leak || slope_[k][1].slope() < -o_.max_drop_rate_barps) {
+      fail(FailureReason::leak_detected, static_cast<CircuitId>(k));
+      return;
+    }
+  }
+  enter(CheckupStep::front_only, t);
+}
+
+void CheckupSequence::step_brake_test(double t, const Pressures& p) noexcept {
+  if (phase_ == Phase::release) {
+    step_brake_release(t, p);
+    return;
+  }
   std::array<bool, kNumCircuits> tested{};
   tested[0] = out_.step != CheckupStep::rear_only;
   tested[1] = out_.step != CheckupStep::front_only;
   const double hold = out_.step == CheckupStep::both ? o_.both_hold_s : o_.hold_s;
-
-  if (phase_ == Phase::release) {
-    out_.valves = ValveCommands::all(true);
-    bool released = true;
-    for (std::size_t c = 0; c < kNumCircuits; ++c)
-      if (p[c].brake_bar > o_.brake_released_max_bar) {
-        released = false;
-        last_circuit_ = static_cast<CircuitId>(c);
-      }
-    if (released) {
-      const CheckupStep next = out_.step == CheckupStep::front_only  ? CheckupStep::rear_only
-                               : out_.step == CheckupStep::rear_only ? CheckupStep::both
-                                                                     : CheckupStep::passed;
-      enter(next, t);
-    } else if (t - t_phase_ >= o_.release_timeout_s) {
-      fail(FailureReason::release_too_slow, last_circuit_);
-    }
-    return;
-  }
 
   for (std::size_t c = 0; c < kNumCircuits; ++c) out_.valves.energised[c] = !tested[c];
   if (!baseline_set_) {  // first sample, valves still closed: baseline line pressure
     for (std::size_t c = 0; c < kNumCircuits; ++c) line_start_[c] = p[c].line_bar;
     baseline_set_ = true;
   }
+  if (!watch_brake_test_circuits(t, p, tested)) return;
+  if (phase_ == Phase::apply && !check_brake_build(t, tested)) return;
+  if (phase_ == Phase::hold && t - t_step_ >= hold) end_brake_hold(t, tested);
+}
+
+void CheckupSequence::step_brake_release(double t, const Pressures& p) noexcept {
+  out_.valves = ValveCommands::all(true);
+  bool released = true;
+  for (std::size_t c = 0; c < kNumCircuits; ++c)
+    if (p[c].brake_bar > o_.brake_released_max_bar) {
+      released = false;
+      last_circuit_ = static_cast<CircuitId>(c);
+    }
+  if (released) {
+    const CheckupStep next = out_.step == CheckupStep::front_only  ? CheckupStep::rear_only
+                             : out_.step == CheckupStep::rear_only ? CheckupStep::both
+                                                                   : CheckupStep::passed;
+    enter(next, t);
+  } else if (t - t_phase_ >= o_.release_timeout_s) {
+    fail(FailureReason::release_too_slow, last_circuit_);
+  }
+}
+
+bool CheckupSequence::watch_brake_test_circuits(double t, const Pressures& p,
+                                                const Circuits& tested) noexcept {
   for (std::size_t c = 0; c < kNumCircuits; ++c) {
     const auto id = static_cast<CircuitId>(c);
     if (o_.tank_sensor_fitted && persistent(p[c].tank_bar < o_.tank_min_bar, t, kSlotTank + c)) {
       fail(FailureReason::tank_pressure_low, id);
-      return;
+      return false;
     }
     if (!tested[c]) {
       if (persistent(p[c].brake_bar > o_.brake_released_max_bar, t, kSlotOther + c)) {
         fail(FailureReason::other_circuit_braked, id);
-        return;
+        return false;
       }
       continue;
     }
@@ -323,39 +333,44 @@ void CheckupSequence::step_brake_test(double t,
     if (phase_ == Phase::hold &&
         persistent(p[c].brake_bar < o_.brake_applied_min_bar, t, kSlotLost + c)) {
       fail(FailureReason::brake_pressure_lost, id);
+      return false;
+    }
+  }
+  return true;
+}
+
+bool CheckupSequence::check_brake_build(double t, const Circuits& tested) noexcept {
+  bool all = true;
+  for (std::size_t c = 0; c < kNumCircuits; ++c)
+    if (tested[c] && !reached_[c]) {
+      all = false;
+      last_circuit_ = static_cast<CircuitId>(c);
+    }
+  if (all) {
+    phase_ = Phase::hold;
+  } else if (t - t_step_ > o_.build_timeout_s) {
+    fail(FailureReason::brake_too_slow, last_circuit_);
+    return false;
+  }
+  return true;
+}
+
+void CheckupSequence::end_brake_hold(double t, const Circuits& tested) noexcept {
+  for (std::size_t c = 0; c < kNumCircuits; ++c) {
+    if (!tested[c]) continue;
+    const auto id = static_cast<CircuitId>(c);
+    if (line_start_[c] - line_min_[c] < o_.min_line_dip_bar) {
+      fail(FailureReason::no_line_pressure_dip, id);
+      return;
+    }
+    if (in_band_since_[c] < 0.0 || t - in_band_since_[c] < o_.recover_margin_s) {
+      fail(FailureReason::line_not_recovered, id);
       return;
     }
   }
-  if (phase_ == Phase::apply) {
-    bool all = true;
-    for (std::size_t c = 0; c < kNumCircuits; ++c)
-      if (tested[c] && !reached_[c]) {
-        all = false;
-        last_circuit_ = static_cast<CircuitId>(c);
-      }
-    if (all) phase_ = Phase::hold;
-    else if (t - t_step_ > o_.build_timeout_s) {
-      fail(FailureReason::brake_too_slow, last_circuit_);
-      return;
-    }
-  }
-  if (phase_ == Phase::hold && t - t_step_ >= hold) {
-    for (std::size_t c = 0; c < kNumCircuits; ++c) {
-      if (!tested[c]) continue;
-      const auto id = static_cast<CircuitId>(c);
-      if (line_start_[c] - line_min_[c] < o_.min_line_dip_bar) {
-        fail(FailureReason::no_line_pressure_dip, id);
-        return;
-      }
-      if (in_band_since_[c] < 0.0 || t - in_band_since_[c] < o_.recover_margin_s) {
-        fail(FailureReason::line_not_recovered, id);
-        return;
-      }
-    }
-    phase_ = Phase::release;
-    t_phase_ = t;
-    out_.valves = ValveCommands::all(true);
-  }
+  phase_ = Phase::release;
+  t_phase_ = t;
+  out_.valves = ValveCommands::all(true);
 }
 
 }  // namespace fsd::ebs

@@ -135,7 +135,18 @@ class CheckupSequence {
   bool persistent(bool violated, double t, std::size_t slot) noexcept;
   bool steady_conditions(double t, const std::array<CircuitPressures, kNumCircuits>& p,
                          bool check_brake_released, FailureReason* r, CircuitId* c) noexcept;
-  void step_brake_test(double t, const std::array<CircuitPressures, kNumCircuits>& p) noexcept;
+  using Pressures = std::array<CircuitPressures, kNumCircuits>;
+  using Circuits = std::array<bool, kNumCircuits>;
+  void step_vent_check(double t, const Pressures& p) noexcept;
+  void step_pressurise(double t, const Pressures& p) noexcept;
+  void step_leak_test(double t, const Pressures& p) noexcept;
+  // Brake tests (front_only, rear_only, both): apply until every tested circuit reaches
+  // brake pressure, hold, then release; the watch and build checks return false on failure.
+  void step_brake_test(double t, const Pressures& p) noexcept;
+  void step_brake_release(double t, const Pressures& p) noexcept;
+  bool watch_brake_test_circuits(double t, const Pressures& p, const Circuits& tested) noexcept;
+  bool check_brake_build(double t, const Circuits& tested) noexcept;
+  void end_brake_hold(double t, const Circuits& tested) noexcept;
 
   CheckupOptions o_{};
   StartMode mode_ = StartMode::autonomous;
