@@ -113,52 +113,53 @@ EbsParams scenario_params(const ScenarioOptions& o) {
   return p;
 }
 
-Expected<ScenarioResult> run_scenario(const ScenarioOptions& opt, const FaultSet& faults,
-                                      StartMode mode) {
-  std::string why;
-  if (!opt.valid(&why)) return Status(StatusCode::invalid_argument, "ScenarioOptions: " + why);
-  if (mode != StartMode::manual && mode != StartMode::autonomous)
-    return Status(StatusCode::invalid_argument, "unknown StartMode value");
-  const EbsParams params = scenario_params(opt);
-  auto plant_or = EbsCircuit::create(
-      params, faults,
-      mode == StartMode::manual ? ManualValve::vent_for_manual : ManualValve::closed_for_autonomous,
-      opt.seed);
-  if (!plant_or) return plant_or.error();
-  EbsCircuit plant = std::move(*plant_or);
-  if (opt.dt_s > plant.max_step_s())
-    return Status(StatusCode::invalid_argument,
-                  "dt_s " + std::to_string(opt.dt_s) + " s exceeds the stable step " +
-                      std::to_string(plant.max_step_s()) + " s for these parameters/faults");
+namespace {
 
+/// The check-up's and the monitor's options with the sensors of the (possibly spread)
+/// plant: they decode what the plant's sensors actually report.
+CheckupOptions checkup_options_for(const ScenarioOptions& opt, const EbsParams& params) {
   CheckupOptions co = opt.checkup;
   co.tank_sensor = params.tank_sensor;
   co.line_sensor = params.line_sensor;
   co.brake_sensor = params.brake_sensor;
   co.tank_sensor_fitted = params.tank_sensor_fitted;
   co.period_s = opt.control_period_s;
+  return co;
+}
+
+MonitorOptions monitor_options_for(const ScenarioOptions& opt, const EbsParams& params) {
   MonitorOptions mo = opt.monitor;
   mo.tank_sensor = params.tank_sensor;
   mo.line_sensor = params.line_sensor;
   mo.brake_sensor = params.brake_sensor;
   mo.tank_sensor_fitted = params.tank_sensor_fitted;
-  auto seq_or = CheckupSequence::create(co, mode);
-  if (!seq_or) return seq_or.error();
-  auto mon_or = DrivingMonitor::create(mo);
-  if (!mon_or) return mon_or.error();
-  CheckupSequence& seq = *seq_or;
-  DrivingMonitor& mon = *mon_or;
+  return mo;
+}
 
+/// One scenario in simulation: the plant, the clock (time t and control period count k,
+/// which also picks the traced periods) and the result with its trace.
+struct ScenarioRun {
+  ScenarioRun(const ScenarioOptions& o, const EbsParams& p, EbsCircuit&& pl, StartMode mode)
+      : opt(o),
+        params(p),
+        plant(std::move(pl)),
+        n_sub(static_cast<int>(std::lround(o.control_period_s / o.dt_s))),
+        trace_every(o.trace_period_s > 0.0
+                        ? std::max(1L, std::lround(o.trace_period_s / o.control_period_s))
+                        : 0) {
+    res.mode = mode;
+  }
+
+  const ScenarioOptions& opt;
+  const EbsParams& params;
+  EbsCircuit plant;
   ScenarioResult res;
-  res.mode = mode;
-  const int n_sub = static_cast<int>(std::lround(opt.control_period_s / opt.dt_s));
-  const long trace_every =
-      opt.trace_period_s > 0.0
-          ? std::max(1L, std::lround(opt.trace_period_s / opt.control_period_s))
-          : 0;
+  const int n_sub;
+  const long trace_every;
   long k = 0;
-  auto record = [&](double t, const SensorVoltages& v, const ValveCommands& cmd, CheckupStep st,
-                    bool trig) {
+  double t = 0.0;
+
+  void record(const SensorVoltages& v, const ValveCommands& cmd, CheckupStep st, bool trig) {
     if (!trace_every || k % trace_every != 0) return;
     TraceSample s;
     s.t_s = t;
@@ -172,35 +173,30 @@ Expected<ScenarioResult> run_scenario(const ScenarioOptions& opt, const FaultSet
     s.step = st;
     s.monitor_triggered = trig;
     res.trace.push_back(s);
-  };
-  auto advance = [&](const ValveCommands& cmd) {
+  }
+
+  /// One control period of the plant under fixed valve commands.
+  void advance(const ValveCommands& cmd) {
     for (int i = 0; i < n_sub; ++i) plant.step(cmd, opt.dt_s);
-  };
-
-  // 1. Check-up (it always ends by its own timeouts; the bound is a guard).
-  double t = 0.0;
-  CheckupOutput out;
-  const double guard_s = 60.0;
-  for (;; ++k) {
-    const SensorVoltages v = plant.read_sensors(opt.sensor_noise);
-    out = seq.step(t, v);
-    record(t, v, out.valves, out.step, false);
-    if (out.done()) break;
-    if (t > guard_s) return Status(StatusCode::internal, "check-up did not terminate");
-    advance(out.valves);
-    t = static_cast<double>(k + 1) * opt.control_period_s;
-  }
-  res.checkup_end_s = t;
-  if (!out.passed()) {
-    res.outcome = Outcome::detected_checkup;
-    res.failed_step = out.failed_in;
-    res.reason = out.reason;
-    res.circuit = out.circuit;
-    return res;
   }
 
-  if (mode == StartMode::manual) {
-    // 2m. Manual driving: EBS valves unpowered; any EBS brake pressure is a hazard.
+  /// 1. Check-up until it passes or fails (it always ends by its own timeouts; false when
+  /// the guard bound is hit).
+  bool run_checkup(CheckupSequence& seq, CheckupOutput& out) {
+    const double guard_s = 60.0;
+    for (;; ++k) {
+      const SensorVoltages v = plant.read_sensors(opt.sensor_noise);
+      out = seq.step(t, v);
+      record(v, out.valves, out.step, false);
+      if (out.done()) return true;
+      if (t > guard_s) return false;
+      advance(out.valves);
+      t = static_cast<double>(k + 1) * opt.control_period_s;
+    }
+  }
+
+  /// 2m. Manual driving: EBS valves unpowered; any EBS brake pressure is a hazard.
+  void drive_manual() {
     const ValveCommands off = ValveCommands::all(false);
     const long n = std::lround(opt.manual_drive_s / opt.control_period_s);
     for (long i = 0; i < n; ++i, ++k) {
@@ -209,52 +205,96 @@ Expected<ScenarioResult> run_scenario(const ScenarioOptions& opt, const FaultSet
       for (std::size_t c = 0; c < kNumCircuits; ++c)
         res.manual_max_ebs_bar =
             std::max(res.manual_max_ebs_bar, plant.state(static_cast<CircuitId>(c)).hydraulic_bar);
-      if (trace_every) record(t, plant.read_sensors(false), off, CheckupStep::passed, false);
+      if (trace_every) record(plant.read_sensors(false), off, CheckupStep::passed, false);
     }
     res.outcome = res.manual_max_ebs_bar > opt.requirement.manual_max_ebs_bar
                       ? Outcome::undetected_unsafe
                       : Outcome::undetected_safe;
-    return res;
   }
 
-  // 2a. "Ready": would the EBS work right now?
-  res.stop_at_ready = simulate_stop(plant, opt.requirement, opt.dt_s);
-  // 3a. Autonomous driving with the monitor.
-  mon.start(t);
-  const long n = std::lround(opt.drive_s / opt.control_period_s);
-  ValveCommands cmd = ValveCommands::all(true);
-  bool triggered = false;
-  for (long i = 0; i < n; ++i, ++k) {
-    advance(cmd);
-    t += opt.control_period_s;
-    const SensorVoltages v = plant.read_sensors(opt.sensor_noise);
-    const MonitorOutput m = mon.step(t, v);
-    cmd = m.valves;
-    record(t, v, cmd, CheckupStep::passed, m.triggered);
-    if (m.triggered) {
-      triggered = true;
-      res.detect_time_s = t;
-      res.reason = m.reason;
-      res.circuit = m.circuit;
-      break;
+  /// 3a. Autonomous driving with the monitor; true when it triggered.
+  bool drive_autonomous(DrivingMonitor& mon) {
+    mon.start(t);
+    const long n = std::lround(opt.drive_s / opt.control_period_s);
+    ValveCommands cmd = ValveCommands::all(true);
+    for (long i = 0; i < n; ++i, ++k) {
+      advance(cmd);
+      t += opt.control_period_s;
+      const SensorVoltages v = plant.read_sensors(opt.sensor_noise);
+      const MonitorOutput m = mon.step(t, v);
+      cmd = m.valves;
+      record(v, cmd, CheckupStep::passed, m.triggered);
+      if (m.triggered) {
+        res.detect_time_s = t;
+        res.reason = m.reason;
+        res.circuit = m.circuit;
+        return true;
+      }
     }
+    return false;
   }
-  // 4a. The emergency stop that follows (monitor trigger, or a remote stop at the end).
-  res.stop_at_end = simulate_stop(plant, opt.requirement, opt.dt_s);
-  if (trace_every) {
-    // Continue the trace through the stop itself, for plots.
+
+  /// Continues the trace through the emergency stop itself (one second), for plots.
+  void trace_stop() {
     const ValveCommands fire = ValveCommands::all(false);
     const long m = std::lround(1.0 / opt.control_period_s);
     for (long i = 0; i < m; ++i, ++k) {
       advance(fire);
       t += opt.control_period_s;
-      record(t, plant.read_sensors(opt.sensor_noise), fire, CheckupStep::passed, true);
+      record(plant.read_sensors(opt.sensor_noise), fire, CheckupStep::passed, true);
     }
   }
+};
+
+}  // namespace
+
+Expected<ScenarioResult> run_scenario(const ScenarioOptions& opt, const FaultSet& faults,
+                                      StartMode mode) {
+  std::string why;
+  if (!opt.valid(&why)) return Status(StatusCode::invalid_argument, "ScenarioOptions: " + why);
+  if (mode != StartMode::manual && mode != StartMode::autonomous)
+    return Status(StatusCode::invalid_argument, "unknown StartMode value");
+  const EbsParams params = scenario_params(opt);
+  auto plant_or = EbsCircuit::create(
+      params, faults,
+      mode == StartMode::manual ? ManualValve::vent_for_manual : ManualValve::closed_for_autonomous,
+      opt.seed);
+  if (!plant_or) return plant_or.error();
+  if (opt.dt_s > plant_or->max_step_s())
+    return Status(StatusCode::invalid_argument,
+                  "dt_s " + std::to_string(opt.dt_s) + " s exceeds the stable step " +
+                      std::to_string(plant_or->max_step_s()) + " s for these parameters/faults");
+  auto seq_or = CheckupSequence::create(checkup_options_for(opt, params), mode);
+  if (!seq_or) return seq_or.error();
+  auto mon_or = DrivingMonitor::create(monitor_options_for(opt, params));
+  if (!mon_or) return mon_or.error();
+
+  ScenarioRun run(opt, params, std::move(*plant_or), mode);
+  ScenarioResult& res = run.res;
+  CheckupOutput out;
+  if (!run.run_checkup(*seq_or, out)) return Status(StatusCode::internal, "check-up did not terminate");
+  res.checkup_end_s = run.t;
+  if (!out.passed()) {
+    res.outcome = Outcome::detected_checkup;
+    res.failed_step = out.failed_in;
+    res.reason = out.reason;
+    res.circuit = out.circuit;
+    return std::move(res);
+  }
+  if (mode == StartMode::manual) {
+    run.drive_manual();
+    return std::move(res);
+  }
+  // 2a. "Ready": would the EBS work right now?
+  res.stop_at_ready = simulate_stop(run.plant, opt.requirement, opt.dt_s);
+  const bool triggered = run.drive_autonomous(*mon_or);
+  // 4a. The emergency stop that follows (monitor trigger, or a remote stop at the end).
+  res.stop_at_end = simulate_stop(run.plant, opt.requirement, opt.dt_s);
+  if (run.trace_every) run.trace_stop();
   const bool ok = res.stop_at_ready.meets(opt.requirement) && res.stop_at_end.meets(opt.requirement);
   if (!ok) res.outcome = Outcome::undetected_unsafe;  // "ready" while the EBS could not brake
   else res.outcome = triggered ? Outcome::detected_driving : Outcome::undetected_safe;
-  return res;
+  return std::move(res);
 }
 
 }  // namespace fsd::ebs
