@@ -133,9 +133,7 @@ bool ColourConeDetector::edge_fit(const Part& p, Eigen::Vector2d corners[4]) con
   return corners[0].allFinite() && corners[1].allFinite() && corners[2].allFinite() && corners[3].allFinite();
 }
 
-Status ColourConeDetector::detect(const cv::Mat& bgr, std::vector<Detection>& out) {
-  out.clear();
-  if (bgr.empty() || bgr.type() != CV_8UC3) return Status(StatusCode::invalid_argument, "expected a non-empty CV_8UC3 image");
+void ColourConeDetector::find_parts(const cv::Mat& bgr) {
   cv::cvtColor(bgr, hsv_, cv::COLOR_BGR2HSV);
   parts_.clear();
   const HueRange ranges[3] = {options_.blue, options_.yellow, options_.orange};
@@ -144,10 +142,12 @@ Status ColourConeDetector::detect(const cv::Mat& bgr, std::vector<Detection>& ou
                 cv::Scalar(ranges[c].hi, 255, 255), mask_);
     parts_of(mask_, c);
   }
-  // Group the parts of one cone: same colour, stacked, the upper one centred over the
-  // lower one, no wider than it, and separated by at most a stripe-sized gap.
-  std::sort(parts_.begin(), parts_.end(), [](const Part& a, const Part& b) { return a.y < b.y; });
-  std::vector<int> below(parts_.size(), -1), above(parts_.size(), -1);
+}
+
+/// Parts of one cone: same colour, stacked, the upper one centred over the lower one, no
+/// wider than it, and separated by at most a stripe-sized gap. Each upper part takes the
+/// nearest free lower part (parts_ sorted top to bottom).
+void ColourConeDetector::link_stacked_parts(std::vector<int>& below, std::vector<int>& above) const {
   for (std::size_t i = 0; i < parts_.size(); ++i) {
     const Part& u = parts_[i];
     double best_gap = 1e9;
@@ -169,58 +169,77 @@ Status ColourConeDetector::detect(const cv::Mat& bgr, std::vector<Detection>& ou
       above[static_cast<std::size_t>(best)] = static_cast<int>(i);
     }
   }
-  const int W = bgr.cols, H = bgr.rows, m = options_.border_margin_px;
+}
+
+/// A cone from its parts (top part first): its box and colour; false when it is too small
+/// or cut by the image border.
+bool ColourConeDetector::cone_detection(const std::vector<const Part*>& chain, int W, int H,
+                                        Detection& d) const {
+  const int m = options_.border_margin_px;
+  int x0 = W, y0 = H, x1 = 0, y1 = 0;
+  for (const Part* p : chain) {
+    x0 = std::min(x0, p->x);
+    y0 = std::min(y0, p->y);
+    x1 = std::max(x1, p->x + p->w);
+    y1 = std::max(y1, p->y + p->h);
+  }
+  if (y1 - y0 < options_.min_cone_height_px) return false;
+  if (x0 < m || y0 < m || x1 > W - m || y1 > H - m) return false;  // cut by the border
+  const int colour = chain.front()->colour;
+  ConeColor cc = colour == 0 ? ConeColor::blue : colour == 1 ? ConeColor::yellow : ConeColor::orange_small;
+  if (colour == 2 && chain.size() >= 3) cc = ConeColor::orange_big;
+  const std::size_t stripes = chain.size() - 1;
+  const std::size_t expected = cc == ConeColor::orange_big ? 2u : 1u;
+
+  d.box = {x0 - 0.5, y0 - 0.5, x1 - 0.5, y1 - 0.5};
+  d.score = 0.9f;
+  d.colour_scores.fill(0.025f);
+  d.colour_scores[static_cast<std::size_t>(cc)] = 0.9f;
+  if (stripes == expected) add_keypoints(chain, d);
+  return true;
+}
+
+/// Keypoints from the corners of every part (a cone with its expected stripes): the tip,
+/// the four corners of each stripe from the ground up, the two base corners.
+void ColourConeDetector::add_keypoints(const std::vector<const Part*>& chain, Detection& d) const {
+  // Corners of every part, top part first.
+  Eigen::Vector2d c[3][4];
+  bool ok = chain.size() <= 3;
+  for (std::size_t i = 0; ok && i < chain.size(); ++i) ok = edge_fit(*chain[i], c[i]);
+  if (!ok) return;
+  const std::size_t P = chain.size(), stripes = P - 1;
+  std::size_t k = 0;
+  // Tip: centre of the flat top, on the top row's edge (the top is only a few
+  // pixels wide, so no boundary line is fitted there).
+  const double tip_y = chain[0]->y - 0.5;
+  d.keypoints[k++] = {0.5 * (c[0][0].x() + c[0][1].x()), tip_y};
+  // Model stripe s counts from the ground: between chain[P-1-s] (below) and chain[P-2-s] (above).
+  for (std::size_t st = 0; st < stripes; ++st) {
+    const auto& below = c[P - 1 - st];
+    const auto& above = c[P - 2 - st];
+    d.keypoints[k++] = below[0];  // lower-left: top-left of the part below
+    d.keypoints[k++] = below[1];
+    d.keypoints[k++] = above[2];  // upper-left: bottom-left of the part above
+    d.keypoints[k++] = above[3];
+  }
+  d.keypoints[k++] = c[P - 1][2];  // base
+  d.keypoints[k++] = c[P - 1][3];
+  for (std::size_t i = 0; i < k; ++i) d.keypoint_valid[i] = true;
+}
+
+Status ColourConeDetector::detect(const cv::Mat& bgr, std::vector<Detection>& out) {
+  out.clear();
+  if (bgr.empty() || bgr.type() != CV_8UC3) return Status(StatusCode::invalid_argument, "expected a non-empty CV_8UC3 image");
+  find_parts(bgr);
+  std::sort(parts_.begin(), parts_.end(), [](const Part& a, const Part& b) { return a.y < b.y; });
+  std::vector<int> below(parts_.size(), -1), above(parts_.size(), -1);
+  link_stacked_parts(below, above);
   for (std::size_t top = 0; top < parts_.size(); ++top) {
     if (above[top] >= 0) continue;  // not the top part of a cone
     std::vector<const Part*> chain;
     for (int k = static_cast<int>(top); k >= 0; k = below[static_cast<std::size_t>(k)]) chain.push_back(&parts_[static_cast<std::size_t>(k)]);
-    int x0 = W, y0 = H, x1 = 0, y1 = 0;
-    for (const Part* p : chain) {
-      x0 = std::min(x0, p->x);
-      y0 = std::min(y0, p->y);
-      x1 = std::max(x1, p->x + p->w);
-      y1 = std::max(y1, p->y + p->h);
-    }
-    if (y1 - y0 < options_.min_cone_height_px) continue;
-    if (x0 < m || y0 < m || x1 > W - m || y1 > H - m) continue;  // cut by the border
-    const int colour = chain.front()->colour;
-    ConeColor cc = colour == 0 ? ConeColor::blue : colour == 1 ? ConeColor::yellow : ConeColor::orange_small;
-    if (colour == 2 && chain.size() >= 3) cc = ConeColor::orange_big;
-    const std::size_t stripes = chain.size() - 1;
-    const std::size_t expected = cc == ConeColor::orange_big ? 2u : 1u;
-
     Detection d;
-    d.box = {x0 - 0.5, y0 - 0.5, x1 - 0.5, y1 - 0.5};
-    d.score = 0.9f;
-    d.colour_scores.fill(0.025f);
-    d.colour_scores[static_cast<std::size_t>(cc)] = 0.9f;
-    if (stripes == expected) {
-      // Corners of every part, top part first.
-      Eigen::Vector2d c[3][4];
-      bool ok = chain.size() <= 3;
-      for (std::size_t i = 0; ok && i < chain.size(); ++i) ok = edge_fit(*chain[i], c[i]);
-      if (ok) {
-        const std::size_t P = chain.size();
-        std::size_t k = 0;
-        // Tip: centre of the flat top, on the top row's edge (the top is only a few
-        // pixels wide, so no boundary line is fitted there).
-        const double tip_y = chain[0]->y - 0.5;
-        d.keypoints[k++] = {0.5 * (c[0][0].x() + c[0][1].x()), tip_y};
-        // Model stripe s counts from the ground: between chain[P-1-s] (below) and chain[P-2-s] (above).
-        for (std::size_t st = 0; st < stripes; ++st) {
-          const auto& below = c[P - 1 - st];
-          const auto& above = c[P - 2 - st];
-          d.keypoints[k++] = below[0];  // lower-left: top-left of the part below
-          d.keypoints[k++] = below[1];
-          d.keypoints[k++] = above[2];  // upper-left: bottom-left of the part above
-          d.keypoints[k++] = above[3];
-        }
-        d.keypoints[k++] = c[P - 1][2];  // base
-        d.keypoints[k++] = c[P - 1][3];
-        for (std::size_t i = 0; i < k; ++i) d.keypoint_valid[i] = true;
-      }
-    }
-    out.push_back(d);
+    if (cone_detection(chain, bgr.cols, bgr.rows, d)) out.push_back(d);
   }
   return {};
 }

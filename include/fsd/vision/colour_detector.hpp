@@ -54,6 +54,11 @@ class ColourConeDetector final : public perception::ConeDetector {
   };
   void parts_of(const cv::Mat& mask, int colour);
   bool edge_fit(const Part& p, Eigen::Vector2d corners[4]) const;
+  // detect(): coloured parts, stacked into cones, each cone's box, colour and keypoints.
+  void find_parts(const cv::Mat& bgr);
+  void link_stacked_parts(std::vector<int>& below, std::vector<int>& above) const;
+  bool cone_detection(const std::vector<const Part*>& chain, int W, int H, perception::Detection& d) const;
+  void add_keypoints(const std::vector<const Part*>& chain, perception::Detection& d) const;
 
   ColourDetectorOptions options_;
   cv::Mat hsv_, mask_, labels_[3], stats_, centroids_;
