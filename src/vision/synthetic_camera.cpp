@@ -63,6 +63,76 @@ void fill_convex(const std::vector<cv::Point2d>& poly, int W, int H, Paint&& pai
 
 double depth_sigma(const SyntheticCameraOptions& o, double z) { return o.depth_sigma_at_20m_m * (z / 20.0) * (z / 20.0); }
 
+/// Pixel coordinates of a vehicle-frame point; false behind the camera (or so far off
+/// the image that the projection is meaningless).
+bool to_pixel(const PinholeCamera& camera, const Eigen::Vector3d& p, cv::Point2d& out) {
+  if (!camera.in_front(p, 0.1)) return false;
+  const Eigen::Vector2d q = camera.project(p);
+  if (!(std::abs(q.x()) < 1e5 && std::abs(q.y()) < 1e5)) return false;
+  out = cv::Point2d(q.x(), q.y());
+  return true;
+}
+
+/// Paints the pixels of one cone: its colour into the image, its id into the id map.
+struct ConePainter {
+  cv::Mat& image;
+  cv::Mat& ids;
+  std::uint16_t id;
+  auto operator()(const cv::Scalar& colour) const {
+    const cv::Vec3b c(static_cast<uchar>(colour[0]), static_cast<uchar>(colour[1]), static_cast<uchar>(colour[2]));
+    return [this, c](int x, int y) {
+      image.at<cv::Vec3b>(y, x) = c;
+      ids.at<std::uint16_t>(y, x) = id;
+    };
+  }
+};
+
+/// Base plate: the hull of its 8 corners, in the body colour shaded. False (nothing
+/// painted) when a corner is not in front of the camera.
+bool paint_base_plate(const PinholeCamera& camera, const SceneCone& cone, const ConeGeometry& g,
+                      const cv::Scalar& colour, const ConePainter& painter) {
+  std::vector<cv::Point2f> hull_in, hull_f;
+  bool ok = true;
+  for (double sx : {-1.0, 1.0})
+    for (double sy : {-1.0, 1.0})
+      for (double z : {0.0, g.base_plate_height_m}) {
+        cv::Point2d p;
+        ok = ok && to_pixel(camera, cone.base + Eigen::Vector3d(sx * g.base_half_width_m, sy * g.base_half_width_m, z), p);
+        hull_in.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
+      }
+  if (!ok) return false;
+  cv::convexHull(hull_in, hull_f);
+  std::vector<cv::Point2d> hull(hull_f.begin(), hull_f.end());
+  fill_convex(hull, camera.intrinsics.width, camera.intrinsics.height, painter(colour));
+  return true;
+}
+
+/// Body bands between the stripe boundaries, each the quad of the cone's silhouette
+/// (across the lateral axis `right`) at its lower and upper height; stops at the first
+/// band not in front of the camera.
+void paint_body_bands(const PinholeCamera& camera, const SceneCone& cone, const ConeGeometry& g,
+                      const Eigen::Vector3d& right, const ConePainter& painter) {
+  std::vector<double> zs{g.base_plate_height_m};
+  for (int s = 0; s < g.stripes; ++s) {
+    zs.push_back(g.stripe_z0_m[static_cast<std::size_t>(s)]);
+    zs.push_back(g.stripe_z1_m[static_cast<std::size_t>(s)]);
+  }
+  zs.push_back(g.height_m);
+  const int W = camera.intrinsics.width, H = camera.intrinsics.height;
+  for (std::size_t b = 0; b + 1 < zs.size(); ++b) {
+    const double z0 = zs[b], z1 = zs[b + 1];
+    std::vector<cv::Point2d> quad(4);
+    const bool ok = to_pixel(camera, cone.base + right * -g.radius_at(z0) + Eigen::Vector3d(0, 0, z0), quad[0]) &&
+                    to_pixel(camera, cone.base + right * g.radius_at(z0) + Eigen::Vector3d(0, 0, z0), quad[1]) &&
+                    to_pixel(camera, cone.base + right * g.radius_at(z1) + Eigen::Vector3d(0, 0, z1), quad[2]) &&
+                    to_pixel(camera, cone.base + right * -g.radius_at(z1) + Eigen::Vector3d(0, 0, z1), quad[3]);
+    if (!ok) break;
+    const bool stripe = b % 2 == 1;  // bands alternate body, stripe, body, ...
+    fill_convex(quad, W, H,
+                painter(stripe ? SyntheticCamera::stripe_colour(cone.colour) : SyntheticCamera::body_colour(cone.colour)));
+  }
+}
+
 }  // namespace
 
 bool SyntheticCameraOptions::valid(std::string* why) const {
@@ -128,122 +198,86 @@ SyntheticCamera::SyntheticCamera(const PinholeCamera& camera, const SyntheticCam
   }
 }
 
-Status SyntheticCamera::render(std::span<const SceneCone> cones, SyntheticFrame& frame) {
-  for (const SceneCone& c : cones)
-    if (!c.base.allFinite()) return Status(StatusCode::invalid_argument, "cone position is not finite");
-  background_.copyTo(frame.image);
-  if (options_.render_depth) background_depth_.copyTo(frame.depth);
-  frame.truth.clear();
-  frame.truth_cone.clear();
-  const int W = camera_.intrinsics.width, H = camera_.intrinsics.height;
-  cv::Mat ids(H, W, CV_16UC1, cv::Scalar(0));  // which cone each pixel shows (1-based)
-
-  // Far to near, so nearer cones overwrite (occlude) farther ones.
+std::vector<std::size_t> SyntheticCamera::far_to_near(std::span<const SceneCone> cones) const {
   std::vector<std::size_t> order(cones.size());
   std::iota(order.begin(), order.end(), 0);
   const Eigen::Vector3d eye = camera_.t_vehicle_camera;
   std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return (cones[a].base - eye).head<2>().squaredNorm() > (cones[b].base - eye).head<2>().squaredNorm();
   });
-  const auto to_px = [&](const Eigen::Vector3d& p, cv::Point2d& out) {
-    if (!camera_.in_front(p, 0.1)) return false;
-    const Eigen::Vector2d q = camera_.project(p);
-    if (!(std::abs(q.x()) < 1e5 && std::abs(q.y()) < 1e5)) return false;
-    out = cv::Point2d(q.x(), q.y());
-    return true;
-  };
-  std::normal_distribution<double> unit(0.0, 1.0);
-  for (std::size_t idx : order) {
-    const SceneCone& cone = cones[idx];
-    const ConeKeypointModel& model = ConeKeypointModel::of(perception::cone_size(cone.colour));
-    const ConeGeometry& g = model.geometry;
-    const auto det = perception::project_cone(camera_, cone.colour, cone.base);
-    if (!det) continue;
-    const Eigen::Vector3d right = ConeKeypointModel::lateral_axis<double>(cone.base, eye);
-    const Eigen::Vector3d toward = -(cone.base - eye).cwiseProduct(Eigen::Vector3d(1, 1, 0)).normalized();
-    const double z_true = perception::cone_depth(camera_, cone.colour, cone.base);
-    const double sigma = depth_sigma(options_, z_true);
-    const double offset = sigma * std::sqrt(1.0 - options_.depth_pixel_fraction * options_.depth_pixel_fraction) * unit(rng_);
-    const auto id = static_cast<std::uint16_t>(std::min<std::size_t>(idx + 1, 65535));
+  return order;
+}
 
-    // Base plate: hull of its 8 corners.
-    const auto painter = [&](const cv::Scalar& colour) {
-      const cv::Vec3b c(static_cast<uchar>(colour[0]), static_cast<uchar>(colour[1]), static_cast<uchar>(colour[2]));
-      return [&frame, &ids, c, id](int x, int y) {
-        frame.image.at<cv::Vec3b>(y, x) = c;
-        ids.at<std::uint16_t>(y, x) = id;
-      };
-    };
-    std::vector<cv::Point2f> hull_in, hull_f;
-    bool ok = true;
-    for (double sx : {-1.0, 1.0})
-      for (double sy : {-1.0, 1.0})
-        for (double z : {0.0, g.base_plate_height_m}) {
-          cv::Point2d p;
-          ok = ok && to_px(cone.base + Eigen::Vector3d(sx * g.base_half_width_m, sy * g.base_half_width_m, z), p);
-          hull_in.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
-        }
-    if (!ok) continue;
-    cv::convexHull(hull_in, hull_f);
-    std::vector<cv::Point2d> hull(hull_f.begin(), hull_f.end());
-    fill_convex(hull, W, H, painter(body_colour(cone.colour) * kPlateShade));
-    // Body bands between the stripe boundaries.
-    std::vector<double> zs{g.base_plate_height_m};
-    for (int s = 0; s < g.stripes; ++s) {
-      zs.push_back(g.stripe_z0_m[static_cast<std::size_t>(s)]);
-      zs.push_back(g.stripe_z1_m[static_cast<std::size_t>(s)]);
-    }
-    zs.push_back(g.height_m);
-    for (std::size_t b = 0; b + 1 < zs.size(); ++b) {
-      const double z0 = zs[b], z1 = zs[b + 1];
-      std::vector<cv::Point2d> quad(4);
-      ok = to_px(cone.base + right * -g.radius_at(z0) + Eigen::Vector3d(0, 0, z0), quad[0]) &&
-           to_px(cone.base + right * g.radius_at(z0) + Eigen::Vector3d(0, 0, z0), quad[1]) &&
-           to_px(cone.base + right * g.radius_at(z1) + Eigen::Vector3d(0, 0, z1), quad[2]) &&
-           to_px(cone.base + right * -g.radius_at(z1) + Eigen::Vector3d(0, 0, z1), quad[3]);
-      if (!ok) break;
-      const bool stripe = b % 2 == 1;  // bands alternate body, stripe, body, ...
-      fill_convex(quad, W, H, painter(stripe ? stripe_colour(cone.colour) : body_colour(cone.colour)));
-    }
-    // Depth of the cone pixels: the facing surface, with the correlated offset.
-    if (options_.render_depth) {
-      const cv::Rect r = cv::Rect(cv::Point(static_cast<int>(std::floor(det->box.x0)) - 1, static_cast<int>(std::floor(det->box.y0)) - 1),
-                                  cv::Point(static_cast<int>(std::ceil(det->box.x1)) + 2, static_cast<int>(std::ceil(det->box.y1)) + 2)) &
-                         cv::Rect(0, 0, W, H);
-      const double zc = camera_.to_camera(Eigen::Vector3d(cone.base + toward * g.radius_at(0.5 * g.height_m))).z();
-      for (int y = r.y; y < r.y + r.height; ++y) {
-        const auto* idr = ids.ptr<std::uint16_t>(y);
-        auto* dep = frame.depth.ptr<float>(y);
-        for (int x = r.x; x < r.x + r.width; ++x)
-          if (idr[x] == id)
-            dep[x] = static_cast<float>(zc + offset + sigma * options_.depth_pixel_fraction * unit(rng_));
-      }
-    }
-    frame.truth.push_back(*det);
-    frame.truth_cone.push_back(idx);
+void SyntheticCamera::render_cone(const SceneCone& cone, std::size_t idx, cv::Mat& ids, SyntheticFrame& frame,
+                                  std::normal_distribution<double>& unit) {
+  const ConeKeypointModel& model = ConeKeypointModel::of(perception::cone_size(cone.colour));
+  const ConeGeometry& g = model.geometry;
+  const auto det = perception::project_cone(camera_, cone.colour, cone.base);
+  if (!det) return;
+  const Eigen::Vector3d eye = camera_.t_vehicle_camera;
+  const Eigen::Vector3d right = ConeKeypointModel::lateral_axis<double>(cone.base, eye);
+  const Eigen::Vector3d toward = -(cone.base - eye).cwiseProduct(Eigen::Vector3d(1, 1, 0)).normalized();
+  const double z_true = perception::cone_depth(camera_, cone.colour, cone.base);
+  const double sigma = depth_sigma(options_, z_true);
+  const double offset = sigma * std::sqrt(1.0 - options_.depth_pixel_fraction * options_.depth_pixel_fraction) * unit(rng_);
+  const auto id = static_cast<std::uint16_t>(std::min<std::size_t>(idx + 1, 65535));
+
+  const ConePainter painter{frame.image, ids, id};
+  if (!paint_base_plate(camera_, cone, g, body_colour(cone.colour) * kPlateShade, painter)) return;
+  paint_body_bands(camera_, cone, g, right, painter);
+  if (options_.render_depth) {
+    const double zc = camera_.to_camera(Eigen::Vector3d(cone.base + toward * g.radius_at(0.5 * g.height_m))).z();
+    paint_cone_depth(*det, ids, id, zc, offset, sigma, frame, unit);
   }
-  // Per-pixel depth noise on the ground (the cones got theirs above).
-  if (options_.render_depth && options_.depth_sigma_at_20m_m > 0.0) {
-    cv::Mat noise(H, W, CV_32FC1);
-    cv::randn(noise, 0.0, 1.0);
-    for (int y = 0; y < H; ++y) {
-      const auto* idr = ids.ptr<std::uint16_t>(y);
-      const auto* nz = noise.ptr<float>(y);
-      auto* dep = frame.depth.ptr<float>(y);
-      for (int x = 0; x < W; ++x)
-        if (idr[x] == 0 && std::isfinite(dep[x]))
-          dep[x] += static_cast<float>(depth_sigma(options_, dep[x]) * options_.depth_pixel_fraction) * nz[x];
-    }
+  frame.truth.push_back(*det);
+  frame.truth_cone.push_back(idx);
+}
+
+/// Depth of the cone pixels (inside its box, showing its id): the facing surface at zc,
+/// the cone's correlated offset and a per-pixel share of the noise.
+void SyntheticCamera::paint_cone_depth(const perception::Detection& det, const cv::Mat& ids, std::uint16_t id,
+                                       double zc, double offset, double sigma, SyntheticFrame& frame,
+                                       std::normal_distribution<double>& unit) {
+  const int W = camera_.intrinsics.width, H = camera_.intrinsics.height;
+  const cv::Rect r = cv::Rect(cv::Point(static_cast<int>(std::floor(det.box.x0)) - 1, static_cast<int>(std::floor(det.box.y0)) - 1),
+                              cv::Point(static_cast<int>(std::ceil(det.box.x1)) + 2, static_cast<int>(std::ceil(det.box.y1)) + 2)) &
+                     cv::Rect(0, 0, W, H);
+  for (int y = r.y; y < r.y + r.height; ++y) {
+    const auto* idr = ids.ptr<std::uint16_t>(y);
+    auto* dep = frame.depth.ptr<float>(y);
+    for (int x = r.x; x < r.x + r.width; ++x)
+      if (idr[x] == id)
+        dep[x] = static_cast<float>(zc + offset + sigma * options_.depth_pixel_fraction * unit(rng_));
   }
-  if (options_.pixel_noise_sigma > 0.0) {
-    cv::Mat noise(H, W, CV_16SC3);
-    cv::randn(noise, 0.0, options_.pixel_noise_sigma);
-    cv::Mat img16;
-    frame.image.convertTo(img16, CV_16SC3);
-    img16 += noise;
-    img16.convertTo(frame.image, CV_8UC3);
+}
+
+/// Per-pixel depth noise on the ground (the cones got theirs when painted).
+void SyntheticCamera::add_ground_depth_noise(const cv::Mat& ids, SyntheticFrame& frame) const {
+  const int W = camera_.intrinsics.width, H = camera_.intrinsics.height;
+  cv::Mat noise(H, W, CV_32FC1);
+  cv::randn(noise, 0.0, 1.0);
+  for (int y = 0; y < H; ++y) {
+    const auto* idr = ids.ptr<std::uint16_t>(y);
+    const auto* nz = noise.ptr<float>(y);
+    auto* dep = frame.depth.ptr<float>(y);
+    for (int x = 0; x < W; ++x)
+      if (idr[x] == 0 && std::isfinite(dep[x]))
+        dep[x] += static_cast<float>(depth_sigma(options_, dep[x]) * options_.depth_pixel_fraction) * nz[x];
   }
-  // Truth in input order, like the cone list.
+}
+
+void SyntheticCamera::add_pixel_noise(SyntheticFrame& frame) const {
+  const int W = camera_.intrinsics.width, H = camera_.intrinsics.height;
+  cv::Mat noise(H, W, CV_16SC3);
+  cv::randn(noise, 0.0, options_.pixel_noise_sigma);
+  cv::Mat img16;
+  frame.image.convertTo(img16, CV_16SC3);
+  img16 += noise;
+  img16.convertTo(frame.image, CV_8UC3);
+}
+
+/// The truth in input order, like the cone list (cones are painted far to near).
+void SyntheticCamera::sort_truth_by_cone(SyntheticFrame& frame) {
   std::vector<std::size_t> perm(frame.truth.size());
   std::iota(perm.begin(), perm.end(), 0);
   std::sort(perm.begin(), perm.end(), [&](std::size_t a, std::size_t b) { return frame.truth_cone[a] < frame.truth_cone[b]; });
@@ -255,6 +289,23 @@ Status SyntheticCamera::render(std::span<const SceneCone> cones, SyntheticFrame&
   }
   frame.truth = std::move(truth);
   frame.truth_cone = std::move(idxs);
+}
+
+Status SyntheticCamera::render(std::span<const SceneCone> cones, SyntheticFrame& frame) {
+  for (const SceneCone& c : cones)
+    if (!c.base.allFinite()) return Status(StatusCode::invalid_argument, "cone position is not finite");
+  background_.copyTo(frame.image);
+  if (options_.render_depth) background_depth_.copyTo(frame.depth);
+  frame.truth.clear();
+  frame.truth_cone.clear();
+  const int W = camera_.intrinsics.width, H = camera_.intrinsics.height;
+  cv::Mat ids(H, W, CV_16UC1, cv::Scalar(0));  // which cone each pixel shows (1-based)
+  // Far to near, so nearer cones overwrite (occlude) farther ones.
+  std::normal_distribution<double> unit(0.0, 1.0);
+  for (std::size_t idx : far_to_near(cones)) render_cone(cones[idx], idx, ids, frame, unit);
+  if (options_.render_depth && options_.depth_sigma_at_20m_m > 0.0) add_ground_depth_noise(ids, frame);
+  if (options_.pixel_noise_sigma > 0.0) add_pixel_noise(frame);
+  sort_truth_by_cone(frame);
   return {};
 }
 

@@ -70,6 +70,16 @@ class SyntheticCamera {
 
  private:
   SyntheticCamera(const perception::PinholeCamera& camera, const SyntheticCameraOptions& options);
+  // render(): the cones far to near (each painted with its depth), then the noise.
+  // `unit` is the frame's one standard normal distribution (draws in cone order).
+  std::vector<std::size_t> far_to_near(std::span<const SceneCone> cones) const;
+  void render_cone(const SceneCone& cone, std::size_t idx, cv::Mat& ids, SyntheticFrame& frame,
+                   std::normal_distribution<double>& unit);
+  void paint_cone_depth(const perception::Detection& det, const cv::Mat& ids, std::uint16_t id, double zc,
+                        double offset, double sigma, SyntheticFrame& frame, std::normal_distribution<double>& unit);
+  void add_ground_depth_noise(const cv::Mat& ids, SyntheticFrame& frame) const;
+  void add_pixel_noise(SyntheticFrame& frame) const;
+  static void sort_truth_by_cone(SyntheticFrame& frame);
 
   perception::PinholeCamera camera_;
   SyntheticCameraOptions options_;
