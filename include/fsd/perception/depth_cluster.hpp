@@ -79,21 +79,46 @@ class DepthClusterer {
     if (depth.empty() || depth.stride < static_cast<std::size_t>(depth.width))
       return fail(out, StatusCode::invalid_argument, "empty depth image");
     if (!box.finite() || box.empty()) return fail(out, StatusCode::invalid_argument, "box is empty or not finite");
-    const int x0 = std::max(0, static_cast<int>(std::floor(box.x0)));
-    const int y0 = std::max(0, static_cast<int>(std::floor(box.y0)));
-    const int x1 = std::min(depth.width, static_cast<int>(std::ceil(box.x1)));
-    const int y1 = std::min(depth.height, static_cast<int>(std::ceil(box.y1)));
-    if (x1 <= x0 || y1 <= y0) return fail(out, StatusCode::out_of_range, "box is outside the depth image");
+    const PixelBox px{std::max(0, static_cast<int>(std::floor(box.x0))),
+                      std::max(0, static_cast<int>(std::floor(box.y0))),
+                      std::min(depth.width, static_cast<int>(std::ceil(box.x1))),
+                      std::min(depth.height, static_cast<int>(std::ceil(box.y1)))};
+    if (px.x1 <= px.x0 || px.y1 <= px.y0) return fail(out, StatusCode::out_of_range, "box is outside the depth image");
+    const double mid_depth = midpoint_depth(depth, box, px);
+    if (!std::isfinite(mid_depth)) return fail(out, StatusCode::unavailable, "no depth at the box midpoint");
+    collect_samples(depth, px, ground_camera);
+    out.samples = samples_.size();
+    std::sort(samples_.begin(), samples_.end());
+    const bool found = cluster_at(mid_depth, out);
+    if (!found || out.cluster_size < options_.min_cluster_size) {
+      // The midpoint sample fell between grid samples of a tiny cluster: use it alone.
+      if (!found) {
+        out.depth_m = mid_depth;
+        out.cluster_size = 1;
+      }
+      if (out.cluster_size < options_.min_cluster_size)
+        return fail(out, StatusCode::unavailable, "depth cluster at the midpoint is too small");
+    }
+    return out;
+  }
 
-    // Depth at the midpoint (or the nearest valid pixel around it).
+ private:
+  /// The box's pixels [x0, x1) x [y0, y1), clipped to the image.
+  struct PixelBox {
+    int x0, y0, x1, y1;
+  };
+
+  /// Depth at the box midpoint, or at the nearest usable pixel within the search radius
+  /// (the first ring that has one); NaN when there is none.
+  double midpoint_depth(const DepthImageView& depth, const BoundingBox& box, const PixelBox& px) const {
     const Eigen::Vector2d mid = box.center();
-    const int mx = std::clamp(static_cast<int>(std::lround(mid.x())), x0, x1 - 1);
-    const int my = std::clamp(static_cast<int>(std::lround(mid.y())), y0, y1 - 1);
+    const int mx = std::clamp(static_cast<int>(std::lround(mid.x())), px.x0, px.x1 - 1);
+    const int my = std::clamp(static_cast<int>(std::lround(mid.y())), px.y0, px.y1 - 1);
     double mid_depth = NAN;
     for (int r = 0; r <= options_.midpoint_search_radius_px && !std::isfinite(mid_depth); ++r) {
       double best = INFINITY;
-      for (int y = std::max(y0, my - r); y <= std::min(y1 - 1, my + r); ++y)
-        for (int x = std::max(x0, mx - r); x <= std::min(x1 - 1, mx + r); ++x) {
+      for (int y = std::max(px.y0, my - r); y <= std::min(px.y1 - 1, my + r); ++y)
+        for (int x = std::max(px.x0, mx - r); x <= std::min(px.x1 - 1, mx + r); ++x) {
           const float d = depth.at(x, y);
           const double dist = std::hypot(x - mx, y - my);
           if (usable(d) && dist < best) {
@@ -102,14 +127,17 @@ class DepthClusterer {
           }
         }
     }
-    if (!std::isfinite(mid_depth)) return fail(out, StatusCode::unavailable, "no depth at the box midpoint");
+    return mid_depth;
+  }
 
-    // Grid subsampling keeps the cost bounded for big (near) boxes.
-    const double area = static_cast<double>(x1 - x0) * static_cast<double>(y1 - y0);
+  /// The usable depths of the box into samples_, on a grid that keeps the cost bounded
+  /// for big (near) boxes; with a ground camera, without the ground pixels.
+  void collect_samples(const DepthImageView& depth, const PixelBox& px, const PinholeCamera* ground_camera) {
+    const double area = static_cast<double>(px.x1 - px.x0) * static_cast<double>(px.y1 - px.y0);
     const int step = std::max(1, static_cast<int>(std::ceil(std::sqrt(area / static_cast<double>(options_.max_samples)))));
     samples_.clear();
-    for (int y = y0; y < y1; y += step)
-      for (int x = x0; x < x1 && samples_.size() < samples_.capacity(); x += step) {
+    for (int y = px.y0; y < px.y1; y += step)
+      for (int x = px.x0; x < px.x1 && samples_.size() < samples_.capacity(); x += step) {
         const float d = depth.at(x, y);
         if (!usable(d)) continue;
         if (ground_camera != nullptr) {
@@ -119,11 +147,12 @@ class DepthClusterer {
         }
         samples_.push_back(d);
       }
-    out.samples = samples_.size();
-    std::sort(samples_.begin(), samples_.end());
-    // Walk the sorted depths; the cluster is the run of small gaps around mid_depth.
+  }
+
+  /// Walks the sorted depths; the cluster is the run of small gaps around mid_depth. Its
+  /// mean, spread and size go into `out`; false when no run contains mid_depth.
+  bool cluster_at(double mid_depth, DepthEstimate& out) const {
     std::size_t begin = 0;
-    bool found = false;
     for (std::size_t i = 0; i <= samples_.size(); ++i) {
       const bool split = i == samples_.size() ||
                          (i > 0 && samples_[i] - samples_[i - 1] > options_.gap_abs_m + options_.gap_rel * samples_[i - 1]);
@@ -138,24 +167,13 @@ class DepthClusterer {
         out.depth_m = sum / n;
         out.spread_m = std::sqrt(std::max(0.0, sq / n - out.depth_m * out.depth_m));
         out.cluster_size = i - begin;
-        found = true;
-        break;
+        return true;
       }
       begin = i;
     }
-    if (!found || out.cluster_size < options_.min_cluster_size) {
-      // The midpoint sample fell between grid samples of a tiny cluster: use it alone.
-      if (!found) {
-        out.depth_m = mid_depth;
-        out.cluster_size = 1;
-      }
-      if (out.cluster_size < options_.min_cluster_size)
-        return fail(out, StatusCode::unavailable, "depth cluster at the midpoint is too small");
-    }
-    return out;
+    return false;
   }
 
- private:
   explicit DepthClusterer(const DepthClusterOptions& options) : options_(options) {
     samples_.reserve(options_.max_samples + 64);
   }
