@@ -148,96 +148,124 @@ class RecordingStackDriver {
     if (!s.ok() && status_.ok()) status_ = s;
   }
 
+  /// Simulated times on the loop's clock: shifted by the recording's 10 s.
+  static constexpr double kTimeOffsetS = static_cast<double>(kTimeOffsetNs) * 1e-9;
+
+  /// One loop tick: the readings as CAN frames and cone frames, round-tripped into the
+  /// car's loop, then its step and its command frames.
   void tick(std::int64_t t_ns, const sim::SensorFrame* f, double steer_rad) {
     rx_.clear();
-    auto add = [&](std::int64_t t, std::size_t first) {
-      for (std::size_t k = first; k < buf_.size(); ++k) rx_.push_back({t, buf_[k]});
-    };
     buf_.clear();
-    const double off_s = static_cast<double>(kTimeOffsetNs) * 1e-9;
-    if (f) {
-      for (const auto& g : f->gnss) {
-        car::GnssBusReading r;
-        r.t_s = g.t_s + off_s;
-        r.fix_type = g.fix == sim::GnssFix::rtk ? 4 : 1;
-        r.east_m = g.position_m.x();
-        r.north_m = g.position_m.y();
-        r.yaw_rad = g.yaw_rad;
-        r.v_east_mps = g.velocity_enu_mps.x();
-        r.v_north_mps = g.velocity_enu_mps.y();
-        r.position_std_m = g.position_sigma_m;
-        r.yaw_std_rad = g.yaw_sigma_rad;
-        r.velocity_std_mps = g.velocity_sigma_mps;
-        const std::size_t first = buf_.size();
-        check(sensors_.encode_gnss(r, buf_));
-        add(stamp(g.arrival_s, t_ns), first);
-      }
-      for (const auto& m : f->imu) {
-        car::ImuBusReading r;
-        r.ax_mps2 = m.accel_mps2.x();
-        r.ay_mps2 = m.accel_mps2.y();
-        r.wz_radps = m.yaw_rate_radps;
-        const std::size_t first = buf_.size();
-        check(sensors_.encode_imu(r, buf_));
-        add(stamp(m.arrival_s, t_ns), first);
-      }
-      for (const auto& v : f->gss) {
-        const std::size_t first = buf_.size();
-        check(sensors_.encode_gss({v.velocity_mps.x(), v.velocity_mps.y()}, buf_));
-        add(stamp(v.arrival_s, t_ns), first);
-      }
+    if (f) encode_sensor_frames(*f, t_ns);
+    encode_status_frames(t_ns, steer_rad);
+    receive_rx_frames();
+    if (f && cameras_) {
+      for (const auto& d : f->cones) check(cameras_->capture(d.t_s + kTimeOffsetS, truth_.at(d.t_s)));
+    } else if (f) {
+      receive_cone_frames(*f, t_ns);
     }
-    std::size_t first = buf_.size();
+    if (cameras_) receive_camera_frames(t_ns);
+    tx_.clear();
+    (void)loop_.step(t_ns, tx_);
+    for (const auto& frame : tx_) log_frame(t_ns, frame);
+    loop_.append_state_csv(states_);
+    ++ticks_;
+  }
+
+  /// The frames encoded into buf_ from `first` on are received at t.
+  void add_rx(std::int64_t t, std::size_t first) {
+    for (std::size_t k = first; k < buf_.size(); ++k) rx_.push_back({t, buf_[k]});
+  }
+
+  /// GNSS, IMU and ground-speed readings as the car's frames, each stamped at its arrival.
+  void encode_sensor_frames(const sim::SensorFrame& f, std::int64_t t_ns) {
+    for (const auto& g : f.gnss) {
+      car::GnssBusReading r;
+      r.t_s = g.t_s + kTimeOffsetS;
+      r.fix_type = g.fix == sim::GnssFix::rtk ? 4 : 1;
+      r.east_m = g.position_m.x();
+      r.north_m = g.position_m.y();
+      r.yaw_rad = g.yaw_rad;
+      r.v_east_mps = g.velocity_enu_mps.x();
+      r.v_north_mps = g.velocity_enu_mps.y();
+      r.position_std_m = g.position_sigma_m;
+      r.yaw_std_rad = g.yaw_sigma_rad;
+      r.velocity_std_mps = g.velocity_sigma_mps;
+      const std::size_t first = buf_.size();
+      check(sensors_.encode_gnss(r, buf_));
+      add_rx(stamp(g.arrival_s, t_ns), first);
+    }
+    for (const auto& m : f.imu) {
+      car::ImuBusReading r;
+      r.ax_mps2 = m.accel_mps2.x();
+      r.ay_mps2 = m.accel_mps2.y();
+      r.wz_radps = m.yaw_rate_radps;
+      const std::size_t first = buf_.size();
+      check(sensors_.encode_imu(r, buf_));
+      add_rx(stamp(m.arrival_s, t_ns), first);
+    }
+    for (const auto& v : f.gss) {
+      const std::size_t first = buf_.size();
+      check(sensors_.encode_gss({v.velocity_mps.x(), v.velocity_mps.y()}, buf_));
+      add_rx(stamp(v.arrival_s, t_ns), first);
+    }
+  }
+
+  /// Steering feedback and the AS status (ASMS on, EBS armed, RES Go from go_tick_ns_),
+  /// sent every tick.
+  void encode_status_frames(std::int64_t t_ns, double steer_rad) {
+    const std::size_t first = buf_.size();
     check(sensors_.encode_steering_feedback(steer_rad, buf_));
     car::AsBusSignals as;
     as.asms_on = true;
     as.ebs_state = 1;
     as.res_go = t_ns >= go_tick_ns_;
     check(sensors_.encode_as(as, buf_));
-    add(t_ns, first);
+    add_rx(t_ns, first);
+  }
+
+  /// The tick's received frames in time order into the log and the car's loop.
+  void receive_rx_frames() {
     std::stable_sort(rx_.begin(), rx_.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
     for (const auto& [t, frame] : rx_) {
       log_frame(t, frame);
       (void)loop_.receive(frame, t);  // counted by the loop
     }
-    if (f && cameras_) {
-      for (const auto& d : f->cones) check(cameras_->capture(d.t_s + off_s, truth_.at(d.t_s)));
-    } else if (f) {
-      for (const auto& d : f->cones) {
-        car::ConeFrameRecord r;
-        r.arrival_ns = stamp(d.arrival_s, t_ns);
-        r.capture_s = d.t_s + off_s;
-        for (const auto& c : d.cones) r.cones.push_back({c.position_m, c.covariance_m2, c.color});
-        // The stack gets the cones as the CSV line carries them (parsed back).
-        std::string lines;
-        car::append_cone_frame_csv(cone_frames_++, r, lines);
-        cones_ += lines;
-        auto back = car::parse_cone_csv(lines, "cones.csv");
-        if (!back) {
-          check(back.error());
-          continue;
-        }
-        for (auto& frame : *back) loop_.receive_cones(std::move(frame));
+  }
+
+  /// The simulator's cone frames as cones.csv lines; the stack gets them as the lines
+  /// carry them (parsed back).
+  void receive_cone_frames(const sim::SensorFrame& f, std::int64_t t_ns) {
+    for (const auto& d : f.cones) {
+      car::ConeFrameRecord r;
+      r.arrival_ns = stamp(d.arrival_s, t_ns);
+      r.capture_s = d.t_s + kTimeOffsetS;
+      for (const auto& c : d.cones) r.cones.push_back({c.position_m, c.covariance_m2, c.color});
+      std::string lines;
+      car::append_cone_frame_csv(cone_frames_++, r, lines);
+      cones_ += lines;
+      auto back = car::parse_cone_csv(lines, "cones.csv");
+      if (!back) {
+        check(back.error());
+        continue;
       }
+      for (auto& frame : *back) loop_.receive_cones(std::move(frame));
     }
-    if (cameras_) {
-      camera_frames_.clear();
-      check(cameras_->poll(t_ns, camera_frames_));
-      for (auto& r : camera_frames_) {
-        // Handed out at the first tick on or after its arrival, as the replay does: a frame
-        // rendered at this tick must not have been due at an earlier one.
-        if (r.arrival_ns <= t_ns - meta_.control_period_ns)
-          check(Status(StatusCode::internal, "a camera frame arrives before the simulator delivers its capture: the "
-                                             "camera latency is shorter than the simulator's cone latency"));
-        car::append_cone_frame_csv(cone_frames_++, r, cones_);
-        loop_.receive_cones(std::move(r));
-      }
+  }
+
+  /// The camera pipeline's cone frames due by this tick into cones.csv and the loop.
+  void receive_camera_frames(std::int64_t t_ns) {
+    camera_frames_.clear();
+    check(cameras_->poll(t_ns, camera_frames_));
+    for (auto& r : camera_frames_) {
+      // Handed out at the first tick on or after its arrival, as the replay does: a frame
+      // rendered at this tick must not have been due at an earlier one.
+      if (r.arrival_ns <= t_ns - meta_.control_period_ns)
+        check(Status(StatusCode::internal, "a camera frame arrives before the simulator delivers its capture: the "
+                                           "camera latency is shorter than the simulator's cone latency"));
+      car::append_cone_frame_csv(cone_frames_++, r, cones_);
+      loop_.receive_cones(std::move(r));
     }
-    tx_.clear();
-    (void)loop_.step(t_ns, tx_);
-    for (const auto& frame : tx_) log_frame(t_ns, frame);
-    loop_.append_state_csv(states_);
-    ++ticks_;
   }
 
   void log_frame(std::int64_t t_ns, const can::Frame& f) {
