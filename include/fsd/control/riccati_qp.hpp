@@ -87,32 +87,13 @@ class RiccatiIpQp {
     QpResult res;
     if (n < 1 || n > max_n_) return res;
     n_ = n;
-    // Initial point: u = 0 and the rollout, so every iterate satisfies the dynamics.
-    x_[0] = x0;
-    for (int k = 0; k < n; ++k) {
-      u_[k].setZero();
-      x_[k + 1] = stages_[k].A * x_[k] + stages_[k].c;
-    }
-    for (int k = 0; k < n; ++k) {
-      const VC slack = stages_[k].h - stages_[k].Gx * x_[k] - stages_[k].Gu * u_[k];
-      // Equal complementarity s .* lambda = 1 on every row: rows far from active (large
-      // s) start with small multipliers instead of dominating mu.
-      s_[k] = slack.cwiseMax(1.0);
-      lam_[k] = s_[k].cwiseInverse();
-    }
+    start_point(x0);
     const double m_total = static_cast<double>(n * NC);
     best_ = QpResult{};
-    // Stationarity is measured relative to the size of the gradient (weights are O(100)).
-    gscale_ = std::max(1.0, qN_.cwiseAbs().maxCoeff());
-    for (int k = 0; k < n; ++k)
-      gscale_ = std::max({gscale_, stages_[k].q.cwiseAbs().maxCoeff(), stages_[k].r.cwiseAbs().maxCoeff()});
+    gscale_ = gradient_scale();
     for (int it = 0; it < max_iterations; ++it) {
       double mu = 0.0, prim = 0.0;
-      for (int k = 0; k < n; ++k) {
-        rp_[k] = stages_[k].Gx * x_[k] + stages_[k].Gu * u_[k] + s_[k] - stages_[k].h;
-        prim = std::max(prim, rp_[k].cwiseAbs().maxCoeff());
-        mu += s_[k].dot(lam_[k]);
-      }
+      residuals(mu, prim);
       mu /= m_total;
       const double stat = stationarity();
       res.iterations = it;
@@ -139,41 +120,86 @@ class RiccatiIpQp {
         best_.iterations = it;
         return best_;
       }
-      // Predictor: affine direction (sigma = 0).
       if (!factor()) {
         res.status = QpStatus::not_convex;
         return res;
       }
-      for (int k = 0; k < n; ++k) corr_[k].setZero();
-      solve_direction(0.0);
-      double a_aff = max_step(1.0);
-      double mu_aff = 0.0;
-      for (int k = 0; k < n; ++k)
-        mu_aff += (s_[k] + a_aff * ds_[k]).dot(lam_[k] + a_aff * dl_[k]);
-      mu_aff /= m_total;
-      const double sigma = std::pow(std::clamp(mu_aff / std::max(mu, 1e-300), 0.0, 1.0), 3);
-      // Corrector: second-order term of the affine step plus centring.
-      for (int k = 0; k < n; ++k) corr_[k] = ds_[k].cwiseProduct(dl_[k]);
-      solve_direction(sigma * mu);
-      const double a = std::min(1.0, 0.995 * max_step(1.0 / 0.995));
-      if (trace_) trace_->push_back({mu, stat, prim, a, sigma, a_aff});
-      for (int k = 0; k < n; ++k) {
-        x_[k + 1] += a * (xn_[k + 1] - x_[k + 1]);
-        u_[k] += a * (un_[k] - u_[k]);
-        s_[k] += a * ds_[k];
-        lam_[k] += a * dl_[k];
-        s_[k] = s_[k].cwiseMax(1e-14);
-        lam_[k] = lam_[k].cwiseMax(1e-14);
-      }
+      predictor_corrector_step(mu, m_total, stat, prim);
       res.iterations = it + 1;
     }
-    // Final residual after the last step.
-    double mu = 0.0, prim = 0.0;
-    for (int k = 0; k < n; ++k) {
+    return final_result(res, m_total, tol);
+  }
+
+  const VX& x(int k) const noexcept { return x_[static_cast<std::size_t>(k)]; }
+  const VU& u(int k) const noexcept { return u_[static_cast<std::size_t>(k)]; }
+  const VC& multipliers(int k) const noexcept { return lam_[static_cast<std::size_t>(k)]; }
+
+ private:
+  // Initial point: u = 0 and the rollout, so every iterate satisfies the dynamics.
+  void start_point(const VX& x0) noexcept {
+    x_[0] = x0;
+    for (int k = 0; k < n_; ++k) {
+      u_[k].setZero();
+      x_[k + 1] = stages_[k].A * x_[k] + stages_[k].c;
+    }
+    for (int k = 0; k < n_; ++k) {
+      const VC slack = stages_[k].h - stages_[k].Gx * x_[k] - stages_[k].Gu * u_[k];
+      // Equal complementarity s .* lambda = 1 on every row: rows far from active (large
+      // s) start with small multipliers instead of dominating mu.
+      s_[k] = slack.cwiseMax(1.0);
+      lam_[k] = s_[k].cwiseInverse();
+    }
+  }
+
+  // Stationarity is measured relative to the size of the gradient (weights are O(100)).
+  double gradient_scale() const noexcept {
+    double g = std::max(1.0, qN_.cwiseAbs().maxCoeff());
+    for (int k = 0; k < n_; ++k)
+      g = std::max({g, stages_[k].q.cwiseAbs().maxCoeff(), stages_[k].r.cwiseAbs().maxCoeff()});
+    return g;
+  }
+
+  // Primal residuals rp = Gx x + Gu u + s - h (stored for the directions), their largest
+  // magnitude `prim` and the complementarity sum s' lambda `mu_sum`.
+  void residuals(double& mu_sum, double& prim) noexcept {
+    for (int k = 0; k < n_; ++k) {
       rp_[k] = stages_[k].Gx * x_[k] + stages_[k].Gu * u_[k] + s_[k] - stages_[k].h;
       prim = std::max(prim, rp_[k].cwiseAbs().maxCoeff());
-      mu += s_[k].dot(lam_[k]);
+      mu_sum += s_[k].dot(lam_[k]);
     }
+  }
+
+  // One Mehrotra iteration on the factorised system: the affine (predictor) direction
+  // gives the centring sigma = (mu_aff / mu)^3, the corrector adds its second-order term,
+  // and the step stays 0.5 % inside the positive orthant.
+  void predictor_corrector_step(double mu, double m_total, double stat, double prim) noexcept {
+    for (int k = 0; k < n_; ++k) corr_[k].setZero();
+    solve_direction(0.0);
+    double a_aff = max_step(1.0);
+    double mu_aff = 0.0;
+    for (int k = 0; k < n_; ++k)
+      mu_aff += (s_[k] + a_aff * ds_[k]).dot(lam_[k] + a_aff * dl_[k]);
+    mu_aff /= m_total;
+    const double sigma = std::pow(std::clamp(mu_aff / std::max(mu, 1e-300), 0.0, 1.0), 3);
+    for (int k = 0; k < n_; ++k) corr_[k] = ds_[k].cwiseProduct(dl_[k]);
+    solve_direction(sigma * mu);
+    const double a = std::min(1.0, 0.995 * max_step(1.0 / 0.995));
+    if (trace_) trace_->push_back({mu, stat, prim, a, sigma, a_aff});
+    for (int k = 0; k < n_; ++k) {
+      x_[k + 1] += a * (xn_[k + 1] - x_[k + 1]);
+      u_[k] += a * (un_[k] - u_[k]);
+      s_[k] += a * ds_[k];
+      lam_[k] += a * dl_[k];
+      s_[k] = s_[k].cwiseMax(1e-14);
+      lam_[k] = lam_[k].cwiseMax(1e-14);
+    }
+  }
+
+  // Out of iterations: the residual after the last step, or the best iterate when that
+  // was better (with the iteration count of the whole solve).
+  QpResult final_result(QpResult res, double m_total, double tol) noexcept {
+    double mu = 0.0, prim = 0.0;
+    residuals(mu, prim);
     res.mu = mu / m_total;
     res.kkt_residual = std::max({stationarity(), prim, res.mu});
     if (!(res.kkt_residual <= best_.kkt_residual)) {
@@ -187,11 +213,6 @@ class RiccatiIpQp {
     return res;
   }
 
-  const VX& x(int k) const noexcept { return x_[static_cast<std::size_t>(k)]; }
-  const VU& u(int k) const noexcept { return u_[static_cast<std::size_t>(k)]; }
-  const VC& multipliers(int k) const noexcept { return lam_[static_cast<std::size_t>(k)]; }
-
- private:
   void save_best() noexcept {
     for (int k = 0; k < n_; ++k) {
       bx_[k + 1] = x_[k + 1];
