@@ -33,16 +33,14 @@ inline ContourLinearisation linearise_contour(const Ocp& ocp, const ceres::Jet<d
   return c;
 }
 
-/// Fills the QP data of stage k from (x_bar_k, u_bar_k) and x_bar_{k+1}.
-inline void linearise_stage(const Ocp& ocp, const OcpX<double>& x, const OcpU<double>& u,
-                            const OcpX<double>& x_next, int stage, MpcQpStage& st) noexcept {
-  const bool first_stage = stage == 0;
-  using J8 = ceres::Jet<double, 8>;
-  using J3 = ceres::Jet<double, 3>;
-  const MpcOptions& o = ocp.options();
-  const double dt = o.dt_s;
+namespace detail {
 
-  // Dynamics.
+/// Dynamics x_{k+1} = A dx + B du + c around (x_bar_k, u_bar_k): Jet derivatives of the
+/// vehicle step, the input states and progress are integrators; c = f(z_bar) - x_bar_{k+1}.
+inline void linearise_dynamics(const Ocp& ocp, const OcpX<double>& x, const OcpU<double>& u,
+                               const OcpX<double>& x_next, MpcQpStage& st) noexcept {
+  using J8 = ceres::Jet<double, 8>;
+  const double dt = ocp.options().dt_s;
   VehicleState<J8> v;
   for (int i = 0; i < 6; ++i) v[i] = J8(x[i], i);
   const J8 steer(x[sSteer], 6), force(x[sForce], 7);
@@ -64,8 +62,13 @@ inline void linearise_stage(const Ocp& ocp, const OcpX<double>& x, const OcpU<do
   st.B(sForce, uForceRate) = 1.0;
   st.B(sP, uProgress) = 1.0;
   st.c = f - x_next;
+}
 
-  // Cost: Gauss-Newton on the contour residual, exact elsewhere (quadratic or linear).
+/// Stage cost: Gauss-Newton on the contour residual, exact elsewhere (quadratic or linear).
+inline void linearise_stage_cost(const Ocp& ocp, const OcpX<double>& x, const OcpU<double>& u,
+                                 MpcQpStage& st) noexcept {
+  using J3 = ceres::Jet<double, 3>;
+  const MpcOptions& o = ocp.options();
   const J3 X(x[sX], 0), Y(x[sY], 1), P(x[sP], 2);
   const ContourLinearisation contour = linearise_contour(ocp, X, Y, P);
   const Eigen::Vector2d& r0 = contour.r0;
@@ -91,8 +94,15 @@ inline void linearise_stage(const Ocp& ocp, const OcpX<double>& x, const OcpU<do
   st.R.diagonal().array() += o.regularisation;
   st.r << 2.0 * o.q_steer_rate * u[uSteerRate], 2.0 * o.q_force_rate * u[uForceRate], -o.q_progress,
       2.0 * o.q_slack * u[uSlack] + o.q_slack_linear;
+}
 
-  // Constraints c(z_bar) + G dz <= 0.
+/// Constraints c(z_bar) + G dz <= 0: input-rate and progress bounds, the input-state
+/// bounds (not on stage 0, whose state is measured), lane and friction rows softened by
+/// the slack.
+inline void linearise_constraints(const Ocp& ocp, const OcpX<double>& x, const OcpU<double>& u,
+                                  int stage, MpcQpStage& st) noexcept {
+  using J3 = ceres::Jet<double, 3>;
+  const bool first_stage = stage == 0;
   st.h = -ocp.constraints<double>(x, u, stage);
   st.Gx.setZero();
   st.Gu.setZero();
@@ -109,7 +119,8 @@ inline void linearise_stage(const Ocp& ocp, const OcpX<double>& x, const OcpU<do
     st.Gx(9, sForce) = 1.0;
     st.Gx(10, sForce) = -1.0;
   }
-  const J3 e = ocp.lane_offset(X, Y, P);
+  const int idx[3] = {sX, sY, sP};
+  const J3 e = ocp.lane_offset(J3(x[sX], 0), J3(x[sY], 1), J3(x[sP], 2));
   for (int i = 0; i < 3; ++i) {
     st.Gx(11, idx[i]) = e.v[i];
     st.Gx(12, idx[i]) = -e.v[i];
@@ -121,6 +132,16 @@ inline void linearise_stage(const Ocp& ocp, const OcpX<double>& x, const OcpU<do
   st.Gx(14, sVx) = 1.0;
   st.Gx(15, sVx) = -1.0;
   for (int row = 11; row < kNc; ++row) st.Gu(row, uSlack) = -1.0;
+}
+
+}  // namespace detail
+
+/// Fills the QP data of stage k from (x_bar_k, u_bar_k) and x_bar_{k+1}.
+inline void linearise_stage(const Ocp& ocp, const OcpX<double>& x, const OcpU<double>& u,
+                            const OcpX<double>& x_next, int stage, MpcQpStage& st) noexcept {
+  detail::linearise_dynamics(ocp, x, u, x_next, st);
+  detail::linearise_stage_cost(ocp, x, u, st);
+  detail::linearise_constraints(ocp, x, u, stage, st);
 }
 
 /// Terminal cost (Gauss-Newton) around x_bar_H.
