@@ -55,8 +55,8 @@ const char* kNotes =
     "detector; slower. With the stack: the car's pipeline (fsd-car: two mono cameras, colour detector,\n"
     "ConeFitter) through the car's loop, --camera-scale K (default 0.5: 960x600); with the oracle\n"
     "(needs --slam on): stereo depth + ConeFitter.\n"
-    "--detector classical|net (with --perception camera): the colour detector (default) or the\n"
-    "CenterNet model through cv::dnn (--model FILE, default the shipped models/cone_centernet.onnx).\n"
+    "--detector classical|net (with --perception camera, either driver): the colour detector (default)\n"
+    "or the CenterNet model through cv::dnn (--model FILE, default the shipped models/cone_centernet.onnx).\n"
     "--record DIR (with --driver stack): the stack runs on the car's CAN frames (fsd.dbc) and\n"
     "cone frames; writes DIR/can.log, cones.csv, states.csv, record.yaml, fsd.dbc for fsd-car --replay\n"
     "(with --perception camera also the rendered frames, DIR/cameras/left|right).\n"
@@ -143,10 +143,9 @@ struct Plan {
 // The stack runs its own EKF and FastSLAM: the oracle's module switches do not apply to it;
 // the MPC drives on the true state: no estimator, SLAM or camera.
 std::string check_driver_switches(const SimArgs& a, const Plan& p) {
-  if (p.stack && (a.estimator_given || a.slam_given || a.detector_given || !a.net_model.empty()))
+  if (p.stack && (a.estimator_given || a.slam_given))
     return std::string(a.driver.empty() ? "the default driver is the stack: " : "") +
-           "--estimator, --slam, --detector and --model configure --driver oracle "
-           "(the stack runs its own EKF and FastSLAM)";
+           "--estimator and --slam configure --driver oracle (the stack runs its own EKF and FastSLAM)";
   if (p.mpc && ((a.estimator_given && a.estimator == "on") || (a.slam_given && a.slam == "on") || p.camera))
     return "--driver mpc drives on the true state: --estimator on, --slam on and --perception camera do not apply";
   return {};
@@ -279,20 +278,22 @@ fsd::Expected<Setup> make_setup(const SimArgs& a, fsd::closed_loop::SimConfig co
   return Setup{std::move(config), *plan, std::move(*track), std::move(*scenario), opt};
 }
 
-// The camera perception options of the oracle's pipeline; the net detector's model
-// defaults to the shipped one.
+// The ONNX file of --detector net (default the shipped model); empty for the colour detector.
+fsd::Expected<std::string> net_model(const SimArgs& a, const Plan& p) {
+  if (!p.camera || a.detector != "net") return std::string();
+  if (!a.net_model.empty()) return a.net_model;
+  auto shipped = fsd::io::data_file("models/cone_centernet.onnx");
+  if (!shipped) return fsd::Status(fsd::StatusCode::not_found, "--detector net: " + shipped.error().message());
+  return shipped->string();
+}
+
+// The camera perception options of the oracle's pipeline.
 fsd::Expected<fsd::closed_loop::CameraPerceptionOptions> camera_options(const SimArgs& a, const Plan& p) {
   fsd::closed_loop::CameraPerceptionOptions o;
   o.seed = static_cast<std::uint32_t>(a.seed);
-  if (p.camera && a.detector == "net") {
-    std::string model = a.net_model;
-    if (model.empty()) {
-      auto shipped = fsd::io::data_file("models/cone_centernet.onnx");
-      if (!shipped) return fsd::Status(fsd::StatusCode::not_found, "--detector net: " + shipped.error().message());
-      model = shipped->string();
-    }
-    o.net_model_path = model;
-  }
+  auto model = net_model(a, p);
+  if (!model) return model.error();
+  o.net_model_path = *model;
   return o;
 }
 
@@ -340,6 +341,9 @@ fsd::Status make_car_loop(SimArgs& a, const Setup& s, Drivers& d) {
     co.seed = static_cast<std::uint32_t>(a.seed);
     co.image_scale = a.camera_scale;
     co.latency_s = s.opt.sensors.cones.schedule.latency_s + 0.001;  // >= the simulator's (checked per frame)
+    auto model = net_model(a, s.plan);
+    if (!model) return fail(model.error().message());
+    co.centernet_model = *model;
     auto c = fsd::closed_loop::RenderedCarCameras::create(s.scenario.track, co, a.record_dir);
     if (!c) return fail("camera perception: " + c.error().message());
     car_cameras.emplace(std::move(*c));
@@ -427,7 +431,7 @@ void collect(const SimArgs& a, const Setup& s, Drivers& d, Outcome& out) {
   }
   if (p.mpc) info.control = fsd::app::control_json(d.mpc->stats());
   if (p.camera)
-    info.perception = p.stack ? fsd::app::car_camera_json(d.recorder->cameras()->counts())
+    info.perception = p.stack ? fsd::app::car_camera_json(d.recorder->cameras()->counts(), d.recorder->cameras()->detector_name())
                               : fsd::app::camera_perception_json(d.seeing.stats());
   out.stack = p.car_loop ? &d.observed_record->stack() : p.stack ? &d.observed->stack() : nullptr;
   out.failures = p.car_loop ? &d.observed_record->failures() : p.stack ? &d.observed->failures() : nullptr;
@@ -485,9 +489,10 @@ void print_modules(const SimArgs& a, const Plan& p, Drivers& d) {
   using Stats = fsd::closed_loop::CameraPerceptionStats;
   if (p.camera && p.stack) {
     const auto& n = d.recorder->cameras()->counts();
-    std::printf("perception (the car's 2 mono cameras, colour detector + ConeFitter): %ld images, %ld cone frames, "
+    std::printf("perception (the car's 2 mono cameras, %s detector + ConeFitter): %ld images, %ld cone frames, "
                 "%ld detections, %ld failed fits, %ld cones, processing max %.1f ms\n",
-                n.frames, n.cone_frames, n.detections, n.failed_fits, n.cones, n.max_processing_ms);
+                d.recorder->cameras()->detector_name(), n.frames, n.cone_frames, n.detections, n.failed_fits, n.cones,
+                n.max_processing_ms);
   } else if (p.camera) {
     const auto& c = d.seeing.stats();
     std::printf("perception (2 rendered cameras, %s + ConeFitter): %ld frames, recall %.1f %%, "

@@ -55,8 +55,8 @@ Json camera_perception_json(const closed_loop::CameraPerceptionStats& s) {
           {"frame_ms_max", CameraPerceptionStats::percentile(s.frame_ms, 1.0)}};
 }
 
-Json car_camera_json(const car::CarCameraCounts& n) {
-  return {{"source", "the car's rendered mono cameras"}, {"images", n.frames}, {"cone_frames", n.cone_frames},
+Json car_camera_json(const car::CarCameraCounts& n, const char* detector) {
+  return {{"source", "the car's rendered mono cameras"}, {"detector", detector}, {"images", n.frames}, {"cone_frames", n.cone_frames},
           {"detections", n.detections}, {"failed_fits", n.failed_fits}, {"cones", n.cones},
           {"processing_ms_max", n.max_processing_ms}};
 }

@@ -26,7 +26,7 @@ Json control_json(const closed_loop::ControlStats& s);
 /// `perception` with the simulator's rendered stereo cameras (--driver oracle).
 Json camera_perception_json(const closed_loop::CameraPerceptionStats& s);
 /// `perception` with the car's rendered mono cameras (--driver stack).
-Json car_camera_json(const car::CarCameraCounts& n);
+Json car_camera_json(const car::CarCameraCounts& n, const char* detector);
 /// `modules`: per module median / p99 / max run time [ms], calls and failures (see
 /// fsd::mission::StackTimings for what they count); with a failure log, also the last
 /// failure's reason and time (`last_failure`, `last_failure_t_s`, null without failures).

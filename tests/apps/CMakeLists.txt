@@ -46,6 +46,10 @@ if(TARGET fsd-sim)
   add_test(NAME app.fsd_sim_config COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fsd-sim>
            -DCONFIG=${PROJECT_SOURCE_DIR}/config/sim -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_sim_config
            -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_sim_config_cli.cmake)
+  # The stack on the car's camera pipeline with each detector (acceleration: a short run).
+  add_test(NAME app.fsd_sim_camera_detectors COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:fsd-sim>
+           -DWORK=${CMAKE_CURRENT_BINARY_DIR}/fsd_sim_camera_detectors
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/fsd_sim_camera_detectors.cmake)
 endif()
 if(TARGET fsd-sim AND TARGET fsd-track)
   # The stack's report (default driver): figures recomputed from the written files.

@@ -14,21 +14,22 @@ function(expect_missing text what)
   endif()
 endfunction()
 
-# Runs EXE with ARGN in ${WORK}/cwd, expects exit 2 within 1 s, stderr holding `message`,
-# no "wrote" on stdout.
+# Runs EXE with ARGN in ${WORK}/cwd, expects exit 2, stderr holding `message` and nothing
+# else, nothing on stdout. The check belongs before the work: a run that started would
+# print its progress (stderr) or its results (stdout) first. Wall time is no evidence on a
+# shared machine, so it is not measured.
 function(expect_output_refused exe message)
-  string(TIMESTAMP t0 "%s%f")
   execute_process(COMMAND ${exe} ${ARGN} WORKING_DIRECTORY ${WORK}/cwd RESULT_VARIABLE rc
-                  OUTPUT_VARIABLE o ERROR_VARIABLE e TIMEOUT 20)
-  string(TIMESTAMP t1 "%s%f")
-  math(EXPR ms "(${t1} - ${t0}) / 1000")
+                  OUTPUT_VARIABLE o ERROR_VARIABLE e TIMEOUT 60)
   if(NOT rc EQUAL 2)
     message(FATAL_ERROR "${exe} ${ARGN}: exit ${rc}, expected 2\nstdout: ${o}\nstderr: ${e}")
   endif()
   expect_contains("${e}" "${message}")
-  expect_missing("${o}" "wrote")
-  if(ms GREATER 1000)
-    message(FATAL_ERROR "${exe} ${ARGN}: took ${ms} ms to refuse its output; the check belongs before the work")
+  string(REGEX MATCHALL "\n" lines "${e}")
+  list(LENGTH lines n)
+  if(NOT o STREQUAL "" OR n GREATER 1)
+    message(FATAL_ERROR "${exe} ${ARGN}: refused its output after starting the work (the check belongs "
+                        "before it)\nstdout: ${o}\nstderr: ${e}")
   endif()
 endfunction()
 

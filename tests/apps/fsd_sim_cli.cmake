@@ -142,7 +142,7 @@ endif()
 
 # The oracle's switches with the stack (the default): bad input naming the fix.
 run(2 o e --estimator off --out ${WORK}/bad14)
-expect_contains("${e}" "the default driver is the stack: --estimator, --slam, --detector and --model configure --driver oracle")
+expect_contains("${e}" "the default driver is the stack: --estimator and --slam configure --driver oracle")
 # --perception camera with the stack (the car's camera pipeline, tested end to end in
 # app.fsd_car_replay): the image scale is checked.
 run(2 o e --perception camera --camera-scale 3 --out ${WORK}/bad15)
