@@ -99,7 +99,7 @@ struct SimArgs {
   std::string record_dir, record_dbc;  // record_dbc empty: the shipped fsd.dbc
   std::string config_file;             // --config: empty = the built-in configuration
   bool quiet = false, print_config = false;
-  bool laps_given = false, estimator_given = false, slam_given = false, detector_given = false;
+  bool laps_given = false, estimator_given = false, slam_given = false;
   bool camera_scale_given = false;
 };
 
@@ -586,7 +586,6 @@ int main(int argc, char** argv) {
   a.laps_given = app.count("--laps") > 0;
   a.estimator_given = app.count("--estimator") > 0;
   a.slam_given = app.count("--slam") > 0;
-  a.detector_given = app.count("--detector") > 0;
   a.camera_scale_given = app.count("--camera-scale") > 0;
   fsd::closed_loop::SimConfig config;
   if (!a.config_file.empty()) {

@@ -288,8 +288,9 @@ class RunState {
     return true;
   }
 
-  // Acceleration and skidpad end in the exit lane: at rest, within the lane, before the
-  // path ends.
+  // Acceleration and skidpad are scored only when the car brakes to rest inside the marked
+  // exit lane after the last timing line (the rules' stop area): within its width and before
+  // its end, where the marked area stops.
   void score_exit_lane(const TruthSample& end) {
     const PathProjection pe = path_.project(end.pose.translation(), s_hint_);
     const double half = pe.lateral_m >= 0.0 ? path_.width_left_at(pe.s_m) : path_.width_right_at(pe.s_m);
