@@ -8,5 +8,6 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/stack_missions_test.cpp
                             PROPERTIES COMPILE_OPTIONS "-O2")
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/finish_line_test.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/generalisation_test.cpp
+                            ${CMAKE_CURRENT_SOURCE_DIR}/hairpin_test.cpp
                             ${CMAKE_CURRENT_SOURCE_DIR}/track_cones_test.cpp
                             PROPERTIES COMPILE_OPTIONS "-O2")
