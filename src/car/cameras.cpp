@@ -27,9 +27,13 @@ std::vector<RecordedCamera> recorded_camera_rig(double image_scale, double yaw_r
           {"right", perception::paper_near_camera(-yaw_rad, image_scale)}};
 }
 
-CarPerceptionOptions recorded_perception_options(double processing_latency_s) {
+CarPerceptionOptions recorded_perception_options(double processing_latency_s, const std::string& centernet_model) {
   CarPerceptionOptions o;
   o.processing_latency_s = processing_latency_s;
+  if (!centernet_model.empty()) {
+    o.centernet_model = centernet_model;
+    o.centernet = vision::cone_net_options();
+  }
   return o;
 }
 

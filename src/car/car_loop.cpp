@@ -195,6 +195,7 @@ std::string RecordMeta::to_yaml() const {
     put("camera_image_scale", camera_image_scale);
     put("camera_yaw_rad", camera_yaw_rad);
     put("camera_latency_s", camera_latency_s);
+    put("camera_detector", camera_detector);
   }
   o << YAML::EndMap;
   return std::string(o.c_str()) + "\n";
@@ -262,6 +263,12 @@ Expected<RecordMeta> parse_record_meta(std::string_view text, std::string_view n
       if (!num(m.camera_latency_s)) return false;
       const double l = m.camera_latency_s;
       return std::isfinite(l) && l >= 0.0 ? true : fail("camera_latency_s must be finite and >= 0, got '" + std::string(value) + "'");
+    }
+    if (key == "camera_detector") {
+      if (!text(m.camera_detector)) return false;
+      return m.camera_detector == "colour" || m.camera_detector == "centernet"
+                 ? true
+                 : fail("camera_detector must be colour or centernet, got '" + m.camera_detector + "'");
     }
     return fail(key + ": unknown key");
   });

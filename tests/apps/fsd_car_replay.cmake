@@ -128,6 +128,31 @@ expect_contains("${e}" "camera 'right':")
 expect_contains("${e}" "frame_000003.png")
 file(REMOVE_RECURSE ${WORK}/rec_cam ${WORK}/bad_cam)  # ~70 MB of frames
 
+# A recording made with the trained net: record.yaml names it, the net is copied beside the
+# frames, and the replay runs it (the colour detector would find other cones).
+execute_process(COMMAND ${SIM} --mission acceleration --perception camera --camera-scale 0.25 --detector net
+                        --record ${WORK}/rec_net --out ${WORK}/sim_net --quiet
+                RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "fsd-sim --perception camera --detector net --record: exit ${rc}\n${o}\n${e}")
+endif()
+file(READ ${WORK}/rec_net/record.yaml meta)
+expect_contains("${meta}" "camera_detector: centernet")
+if(NOT EXISTS ${WORK}/rec_net/centernet.onnx)
+  message(FATAL_ERROR "fsd-sim --record with --detector net did not copy the net to centernet.onnx")
+endif()
+run(0 o e --replay ${WORK}/rec_net --out ${WORK}/replay_net)
+file(READ ${WORK}/rec_net/cones.csv sim_cones)
+file(READ ${WORK}/replay_net/cones.csv replay_cones)
+string(LENGTH "${sim_cones}" n)
+if(n LESS 5000 OR NOT sim_cones STREQUAL replay_cones)
+  message(FATAL_ERROR "the net replay's cones differ from the simulator's (or there are hardly any: ${n} bytes)")
+endif()
+file(REMOVE ${WORK}/rec_net/centernet.onnx)
+run(2 o e --replay ${WORK}/rec_net --out ${WORK}/replay_net_missing)
+expect_contains("${e}" "centernet.onnx")
+file(REMOVE_RECURSE ${WORK}/rec_net)
+
 # --run on a candump log (the configuration's can.log, as fast as possible): the loop
 # ticks on the frames' stamps and logs rx + tx. Cameras are not wired into --run yet, so
 # the stack gets no cones and stops with no_path: asserted, so that this test changes

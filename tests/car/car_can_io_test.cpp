@@ -435,6 +435,11 @@ TEST(RecordMeta, RoundTripAndErrors) {
   EXPECT_EQ(cams->camera_image_scale, 0.25);
   EXPECT_EQ(cams->camera_yaw_rad, 0.4799655442984406) << "17 digits: the replay's rig is the recorder's";
   EXPECT_EQ(cams->camera_latency_s, 0.051);
+  EXPECT_EQ(cams->camera_detector, "colour");
+  m.camera_detector = "centernet";
+  auto net = parse_record_meta(m.to_yaml());
+  ASSERT_TRUE(net) << net.error().message();
+  EXPECT_EQ(net->camera_detector, "centernet") << "the replay runs the recording's detector";
   const std::string head = "format: fsd-record-1\nticks: 3\nfirst_tick_ns: 0\n";
   auto scale = parse_record_meta(head + "camera_image_scale: 2\n", "r.yaml");
   ASSERT_FALSE(scale);
@@ -442,6 +447,9 @@ TEST(RecordMeta, RoundTripAndErrors) {
   auto latency = parse_record_meta(head + "camera_latency_s: -0.1\n", "r.yaml");
   ASSERT_FALSE(latency);
   EXPECT_NE(latency.error().message().find("r.yaml:4: camera_latency_s must be finite and >= 0"), std::string::npos);
+  auto detector = parse_record_meta(head + "camera_detector: yolo\n", "r.yaml");
+  ASSERT_FALSE(detector);
+  EXPECT_EQ(detector.error().message(), "r.yaml:4: camera_detector must be colour or centernet, got 'yolo'");
   auto yaw = parse_record_meta(head + "camera_yaw_rad: x\n", "r.yaml");
   ASSERT_FALSE(yaw);
   EXPECT_EQ(yaw.error().message(), "r.yaml:4: camera_yaw_rad: malformed number 'x'");

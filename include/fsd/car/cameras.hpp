@@ -64,9 +64,11 @@ struct RecordedCamera {
   perception::PinholeCamera camera;
 };
 std::vector<RecordedCamera> recorded_camera_rig(double image_scale, double yaw_rad);
-/// The perception both sides run on that rig: the colour detector, the default fitter and
-/// deduplicator, and a fixed latency so the replay hands each cone frame to the same tick.
-CarPerceptionOptions recorded_perception_options(double processing_latency_s);
+/// The perception both sides run on that rig: the colour detector, or the trained net in
+/// `centernet_model` (an ONNX file, with vision::cone_net_options()) when it is not empty;
+/// the default fitter and deduplicator; and a fixed latency, so that the replay hands each
+/// cone frame to the same tick.
+CarPerceptionOptions recorded_perception_options(double processing_latency_s, const std::string& centernet_model = {});
 
 class CarCameras {
  public:

@@ -56,6 +56,9 @@ struct RecordMeta {
   double camera_image_scale = 0.0;
   double camera_yaw_rad = 0.0;
   double camera_latency_s = 0.0;  ///< the rig's fixed processing latency (recorded_perception_options)
+  /// The cone detector the recording's pipeline ran, which the replay runs too: "colour",
+  /// or "centernet", the trained net the recorder copied to DIR/centernet.onnx.
+  std::string camera_detector = "colour";
 
   bool has_cameras() const noexcept { return camera_image_scale > 0.0; }
   std::string to_yaml() const;

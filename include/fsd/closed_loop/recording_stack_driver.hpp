@@ -15,7 +15,8 @@
 // replay hands it to the same step).
 //
 // Writes DIR/can.log (rx and tx, time order), DIR/cones.csv, DIR/states.csv,
-// DIR/record.yaml and a copy of the DBC (DIR/fsd.dbc).
+// DIR/record.yaml and a copy of the DBC (DIR/fsd.dbc; with the trained net as the cameras'
+// detector also a copy of the net, DIR/centernet.onnx).
 //
 // With rendered cameras (rendered_car_cameras.hpp: --perception camera) the stack's cones come
 // from the car's camera pipeline on the rendered frames, which are written to
@@ -75,6 +76,7 @@ class RecordingStackDriver {
       meta.camera_image_scale = cameras->options().image_scale;
       meta.camera_yaw_rad = cameras->options().yaw_rad;
       meta.camera_latency_s = cameras->options().latency_s;
+      meta.camera_detector = cameras->options().centernet_model.empty() ? "colour" : "centernet";
     }
     RecordingStackDriver r(std::move(*loop), std::move(io_copy), std::move(dir), dbc_path, std::move(meta));
     r.go_tick_ns_ = kTimeOffsetNs - start.go_before_ns;
@@ -111,6 +113,11 @@ class RecordingStackDriver {
     meta_.ticks = ticks_;
     std::filesystem::copy_file(dbc_path_, dir_ / "fsd.dbc", std::filesystem::copy_options::overwrite_existing, ec);
     if (ec) return Status(StatusCode::unavailable, "cannot copy the DBC to " + dir_.string() + ": " + ec.message());
+    if (cameras_ && !cameras_->options().centernet_model.empty()) {
+      std::filesystem::copy_file(cameras_->options().centernet_model, dir_ / "centernet.onnx",
+                                 std::filesystem::copy_options::overwrite_existing, ec);
+      if (ec) return Status(StatusCode::unavailable, "cannot copy the cone net to " + dir_.string() + ": " + ec.message());
+    }
     const std::string meta = meta_.to_yaml();
     const std::pair<const char*, const std::string*> files[] = {
         {"can.log", &log_}, {"cones.csv", &cones_}, {"states.csv", &states_}, {"record.yaml", &meta}};

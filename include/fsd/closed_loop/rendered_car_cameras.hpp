@@ -69,12 +69,7 @@ class RenderedCarCameras {
       r.lenses_.push_back(std::move(lens));
       cams.push_back({rc.name, std::move(source), rc.camera});
     }
-    car::CarPerceptionOptions perception = car::recorded_perception_options(o.latency_s);
-    if (!o.centernet_model.empty()) {
-      perception.centernet_model = o.centernet_model;
-      perception.centernet = vision::cone_net_options();
-    }
-    auto cc = car::CarCameras::create(std::move(cams), perception);
+    auto cc = car::CarCameras::create(std::move(cams), car::recorded_perception_options(o.latency_s, o.centernet_model));
     if (!cc) return cc.error();
     r.cameras_.emplace(std::move(*cc));
     return r;
