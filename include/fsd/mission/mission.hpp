@@ -73,7 +73,7 @@ struct MissionSpec {
   double duration_s = 0.0;            ///< inspection run time
 };
 
-/// The rules' defaults for a mission (see fs-rules-facts.md); every field may be changed.
+/// The Formula Student rules' defaults for a mission; every field may be changed.
 inline MissionSpec mission_spec(MissionKind m) noexcept {
   MissionSpec s;
   s.kind = m;

@@ -3,7 +3,7 @@
 // Cone keypoint model: where the easy-to-detect points of an FS cone (the tip, the
 // corners of the stripes, the base corners) are in a cone-local frame.
 //
-// Dimensions from fs-rules-facts.md: small cone 228 x 228 mm base, 325 mm high; big
+// Dimensions from the Formula Student rules: small cone 228 x 228 mm base, 325 mm high; big
 // orange 285 x 285 mm base, 505 mm high. Stripe heights and body radii are not in the
 // rules; the values below are measured-photo estimates and are Options so a team can
 // enter its own measurements.

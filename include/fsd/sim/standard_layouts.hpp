@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Acceleration and Skidpad layouts from the FS handbook geometry
-// (../shared/reference/fs-rules-facts.md), with their true driven centerline.
+// Acceleration and Skidpad layouts from the geometry of the Formula Student rules and
+// handbook, with their true driven centerline.
 //
 // Acceleration (x forward along the straight, y left, start line at x = 0):
 //   blue cones at y = +w/2, yellow at y = -w/2, every `cone_spacing_m` between
