@@ -56,8 +56,6 @@ void drive_paperclip(const Paperclip& p) {
                 p.diameter_m, p.clockwise ? "clockwise" : "counter-clockwise");
   double worst = 0.0;
   for (std::size_t k = 1; k < r.laps.size(); ++k) worst = std::max(worst, r.laps[k].ratio);
-  for (std::size_t k = 0; k < r.laps.size(); ++k)
-    std::printf("    lap %zu: %.3f x, DOO %d\n", k + 1, r.laps[k].ratio, r.laps[k].doo);
   std::printf("  %s: %s, laps %zu, worst racing lap %.3f x, DOO %d, off-course %d, stack %s (%s)\n", name,
               r.finished ? "finished" : r.dnf_reason.c_str(), r.laps.size(), worst, r.doo_total, r.off_course_total,
               std::string(to_string(driver->last().fault)).c_str(), driver->last().reason);
