@@ -44,8 +44,9 @@ TEST_P(GeneralisationSuite, TrackdriveMeetsTheNewVenueBounds) {
   ASSERT_EQ(static_cast<int>(r.laps.size()), opt.laps) << name;
   EXPECT_EQ(r.doo_total, 0) << name;
   EXPECT_EQ(r.off_course_total, 0) << name;
-  // Known, open (docs/sim-tracks.md): the mapping lap's speed cap on long straights leaves
-  // hairpins:1001's first lap just above the bound. The test fails when that changes.
+  // Known, open (docs/sim-tracks.md): on hairpins:1001's long straights the mapping lap
+  // can only go as fast as it can stop within its mapped path, which leaves the first lap
+  // just above the bound. The test fails when that changes.
   if (name == "generated:hairpins:1001" && !testing::kSanitizerBuild)
     EXPECT_GT(r.laps[0].ratio, 1.6) << name << " now meets the lap 1 bound: take it off the known failures";
   else
