@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -195,7 +196,7 @@ std::string RecordMeta::to_yaml() const {
     put("camera_image_scale", camera_image_scale);
     put("camera_yaw_rad", camera_yaw_rad);
     put("camera_latency_s", camera_latency_s);
-    put("camera_detector", camera_detector);
+    put("camera_detector", std::string(to_string(camera_detector)));
   }
   o << YAML::EndMap;
   return std::string(o.c_str()) + "\n";
@@ -265,10 +266,10 @@ Expected<RecordMeta> parse_record_meta(std::string_view text, std::string_view n
       return std::isfinite(l) && l >= 0.0 ? true : fail("camera_latency_s must be finite and >= 0, got '" + std::string(value) + "'");
     }
     if (key == "camera_detector") {
-      if (!text(m.camera_detector)) return false;
-      return m.camera_detector == "colour" || m.camera_detector == "centernet"
-                 ? true
-                 : fail("camera_detector must be colour or centernet, got '" + m.camera_detector + "'");
+      std::string name;
+      if (!text(name)) return false;
+      if (const std::optional<DetectorType> d = parse_detector_type(name)) { m.camera_detector = *d; return true; }
+      return fail("camera_detector must be colour or centernet, got '" + name + "'");
     }
     return fail(key + ": unknown key");
   });

@@ -985,7 +985,7 @@ std::string summary(const FsdCarConfig& c) {
     out << "  " << cam.name << ": " << type << " " << (cam.source.pipeline.empty() ? cam.source.path : cam.source.pipeline)
         << ", " << cam.intrinsics.width << "x" << cam.intrinsics.height << " px, fx " << cam.intrinsics.fx << "\n";
   }
-  out << "perception: " << (c.perception.detector == DetectorType::colour ? "colour" : "centernet") << " detector\n";
+  out << "perception: " << to_string(c.perception.detector) << " detector\n";
   out << "slam: " << c.slam.particles << " particles\n";
   out << "control: MPC horizon " << c.control.horizon << " x " << c.control.dt_s << " s\n";
   return out.str();

@@ -435,11 +435,11 @@ TEST(RecordMeta, RoundTripAndErrors) {
   EXPECT_EQ(cams->camera_image_scale, 0.25);
   EXPECT_EQ(cams->camera_yaw_rad, 0.4799655442984406) << "17 digits: the replay's rig is the recorder's";
   EXPECT_EQ(cams->camera_latency_s, 0.051);
-  EXPECT_EQ(cams->camera_detector, "colour");
-  m.camera_detector = "centernet";
+  EXPECT_EQ(cams->camera_detector, DetectorType::colour);
+  m.camera_detector = DetectorType::centernet;
   auto net = parse_record_meta(m.to_yaml());
   ASSERT_TRUE(net) << net.error().message();
-  EXPECT_EQ(net->camera_detector, "centernet") << "the replay runs the recording's detector";
+  EXPECT_EQ(net->camera_detector, DetectorType::centernet) << "the replay runs the recording's detector";
   const std::string head = "format: fsd-record-1\nticks: 3\nfirst_tick_ns: 0\n";
   auto scale = parse_record_meta(head + "camera_image_scale: 2\n", "r.yaml");
   ASSERT_FALSE(scale);

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "fsd/car/can_io.hpp"
+#include "fsd/car/detector_type.hpp"
 #include "fsd/mission/autonomous_system.hpp"
 
 namespace fsd::car {
@@ -56,9 +57,9 @@ struct RecordMeta {
   double camera_image_scale = 0.0;
   double camera_yaw_rad = 0.0;
   double camera_latency_s = 0.0;  ///< the rig's fixed processing latency (recorded_perception_options)
-  /// The cone detector the recording's pipeline ran, which the replay runs too: "colour",
-  /// or "centernet", the trained net the recorder copied to DIR/centernet.onnx.
-  std::string camera_detector = "colour";
+  /// The cone detector the recording's pipeline ran, which the replay runs too; for
+  /// centernet, the recorder copied the trained net to DIR/centernet.onnx.
+  DetectorType camera_detector = DetectorType::colour;
 
   bool has_cameras() const noexcept { return camera_image_scale > 0.0; }
   std::string to_yaml() const;

@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "fsd/car/detector_type.hpp"
 #include "fsd/can/dbc.hpp"
 #include "fsd/can/replay.hpp"
 #include "fsd/can/socketcan.hpp"
@@ -119,8 +120,6 @@ struct EbsConfig {
   ebs::CheckupOptions checkup;
   ebs::MonitorOptions monitor;
 };
-
-enum class DetectorType : unsigned char { colour, centernet };
 
 struct PerceptionConfig {
   DetectorType detector = DetectorType::colour;
