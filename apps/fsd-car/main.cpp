@@ -134,7 +134,8 @@ fsd::Status load_cone_input(const std::filesystem::path& dir, Recording& r) {
       if (!src) return fail("camera '" + rc.name + "': " + src.error().message());
       cams.push_back({rc.name, std::move(*src), rc.camera});
     }
-    const std::string net = r.meta.camera_detector == fsd::car::DetectorType::centernet ? (dir / "centernet.onnx").string() : std::string();
+    const bool uses_net = r.meta.camera_detector == fsd::car::DetectorType::centernet;
+    const std::string net = uses_net ? (dir / "centernet.onnx").string() : std::string();
     auto c = fsd::car::CarCameras::create(std::move(cams), fsd::car::recorded_perception_options(r.meta.camera_latency_s, net));
     if (!c) return fail(c.error().message());
     r.cameras = std::make_unique<fsd::car::CarCameras>(std::move(*c));

@@ -64,7 +64,7 @@ struct Args {
   std::string command;
   std::string file;            // the track; empty: builtin:FSG19
   std::string out;             // convert, generate: OUT
-  std::string seed;            // generate: SEED (the generator) or generated:FAMILY:SEED (a family layout)
+  std::string seed;            // generate: the layout, a generator seed or generated:FAMILY:SEED
   bool json = false;
   std::string output;
   std::string poses;           // plan-local

@@ -495,7 +495,9 @@ bool centernet_valid(const vision::CenterNetDetectorOptions& o, std::string* why
 }
 
 void describe(Builder& b, PerceptionConfig& p) {
-  b.choice("detector", p.detector, {{DetectorType::colour, "colour"}, {DetectorType::centernet, "centernet"}},
+  b.choice("detector", p.detector,
+           {{DetectorType::colour, std::string(to_string(DetectorType::colour))},
+            {DetectorType::centernet, std::string(to_string(DetectorType::centernet))}},
            "cone detector: colour (classical segmentation) or centernet (ONNX network)");
   FSD_CONFIG_OPT(b, p, centernet_model, "detector centernet: ONNX model file (relative to this file)");
   FSD_CONFIG_OPT(b, p, keypoint_sigma_px, "keypoint sigma the cone fitter assumes (centernet: ~4 at 960x600) [px]");

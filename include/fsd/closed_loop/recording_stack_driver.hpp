@@ -76,7 +76,8 @@ class RecordingStackDriver {
       meta.camera_image_scale = cameras->options().image_scale;
       meta.camera_yaw_rad = cameras->options().yaw_rad;
       meta.camera_latency_s = cameras->options().latency_s;
-      meta.camera_detector = cameras->options().centernet_model.empty() ? car::DetectorType::colour : car::DetectorType::centernet;
+      meta.camera_detector =
+          cameras->options().centernet_model.empty() ? car::DetectorType::colour : car::DetectorType::centernet;
     }
     RecordingStackDriver r(std::move(*loop), std::move(io_copy), std::move(dir), dbc_path, std::move(meta));
     r.go_tick_ns_ = kTimeOffsetNs - start.go_before_ns;
