@@ -390,6 +390,7 @@ fsd::Expected<Car> set_up_car(const std::string& config_file) {
   o.slam = config->slam;
   o.planner = config->planning.centerline.search;
   o.mpc = config->control;
+  o.racing = config->racing;
   o.as = config->mission.state_machine;
   auto io = fsd::car::CarCanIo::create(std::make_shared<const fsd::can::Database>(std::move(*db)), {});
   if (!io) return fail(io.error().message());

@@ -553,3 +553,23 @@ stack:
     qp_tolerance: 1e-05
     # Hessian regularisation
     regularisation: 1e-06
+  # the MPC in the racing laps (fsd::mission::RacingMpcOptions)
+  racing:
+    # cold start after this long at a standstill without progress (0: never) [s]
+    restart_after_s: 1.0
+    # a standstill for the cold start [m/s]
+    restart_below_mps: 0.2
+    # braking at the end: the speed limit this far below the speed [m/s]
+    stop_speed_margin_mps: 1.0
+    # lane row from the map's cones (false: control.lane_half_width_m)
+    lane_from_cones: false
+    # the lane from the cones (fsd::planning::RaceLaneOptions)
+    lane:
+      # base radius of a boundary cone [m]
+      cone_radius_m: 0.114
+      # kept between the car's side and a cone's base [m]
+      margin_m: 0.25
+      # farthest a boundary is searched from the centerline [m]
+      max_half_width_m: 10.0
+      # offset step of the clearance scan [m]
+      search_step_m: 0.05

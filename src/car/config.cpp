@@ -417,6 +417,19 @@ void describe(Builder& b, control::MpcOptions& o) {
   FSD_CONFIG_OPT(b, o, regularisation, "Hessian regularisation");
 }
 
+void describe(Builder& b, mission::RacingMpcOptions& o) {
+  FSD_CONFIG_OPT(b, o, restart_after_s, "cold start after this long at a standstill without progress (0: never) [s]");
+  FSD_CONFIG_OPT(b, o, restart_below_mps, "a standstill for the cold start [m/s]");
+  FSD_CONFIG_OPT(b, o, stop_speed_margin_mps, "braking at the end: the speed limit this far below the speed [m/s]");
+  FSD_CONFIG_OPT(b, o, lane_from_cones, "lane row from the map's cones (false: control.lane_half_width_m)");
+  b.group("lane", "the lane from the cones (fsd::planning::RaceLaneOptions)", [&] {
+    FSD_CONFIG_OPT(b, o.lane, cone_radius_m, "base radius of a boundary cone [m]");
+    FSD_CONFIG_OPT(b, o.lane, margin_m, "kept between the car's side and a cone's base [m]");
+    FSD_CONFIG_OPT(b, o.lane, max_half_width_m, "farthest a boundary is searched from the centerline [m]");
+    FSD_CONFIG_OPT(b, o.lane, search_step_m, "offset step of the clearance scan [m]");
+  });
+}
+
 void describe(Builder& b, ebs::SensorSpec& s, const char* what) {
   b.add("full_scale_bar", s.full_scale_bar, std::string(what) + " pressure at 4.5 V [bar]");
   b.add("noise_bar", s.noise_bar, "output noise standard deviation [bar]");
@@ -631,6 +644,8 @@ ConfigSchema config_schema(FsdCarConfig& c) {
   b.group("slam", "FastSLAM (fsd::slam::FastSlamOptions)", [&] { describe(b, c.slam); }, checker(c.slam));
   b.group("planning", "path planning (fsd::planning)", [&] { describe(b, c.planning); });
   b.group("control", "MPC (fsd::control::MpcOptions)", [&] { describe(b, c.control); }, checker(c.control));
+  b.group("racing", "the MPC in the racing laps (fsd::mission::RacingMpcOptions)", [&] { describe(b, c.racing); },
+          checker(c.racing));
   b.group("ebs", "emergency brake system supervision (fsd::ebs)", [&] { describe(b, c.ebs); });
   b.group("perception", "cone perception (fsd::perception, fsd::vision)", [&] { describe(b, c.perception); },
           [&c](std::string* why) { return perception_valid(c.perception, why); });

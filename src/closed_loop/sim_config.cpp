@@ -174,7 +174,7 @@ std::size_t depth_of(const std::string& path) {
 
 const std::vector<std::string>& sim_stack_groups() {
   static const std::vector<std::string> kGroups{"mission.state_machine", "estimation", "slam",
-                                                "planning.centerline.search", "control"};
+                                                "planning.centerline.search", "control", "racing"};
   return kGroups;
 }
 
@@ -257,6 +257,7 @@ void apply(const SimConfig& config, mission::AutonomousSystemOptions& stack) {
   stack.slam = config.stack.slam;
   stack.planner = config.stack.planning.centerline.search;
   stack.mpc = config.stack.control;
+  stack.racing = config.stack.racing;
   stack.as = config.stack.mission.state_machine;
 }
 

@@ -275,7 +275,8 @@ void AutonomousSystem::start_racing() noexcept {
     return;
   }
   spline_.emplace(std::move(*spline));
-  if (!racing_.start(o_.vehicle, o_.mpc, *spline_).ok()) {
+  const planning::GatePathBoundaries cones = planning::gate_path_boundaries(r.path, planner_.gates(), map_);
+  if (!racing_.start(o_.vehicle, o_.mpc, *spline_, &cones).ok()) {
     fault(StackFault::mpc_failed, "the MPC could not be created on the map's centerline");
     return;
   }

@@ -49,6 +49,7 @@ SimConfig effective(const SimConfig& c, bool vehicle_of_stack) {
   e.stack.slam = stack.slam;
   e.stack.planning.centerline.search = stack.planner;
   e.stack.control = stack.mpc;
+  e.stack.racing = stack.racing;
   e.stack.mission.state_machine = stack.as;
   return e;
 }
@@ -182,6 +183,7 @@ TEST(SimConfig, OutOfRangeValuesNameTheKeyAndLine) {
       {"vehicle.drag_area_m2", "-1.0"},        // "aerodynamic coefficients must be ...": the one key set
       {"vehicle.max_brake_force_N", "-5.0"},
       {"stack.control.horizon", "0"},
+      {"stack.racing.lane.margin_m", "-0.1"},
   };
   for (const auto& c : cases) {
     auto r = fsd::closed_loop::parse_sim_config(file_setting(c.path, c.value), "range.yaml");

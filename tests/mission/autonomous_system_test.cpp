@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "data_path.hpp"
 #include "fsd/io/track_io.hpp"
 #include "fsd/mission/autonomous_system.hpp"
+#include "fsd/planning/reference_lines.hpp"
 #include "fsd/sim.hpp"
 #include "counted_step.hpp"
 #include "sanitizer_build.hpp"
@@ -78,6 +80,12 @@ TEST(AutonomousSystem, RejectsImpossibleOptionsWithTheReason) {
     EXPECT_NE(s.error().message().find("racing.restart_after_s must be finite and >= 0"), std::string::npos)
         << s.error().message();
   }
+  o = AutonomousSystemOptions{};
+  o.racing.lane.margin_m = -0.1;
+  s = AutonomousSystem::create(o);
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().message().find("racing.lane.margin_m must be finite and >= 0"), std::string::npos)
+      << s.error().message();
   o = AutonomousSystemOptions{};
   o.mpc.horizon = 1;
   s = AutonomousSystem::create(o);
@@ -193,6 +201,8 @@ struct StackRun {
   StackOutput last;
   int mpc_restarts = 0;
   closed_loop::SlamMapErrors map;  ///< the stack's final map (best particle) against the true cones
+  std::optional<planning::CenterlineSpline> centerline;  ///< the racing MPC's, if it started
+  control::LaneBoundsProfile lane_bounds;                ///< its lane bounds from the cones, if any
 };
 
 StackRun drive(const Track& track, sim::Discipline d, int laps, std::uint64_t seed = 1,
@@ -215,6 +225,10 @@ StackRun drive(const Track& track, sim::Discipline d, int laps, std::uint64_t se
   r.run = sim::run(*sc, *driver, opt);
   r.last = driver->last();
   r.mpc_restarts = driver->stack().mpc_restarts();
+  if (const auto& mpc = driver->stack().mpc()) {
+    r.centerline = mpc->centerline();
+    r.lane_bounds = mpc->lane_bounds();
+  }
   std::vector<Coned> map;
   driver->stack().slam().copy_best_map(map);
   const auto truth = sim::world_cones(sc->track);  // the simulator's cones: the file's and the placed ones
@@ -354,6 +368,37 @@ TEST(AutonomousSystemClosedLoop, TrackdriveTenLapsWithinTheIssueBounds) {
     EXPECT_LE(r.run.laps[0].ratio, 1.6) << t.name;
     for (std::size_t k = 1; k < r.run.laps.size(); ++k) EXPECT_LE(r.run.laps[k].ratio, 1.25) << t.name << " lap " << k + 1;
   }
+}
+
+// racing.lane_from_cones: the racing MPC's lane bounds, built from the frozen map's gate
+// path, against the lane built on the same spline from all the true cones (each boundary
+// in driving order). The gate path's cone lines leave out the cones no gate used, so the
+// lane may be narrower than the truth; it must never be wider by more than the map error
+// the stack allows (0.10 m), or the bounds would plan the car onto cones.
+TEST(AutonomousSystemClosedLoop, LaneFromTheConesIsNeverWiderThanTheTrueLane) {
+  const Track t = *io::builtin_track("FSG19");
+  const StackRun r = drive(t, sim::Discipline::trackdrive, 2, 1,
+                           [](AutonomousSystemOptions& o) { o.racing.lane_from_cones = true; });
+  EXPECT_TRUE(r.run.finished) << r.run.dnf_reason;
+  EXPECT_EQ(r.run.doo_total, 0);
+  ASSERT_TRUE(r.centerline.has_value());
+  ASSERT_FALSE(r.lane_bounds.empty());
+  const AutonomousSystemOptions o;
+  const std::vector<Eigen::Vector2d> points = r.centerline->points();
+  const auto left = planning::detail::in_driving_order(t.positions(ConeColor::blue), points, true);
+  const auto right = planning::detail::in_driving_order(t.positions(ConeColor::yellow), points, true);
+  const auto truth = control::LaneBoundsProfile::build(*r.centerline, left, right, o.vehicle, o.racing.lane);
+  ASSERT_TRUE(truth) << truth.error().message();
+  double wider = -1e9, narrower = 0.0;
+  for (double s = 0.0; s < r.centerline->length_m(); s += 0.5) {
+    const control::LaneBounds got = r.lane_bounds.at(s), want = truth->at(s);
+    for (const double e : {got.left_m - want.left_m, got.right_m - want.right_m}) {
+      wider = std::max(wider, e);
+      narrower = std::max(narrower, -e);
+    }
+  }
+  std::printf("  lane from the map vs the true lane: at most %.3f m wider, %.3f m narrower\n", wider, narrower);
+  EXPECT_LE(wider, 0.10);
 }
 
 TEST(ModuleTiming, QuantilesWithinOneBinOfTheExactOnes) {

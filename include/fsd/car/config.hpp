@@ -22,6 +22,7 @@
 #include "fsd/estimation/vehicle_ekf_options.hpp"
 #include "fsd/mission/as_state_machine.hpp"
 #include "fsd/mission/mission.hpp"
+#include "fsd/mission/racing_mpc_options.hpp"
 #include "fsd/mission/stack_defaults.hpp"
 #include "fsd/models/vehicle_params.hpp"
 #include "fsd/perception/camera_model.hpp"
@@ -156,6 +157,7 @@ struct FsdCarConfig {
   slam::FastSlamOptions slam = mission::stack_slam_options();
   PlanningConfig planning;
   control::MpcOptions control = mission::stack_mpc_options();
+  mission::RacingMpcOptions racing;  ///< the MPC as the stack drives it in the racing laps
   EbsConfig ebs;
   PerceptionConfig perception;
 };

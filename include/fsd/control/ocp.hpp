@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "fsd/control/lane_bounds.hpp"
 #include "fsd/control/mpc_options.hpp"
 #include "fsd/models/blended_model.hpp"
 #include "fsd/models/integrators.hpp"
@@ -69,6 +70,10 @@ class Ocp {
   void set_origin(const Eigen::Vector2d& o) noexcept { origin_ = o; }
   /// Points the OCP at another centerline (the caller keeps it alive).
   void set_spline(const planning::CenterlineSpline* s) noexcept { spline_ = s; }
+  /// Per-stage lane bounds from the cones (the caller keeps them alive and built on the
+  /// current spline); null or empty: |offset| <= lane_half_width_m.
+  void set_lane_bounds(const LaneBoundsProfile* b) noexcept { lane_bounds_ = b; }
+  bool has_lane_bounds() const noexcept { return lane_bounds_ && !lane_bounds_->empty(); }
   /// Changes the soft speed limit vx <= v + S (the end-of-run braking lowers it step by
   /// step, see MpcDriver::request_stop).
   void set_max_speed(double v_mps) noexcept { opt_.max_speed_mps = v_mps; }
@@ -129,6 +134,27 @@ class Ocp {
     // The nearest point is held fixed: its derivative only moves the foot point along the
     // tangent, which does not change the offset to first order (the envelope property).
     return spline_->lateral_offset(q, T(nearest_progress(qd, planning::detail::scalar_part(p))));
+  }
+  /// The lane row at (X, Y) with progress hint p: the offset e (lane_offset) and the bounds
+  /// -right <= e <= left, lane_half_width_m each or the per-stage bounds at the nearest
+  /// point. Like the offset, the bounds are held at that point and extended along its
+  /// tangent by their slope, so the Jet part carries d bound / d(X, Y).
+  template <typename T>
+  void lane_limits(const T& X, const T& Y, const T& p, T& e, T& left, T& right) const {
+    using planning::detail::scalar_part;
+    const double xd = scalar_part(X), yd = scalar_part(Y);
+    const double s = nearest_progress(Eigen::Vector2d(xd + origin_.x(), yd + origin_.y()), scalar_part(p));
+    const Eigen::Matrix<T, 2, 1> q(X + T(origin_.x()), Y + T(origin_.y()));
+    e = spline_->lateral_offset(q, T(s));
+    if (!has_lane_bounds()) {
+      left = right = T(opt_.lane_half_width_m);
+      return;
+    }
+    const LaneBounds b = lane_bounds_->at(s);
+    const Eigen::Vector2d t = spline_->derivative(s).normalized();
+    const T along = T(t.x()) * (X - T(xd)) + T(t.y()) * (Y - T(yd));
+    left = T(b.left_m) + T(b.dleft_per_m) * along;
+    right = T(b.right_m) + T(b.dright_per_m) * along;
   }
   /// Progress of the centerline point nearest to q within kLaneWindow_m of `hint`:
   /// safeguarded Newton on (P(s) - q) . P'(s) = 0 from the hint. The safeguards matter: at
@@ -205,10 +231,10 @@ class Ocp {
       c[9] = x[sForce] - T(b_.force_max_kN);
       c[10] = -x[sForce] + T(b_.force_min_kN);
     }
-    const T e = lane_offset(x[sX], x[sY], x[sP]);
-    const T w(opt_.lane_half_width_m);
-    c[11] = e - w - u[uSlack];
-    c[12] = -e - w - u[uSlack];
+    T e, left, right;
+    lane_limits(x[sX], x[sY], x[sP], e, left, right);
+    c[11] = e - left - u[uSlack];
+    c[12] = -e - right - u[uSlack];
     c[13] = friction_use(x[sVx], x[sR], x[sForce]) - T(opt_.grip_margin * opt_.grip_margin) - u[uSlack];
     c[14] = x[sVx] - T(opt_.max_speed_mps) - u[uSlack];
     // vx >= 0: the model would reverse under a brake force at standstill, the car cannot
@@ -222,6 +248,7 @@ class Ocp {
   VehicleParams params_{};
   MpcOptions opt_{};
   const planning::CenterlineSpline* spline_ = nullptr;
+  const LaneBoundsProfile* lane_bounds_ = nullptr;
   OcpBounds b_{};
   BlendedModel<double> model_{};
   Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -144,6 +145,7 @@ class RtiMpcSolver {
     }
     *spline_ = s;  // vector copy-assignment: reuses the capacity when it suffices
     ocp_.set_spline(spline_.get());
+    clear_lane_bounds();  // they belong to the spline they were built on
     if (initialised_) {
       double prev_old = traj_.x[0][sP];
       double p = spline_->project<double>(foot_[0]);
@@ -187,6 +189,21 @@ class RtiMpcSolver {
     return Status();
   }
 
+  /// Per-stage lane bounds from the cone lines of each side (in driving order) for the
+  /// current centerline (LaneBoundsProfile; allocates: set-up only). They replace
+  /// lane_half_width_m until clear_lane_bounds() or the next set_centerline(). On an error
+  /// (LaneBoundsProfile::build's) the solver keeps what it had.
+  Status set_lane_bounds(std::span<const Eigen::Vector2d> left_cones, std::span<const Eigen::Vector2d> right_cones,
+                         const planning::RaceLaneOptions& o) {
+    auto b = LaneBoundsProfile::build(*spline_, left_cones, right_cones, ocp_.params(), o);
+    if (!b) return b.error();
+    *lane_bounds_ = std::move(*b);
+    return Status();
+  }
+  /// Back to lane_half_width_m on both sides.
+  void clear_lane_bounds() noexcept { *lane_bounds_ = LaneBoundsProfile{}; }
+  const LaneBoundsProfile& lane_bounds() const noexcept { return *lane_bounds_; }
+
   void reset() noexcept { initialised_ = false; }
   /// Starts the next solve from this trajectory (tests: same start as the reference).
   void set_guess(const Trajectory& t, const Eigen::Vector2d& origin) {
@@ -205,7 +222,11 @@ class RtiMpcSolver {
 
  private:
   RtiMpcSolver(const VehicleParams& p, const MpcOptions& o, const planning::CenterlineSpline& s)
-      : spline_(std::make_unique<planning::CenterlineSpline>(s)), ocp_(p, o, spline_.get()), qp_(o.horizon) {
+      : spline_(std::make_unique<planning::CenterlineSpline>(s)),
+        lane_bounds_(std::make_unique<LaneBoundsProfile>()),
+        ocp_(p, o, spline_.get()),
+        qp_(o.horizon) {
+    ocp_.set_lane_bounds(lane_bounds_.get());
     traj_.resize(o.horizon);
     foot_.resize(static_cast<std::size_t>(o.horizon) + 1);
   }
@@ -213,8 +234,9 @@ class RtiMpcSolver {
     return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
 
-  // On the heap so the Ocp's pointer survives moves of the solver.
+  // On the heap so the Ocp's pointers survive moves of the solver.
   std::unique_ptr<planning::CenterlineSpline> spline_;
+  std::unique_ptr<LaneBoundsProfile> lane_bounds_;
   Ocp ocp_;
   Qp qp_;
   std::vector<Eigen::Vector2d> foot_;  // set_centerline scratch, H + 1

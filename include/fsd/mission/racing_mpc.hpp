@@ -7,6 +7,10 @@
 // braking force forced on top of a racing plan knocks cones), and counts failures.
 // A car held at a standstill while racing gets a cold-started MPC (last line of defence:
 // a warm-started one-iteration solve can keep a standstill plan for as long as it stands).
+// On a gate path the lane row's bounds come from the cones the path drove between
+// (control::LaneBoundsProfile): the whole swept outline of the car keeps lane.margin_m
+// from the cone lines, however wide or off-centre the lane is; without them the CG keeps
+// within MpcOptions::lane_half_width_m of the centerline.
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -14,27 +18,14 @@
 
 #include "fsd/control/rti_solver.hpp"
 #include "fsd/core/assert.hpp"
-#include "fsd/core/option_check.hpp"
 #include "fsd/core/pose2.hpp"
 #include "fsd/core/status.hpp"
 #include "fsd/estimation/vehicle_ekf.hpp"
+#include "fsd/mission/racing_mpc_options.hpp"
 #include "fsd/planning/centerline_spline.hpp"
+#include "fsd/planning/gate_path_boundaries.hpp"
 
 namespace fsd::mission {
-
-struct RacingMpcOptions {
-  double restart_after_s = 1.0;        ///< cold start after this long at a standstill without progress (0: never) [s]
-  double restart_below_mps = 0.2;      ///< a standstill for the cold start [m/s]
-  double stop_speed_margin_mps = 1.0;  ///< braking at the end: the speed limit this far below the measured speed [m/s]
-
-  bool valid(std::string* why) const {
-    return OptionCheck(why, "racing.")
-        .non_negative("restart_after_s", restart_after_s)
-        .positive("restart_below_mps", restart_below_mps)
-        .positive("stop_speed_margin_mps", stop_speed_margin_mps)
-        .ok();
-  }
-};
 
 class RacingMpc {
  public:
@@ -67,10 +58,15 @@ class RacingMpc {
     FSD_ASSERT(o.valid(nullptr), "invalid RacingMpcOptions (use RacingMpc::create to get the reason)");
   }
 
-  /// Creates the solver on `path` (allocates; once per mission).
-  Status start(const VehicleParams& car, const control::MpcOptions& mpc, const planning::CenterlineSpline& path) {
+  /// Creates the solver on `path` (allocates; once per mission), with the lane row's
+  /// bounds from `cones` (the cone lines of the gate path `path` was fitted to) when
+  /// lane_from_cones is set. Errors: the solver's, or the lane's (too few cones a side).
+  Status start(const VehicleParams& car, const control::MpcOptions& mpc, const planning::CenterlineSpline& path,
+               const planning::GatePathBoundaries* cones = nullptr) {
     auto s = control::RtiMpcSolver::create(car, mpc, path);
     if (!s) return s.error();
+    if (o_.lane_from_cones && cones)
+      if (Status st = s->set_lane_bounds(cones->left, cones->right, o_.lane); !st.ok()) return st;
     solver_.emplace(std::move(*s));
     dt_s_ = mpc.dt_s;
     max_speed_mps_ = mpc.max_speed_mps;

@@ -147,27 +147,29 @@ inline bool clearance_range(const std::vector<Eigen::Vector2d>& left, const std:
 }  // namespace detail
 
 /// The lane between the cone lines `left_boundary` (blue, in driving order) and
-/// `right_boundary` (yellow) around a centerline (>= 3 points for a closed lane, >= 2 for
-/// an open one; the closing point not repeated). Errors name the bad input: too few
-/// points, non-finite coordinates, a boundary with fewer than 2 cones, invalid options or
+/// `right_boundary` (yellow), sampled along `reference` from its progress 0 every
+/// `spacing_m` (rounded so the length is a whole number of samples). The offsets are along
+/// the reference's own normals. Errors name the bad input: an empty reference, a bad
+/// spacing, a boundary with fewer than 2 cones, non-finite coordinates, invalid options or
 /// vehicle.
-inline Expected<RaceLane> make_race_lane(const std::vector<Eigen::Vector2d>& centerline, bool closed,
-                                         const std::vector<Eigen::Vector2d>& left_boundary,
-                                         const std::vector<Eigen::Vector2d>& right_boundary, const VehicleParams& car,
-                                         const RaceLaneOptions& o = {}) {
+inline Expected<RaceLane> make_race_lane_on(const CenterlineSpline& reference, double spacing_m,
+                                            const std::vector<Eigen::Vector2d>& left_boundary,
+                                            const std::vector<Eigen::Vector2d>& right_boundary,
+                                            const VehicleParams& car, const RaceLaneOptions& o = {}) {
   std::string why;
   if (!o.valid(&why)) return Status(StatusCode::invalid_argument, why);
   if (!car.valid(&why)) return Status(StatusCode::invalid_argument, "race lane: vehicle: " + why);
+  if (reference.empty()) return Status(StatusCode::invalid_argument, "race lane: the reference is empty");
+  if (!(std::isfinite(spacing_m) && spacing_m > 0.0))
+    return Status(StatusCode::invalid_argument, "race lane: the sample spacing must be finite and > 0");
   if (left_boundary.size() < 2 || right_boundary.size() < 2)
     return Status(StatusCode::invalid_argument, "race lane: each boundary needs at least 2 cones");
-  for (const auto* pts : {&centerline, &left_boundary, &right_boundary})
+  for (const auto* pts : {&left_boundary, &right_boundary})
     for (const auto& p : *pts)
       if (!p.allFinite()) return Status(StatusCode::invalid_argument, "race lane: a point is not finite");
-  const std::vector<Eigen::Vector2d> knots = resample_polyline(centerline, closed, o.reference_knot_spacing_m);
-  auto spline = CenterlineSpline::fit(knots, closed);
-  if (!spline) return Status(spline.error().code(), "race lane: reference: " + spline.error().message());
-  const double length = spline->length_m();
-  const auto n = static_cast<std::size_t>(std::max(closed ? 3.0 : 2.0, std::round(length / o.spacing_m)));
+  const bool closed = reference.closed();
+  const double length = reference.length_m();
+  const auto n = static_cast<std::size_t>(std::max(closed ? 3.0 : 1.0, std::round(length / spacing_m)));
   const std::size_t samples = closed ? n : n + 1;
   RaceLane lane;
   lane.closed = closed;
@@ -175,8 +177,8 @@ inline Expected<RaceLane> make_race_lane(const std::vector<Eigen::Vector2d>& cen
   std::vector<Eigen::Vector2d> near_left, near_right;
   for (std::size_t i = 0; i < samples; ++i) {
     const double s = length * static_cast<double>(i) / static_cast<double>(n);
-    const Eigen::Vector2d c = spline->position(s);
-    const Eigen::Vector2d d = spline->derivative(s).normalized();
+    const Eigen::Vector2d c = reference.position(s);
+    const Eigen::Vector2d d = reference.derivative(s).normalized();
     const Eigen::Vector2d m(-d.y(), d.x());
     const double t_max = detail::ray_crossing(left_boundary, closed, c, m, o.max_half_width_m);
     const double t_min = -detail::ray_crossing(right_boundary, closed, c, -m, o.max_half_width_m);
@@ -193,6 +195,24 @@ inline Expected<RaceLane> make_race_lane(const std::vector<Eigen::Vector2d>& cen
     lane.right_m.push_back(-lo);
   }
   return lane;
+}
+
+/// The lane between the cone lines around a centerline (>= 3 points for a closed lane,
+/// >= 2 for an open one; the closing point not repeated): the reference is a spline
+/// through the centerline resampled every reference_knot_spacing_m, sampled every
+/// spacing_m (make_race_lane_on).
+inline Expected<RaceLane> make_race_lane(const std::vector<Eigen::Vector2d>& centerline, bool closed,
+                                         const std::vector<Eigen::Vector2d>& left_boundary,
+                                         const std::vector<Eigen::Vector2d>& right_boundary, const VehicleParams& car,
+                                         const RaceLaneOptions& o = {}) {
+  std::string why;
+  if (!o.valid(&why)) return Status(StatusCode::invalid_argument, why);
+  for (const auto& p : centerline)
+    if (!p.allFinite()) return Status(StatusCode::invalid_argument, "race lane: a point is not finite");
+  const std::vector<Eigen::Vector2d> knots = resample_polyline(centerline, closed, o.reference_knot_spacing_m);
+  auto spline = CenterlineSpline::fit(knots, closed);
+  if (!spline) return Status(spline.error().code(), "race lane: reference: " + spline.error().message());
+  return make_race_lane_on(*spline, o.spacing_m, left_boundary, right_boundary, car, o);
 }
 
 }  // namespace fsd::planning
