@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "alloc_counter.hpp"
+#include "fsd/control/linearise.hpp"
 #include "fsd/control/ocp.hpp"
 #include "fsd/control/rti_solver.hpp"
 #include "test_problems.hpp"
@@ -181,6 +182,11 @@ TEST(LaneBoundsProfile, TheLaneRowsUseThemWithTheirExactJacobian) {
     const OcpC<double> cp = ocp.constraints<double>(plus, u, 1), cm = ocp.constraints<double>(minus, u, 1);
     for (int row : {11, 12}) EXPECT_NEAR(cj[row].v[k], (cp[row] - cm[row]) / (2.0 * h), 1e-6) << "row " << row << " d/d" << (k == 0 ? "X" : "Y");
   }
+  // The QP's linearisation of the rows (what the solver uses) is the same Jacobian.
+  MpcQpStage st;
+  linearise_stage(ocp, x, u, x, 1, st);
+  for (int row : {11, 12})
+    for (int k = 0; k < 2; ++k) EXPECT_NEAR(st.Gx(row, k == 0 ? sX : sY), cj[row].v[k], 1e-9) << "QP row " << row;
   // Without bounds the rows are the fixed half width, as before.
   ocp.set_lane_bounds(nullptr);
   const OcpC<double> fixed = ocp.constraints<double>(x, u, 1);

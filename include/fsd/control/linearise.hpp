@@ -120,10 +120,11 @@ inline void linearise_constraints(const Ocp& ocp, const OcpX<double>& x, const O
     st.Gx(10, sForce) = -1.0;
   }
   const int idx[3] = {sX, sY, sP};
-  const J3 e = ocp.lane_offset(J3(x[sX], 0), J3(x[sY], 1), J3(x[sP], 2));
+  J3 e, left, right;  // the lane row's offset and bounds (per-point bounds carry their slope)
+  ocp.lane_limits(J3(x[sX], 0), J3(x[sY], 1), J3(x[sP], 2), e, left, right);
   for (int i = 0; i < 3; ++i) {
-    st.Gx(11, idx[i]) = e.v[i];
-    st.Gx(12, idx[i]) = -e.v[i];
+    st.Gx(11, idx[i]) = e.v[i] - left.v[i];
+    st.Gx(12, idx[i]) = -e.v[i] - right.v[i];
   }
   const J3 fr = ocp.friction_use(J3(x[sVx], 0), J3(x[sR], 1), J3(x[sForce], 2));
   st.Gx(13, sVx) = fr.v[0];
