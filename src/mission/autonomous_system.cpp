@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace fsd::mission {
 
@@ -275,8 +276,9 @@ void AutonomousSystem::start_racing() noexcept {
     return;
   }
   spline_.emplace(std::move(*spline));
-  const planning::GatePathBoundaries cones = planning::gate_path_boundaries(r.path, planner_.gates(), map_);
-  if (!racing_.start(o_.vehicle, o_.mpc, *spline_, &cones).ok()) {
+  std::optional<planning::GatePathBoundaries> cones;  // the lane from the cones, only when asked for
+  if (o_.racing.lane_from_cones) cones = planning::gate_path_boundaries(r.path, planner_.gates(), map_);
+  if (!racing_.start(o_.vehicle, o_.mpc, *spline_, cones ? &*cones : nullptr).ok()) {
     fault(StackFault::mpc_failed, "the MPC could not be created on the map's centerline");
     return;
   }

@@ -14,10 +14,10 @@ struct RacingMpcOptions {
   double restart_below_mps = 0.2;      ///< a standstill for the cold start [m/s]
   double stop_speed_margin_mps = 1.0;  ///< braking at the end: the speed limit this far below the measured speed [m/s]
   /// The lane row from the cones of the gate path (start() with boundaries); false: the
-  /// fixed MpcOptions::lane_half_width_m around the centerline. Off by default: the lane
-  /// bounds only the CG of a parallel car, and where the cones leave more room than the
-  /// fixed half width the front corner sweeps into it in corners and knocks cones
-  /// (docs/journal/control.md, "lane from the cones").
+  /// fixed MpcOptions::lane_half_width_m around the centerline. Off by default: on the
+  /// generalisation campaign it knocks more cones than the fixed half width, which keeps
+  /// the car's corners further from the cones (docs/journal/control.md, "lane from the
+  /// cones").
   bool lane_from_cones = false;
   /// The clearance the lane keeps: its margin_m, between the car's outline and a cone's
   /// base, must cover the localisation error, the mapped cones' error and how far the
